@@ -1,0 +1,5 @@
+import sys
+
+from jointnet.cli import main
+
+sys.exit(main())

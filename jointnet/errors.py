@@ -1,0 +1,45 @@
+"""Errors that jointnet raises for bad input.
+
+Every error names the file, the item in it and what is wrong, so that a user can fix
+the input without reading a traceback. The CLI turns :class:`InputError` into a
+one-line message on stderr and exit code 2.
+"""
+
+from __future__ import annotations
+
+__all__ = ["InputError", "JointnetError", "NoRootError"]
+
+
+class JointnetError(Exception):
+    """Base class of jointnet's own errors."""
+
+
+class InputError(JointnetError, ValueError):
+    """Bad input: a file, an item in it, and what is wrong.
+
+    Parameters
+    ----------
+    message : str
+        What is wrong, in words a user understands.
+    file : str, optional
+        The file the bad item came from (model file, mesh file, calibration file).
+    item : str, optional
+        The item: a TOML key path (``joints.hinge.clearance``), a node or element id,
+        a function argument name.
+
+    Examples
+    --------
+    >>> str(InputError("must be positive", file="mast.toml", item="materials.al.E"))
+    'mast.toml: materials.al.E: must be positive'
+    """
+
+    def __init__(self, message: str, *, file: str | None = None, item: str | None = None):
+        self.file = file
+        self.item = item
+        self.reason = message
+        parts = [p for p in (file, item, message) if p]
+        super().__init__(": ".join(parts))
+
+
+class NoRootError(JointnetError, ValueError):
+    """A closed-form equation has no root in its physical range (e.g. Eqs. 19-21)."""
