@@ -1,0 +1,634 @@
+"""Cycle-by-cycle free decay of a single joint: the paper's Sec. II.E, steps 1-4.
+
+One cycle ``i`` (from amplitude ``a^{i-1}`` to ``a^i``):
+
+1. frequency ``f^i`` from Eq. (2) at ``a^{i-1}`` (the paper's step 2), and
+   ``t^i = t^{i-1} + 1/f^i``;
+2. loss factor (Eq. 33 with the gravity and structural terms of Sec. III): friction
+   (Eqs. 17, 23/25, with ``M0`` and ``P`` proportional to ``a^{i-1}``), gravity friction
+   (Eq. 37) and structural damping evaluated at ``a^{i-1}``; impact (Eq. 32) at the
+   mean amplitude ``(a^{i-1} + a^i)/2`` as Eq. (32) defines it;
+3. ``a^i = sqrt(1 - xi) a^{i-1}`` (Eq. 35) and the decrement (Eq. 36).
+
+Because Eq. (32) uses the mean amplitude, step 2-3 is implicit in ``u = a^i/a^{i-1}``.
+With ``s = sum C / (f a^{i-1})`` over the impact mechanisms and ``x`` the other loss
+factors it is the quadratic ``1 - u^2 = x + s (1 + u)``, solved in closed form:
+``u = 2 (1 - s - x) / (s + sqrt((2 - s)^2 - 4 x))`` (the stable root), and the motion in
+contact ends (``u = 0``) when ``x + s >= 1``. With impact only this gives exactly
+``a^{i-1} - a^i = C / f^i`` (Eq. 29), the linear envelope of Eq. (27).
+
+The per-cycle work is a few plain-float operations (``math``, no numpy), so 1,000
+cycles take about a millisecond; a friction mechanism whose effective length is
+solved from Eq. (21) each cycle costs about 0.1 ms per cycle more.
+"""
+
+# ruff: noqa: E741  (l and I are the paper's symbols for the joint length and area moment)
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from types import MappingProxyType
+
+import numpy as np
+
+from jointnet.errors import InputError
+from jointnet.laws.friction import Reaction, _effective_length_scalar, printed_reaction
+from jointnet.laws.impact import PAPER_IMPACT, ImpactCalibration
+from jointnet.laws.transition import _transition_frequency_scalar
+from jointnet.model import frozen_array
+
+__all__ = [
+    "ConstrictedFriction",
+    "SmallClearanceFriction",
+    "GravityFriction",
+    "Impact",
+    "SingleJointDecay",
+    "predict_single_joint",
+    "decay_time",
+]
+
+_MAX_CYCLES = 1_000_000
+
+
+def _num(value: object, item: str, *, low: float = 0.0, strict: bool = False) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float | np.floating | np.integer):
+        raise InputError(f"must be a number, got {value!r}", item=item)
+    x = float(value)
+    if not math.isfinite(x) or x < low or (strict and x == low):
+        rel = ">" if strict else ">="
+        raise InputError(f"must be finite and {rel} {low:g}, got {x!r}", item=item)
+    return x
+
+
+@dataclass(frozen=True)
+class ConstrictedFriction:
+    """Friction in a constricted joint, Eqs. (17), (19)-(21) and (23).
+
+    The joint's moment and shear force scale with the amplitude:
+    ``M0 = moment_per_amplitude * a`` and ``P = force_per_amplitude * a``
+    (``moment_per_amplitude >= 0``: give the moment as a magnitude and ``P`` with its
+    sign relative to it, Eq. 4's convention).
+
+    Eq. (23) assumes full slip (Eq. 14, "M0 relatively large"). When Eq. (22) gives no
+    forward slip at the loaded end, ``lambda(0) <= 0`` (small amplitudes with a large
+    constricting stress), the joint is taken as stuck and this mechanism's loss is 0; a
+    negative value of Eq. (23) is also clipped to 0. Both are jointnet's choices: the
+    paper does not treat partial slip.
+    The effective length is ``l`` when ``k_alpha`` and ``reaction`` are both ``None``;
+    otherwise it is solved each cycle from Eq. (21) (printed Eq. 20 with ``k_alpha``,
+    ``k_beta``, or ``reaction(w0, n) -> T``) and capped at ``l_max``.
+
+    Attributes
+    ----------
+    mu : float
+        Friction coefficient (-).
+    b, h : float
+        Joint width and height (m).
+    n : float
+        Constricting stress (Pa).
+    E : float
+        Young's modulus (Pa).
+    I : float
+        Second moment of area (m^4).
+    moment_per_amplitude : float
+        ``M0 / a`` (N m/m).
+    force_per_amplitude : float
+        ``P / a`` (N/m).
+    l : float or None
+        Effective length (m) when not solved.
+    k_alpha, k_beta : float or None
+        Reaction law of Eq. (20) as printed (N/m, N/(m Pa^3)).
+    l_max : float or None
+        Actual joint length (m), the cap of the solved length; required when solving.
+    reaction : callable or None
+        ``reaction(w0, n) -> T`` replacing the printed Eq. (20).
+    name : str
+        Name of the mechanism in the results.
+    """
+
+    mu: float
+    b: float
+    h: float
+    n: float
+    E: float
+    I: float
+    moment_per_amplitude: float
+    force_per_amplitude: float = 0.0
+    l: float | None = None
+    k_alpha: float | None = None
+    k_beta: float = 0.0
+    l_max: float | None = None
+    reaction: Reaction | None = None
+    name: str = "constricted_friction"
+
+    def __post_init__(self) -> None:
+        _num(self.mu, "mu")
+        _num(self.b, "b", strict=True)
+        _num(self.h, "h", strict=True)
+        _num(self.n, "n")
+        _num(self.E, "E", strict=True)
+        _num(self.I, "I", strict=True)
+        _num(self.moment_per_amplitude, "moment_per_amplitude")
+        _num(self.force_per_amplitude, "force_per_amplitude", low=-math.inf)
+        solving = self.k_alpha is not None or self.reaction is not None
+        if solving:
+            if self.l_max is None:
+                raise InputError("needed to solve the effective length (Eq. 21)", item="l_max")
+            _num(self.l_max, "l_max", strict=True)
+            if self.k_alpha is not None:
+                _num(self.k_alpha, "k_alpha", low=-math.inf)
+            _num(self.k_beta, "k_beta", low=-math.inf)
+            if self.reaction is not None and not callable(self.reaction):
+                raise InputError("must be a callable reaction(w0, n) -> T", item="reaction")
+        elif self.l is None:
+            raise InputError("give the effective length l, or k_alpha/reaction and l_max", item="l")
+        else:
+            _num(self.l, "l", strict=True)
+
+    def _xi_fn(self, stiffness: float) -> Callable[[float], float]:
+        mu, b, h, n, E, I = self.mu, self.b, self.h, self.n, self.E, self.I
+        mpa, fpa = self.moment_per_amplitude, self.force_per_amplitude
+        c = mu * b * h * n
+        if self.k_alpha is None and self.reaction is None:
+            fixed_l: float | None = float(self.l)  # type: ignore[arg-type]
+            law: Reaction | None = None
+        else:
+            fixed_l = None
+            law = self.reaction or printed_reaction(self.k_alpha, self.k_beta)  # type: ignore[arg-type]
+        l_max = self.l_max
+
+        def xi(a: float) -> float:
+            M0, P = mpa * a, fpa * a
+            if fixed_l is None:
+                l = _effective_length_scalar(M0, P, mu, b, h, n, E, I, l_max, law)  # type: ignore[arg-type]
+            else:
+                l = fixed_l
+            den = l + mu * h / 2.0
+            q = (M0 - mu * h * P / 2.0 - c * l) / den
+            r = (M0 + l * P - c * l) / den
+            g = (q + c) / (E * I)
+            slip0 = g * h * l * l / 4.0 - mu * n * l / E
+            if slip0 <= 0.0:
+                # Eq. (22) gives no forward slip at the loaded end: the joint sticks, and
+                # Eq. (23) (derived for full slip) would return a spurious value
+                return 0.0
+            e_fl = mu * r * slip0 + 2.0 * mu * b * n * (
+                g * h * l**3 / 12.0 - mu * n * l * l / (2.0 * E)
+            )
+            return max(0.0, 8.0 * e_fl / (stiffness * a * a))
+
+        return xi
+
+
+@dataclass(frozen=True)
+class SmallClearanceFriction:
+    """Friction in a small-clearance (unconstricted) joint, Eq. (25).
+
+    ``Q, R`` from Eq. (17) with ``n = 0``, or from Eq. (24) (``Q = R = M0/(l + mu h/2)``)
+    when ``tip_load`` is true; ``M0 = moment_per_amplitude * a`` (``>= 0``),
+    ``P = force_per_amplitude * a``. The loss factor does not depend on the amplitude.
+    ``Q <= 0`` (no forward slip) or a negative Eq. (25) gives 0 (see
+    :class:`ConstrictedFriction`).
+
+    Attributes
+    ----------
+    mu : float
+        Friction coefficient (-).
+    h : float
+        Joint height (m).
+    E : float
+        Young's modulus (Pa).
+    I : float
+        Second moment of area (m^4).
+    l : float
+        Effective joint length (m).
+    moment_per_amplitude : float
+        ``M0 / a`` (N m/m).
+    force_per_amplitude : float
+        ``P / a`` (N/m).
+    tip_load : bool
+        Use Eq. (24) instead of Eq. (17).
+    name : str
+        Name of the mechanism in the results.
+    """
+
+    mu: float
+    h: float
+    E: float
+    I: float
+    l: float
+    moment_per_amplitude: float
+    force_per_amplitude: float = 0.0
+    tip_load: bool = False
+    name: str = "small_clearance_friction"
+
+    def __post_init__(self) -> None:
+        _num(self.mu, "mu")
+        _num(self.h, "h", strict=True)
+        _num(self.E, "E", strict=True)
+        _num(self.I, "I", strict=True)
+        _num(self.l, "l", strict=True)
+        _num(self.moment_per_amplitude, "moment_per_amplitude")
+        _num(self.force_per_amplitude, "force_per_amplitude", low=-math.inf)
+
+    def _xi_fn(self, stiffness: float) -> Callable[[float], float]:
+        mu, h, l, E, I = self.mu, self.h, self.l, self.E, self.I
+        den = l + mu * h / 2.0
+        mpa, fpa = self.moment_per_amplitude, self.force_per_amplitude
+        if self.tip_load:
+            q = r = mpa / den
+        else:
+            q = (mpa - mu * h * fpa / 2.0) / den
+            r = (mpa + l * fpa) / den
+        # Q and R are proportional to a, so E_FL ~ a^2 and xi is a constant; Q <= 0 means
+        # no forward slip at the loaded end (stuck, see ConstrictedFriction)
+        xi_const = 0.0 if q <= 0.0 else max(0.0, 2.0 * mu * h * l * l * q * r / (E * I * stiffness))
+        return lambda a: xi_const
+
+
+@dataclass(frozen=True)
+class GravityFriction:
+    """Friction loss caused by gravity, Eq. (37): ``E_FLg = mu m g d theta0`` (J).
+
+    Attributes
+    ----------
+    mu : float
+        Friction coefficient (-).
+    m : float
+        Mass of the beam (kg).
+    g : float
+        Gravity acceleration (m/s^2).
+    d : float
+        Length from the rotation centre to the contact point (m).
+    theta0 : float
+        Rotating-free angle (rad).
+    name : str
+        Name of the mechanism in the results.
+    """
+
+    mu: float
+    m: float
+    g: float
+    d: float
+    theta0: float
+    name: str = "gravity_friction"
+
+    def __post_init__(self) -> None:
+        for item in ("mu", "m", "g", "d", "theta0"):
+            _num(getattr(self, item), item)
+
+    def _xi_fn(self, stiffness: float) -> Callable[[float], float]:
+        c = 8.0 * self.mu * self.m * self.g * self.d * self.theta0 / stiffness
+        return lambda a: c / (a * a)
+
+
+@dataclass(frozen=True)
+class Impact:
+    """Impact loss, Eqs. (28) and (32), with the joint's clearance as ``eps``.
+
+    Attributes
+    ----------
+    mass_ratio : float
+        ``m_a / m_b <= 1`` (-).
+    f_a, f_b : float
+        Noncontact frequencies of the two sides (Hz), either order.
+    restitution : float
+        Coefficient of restitution (-).
+    calibration : ImpactCalibration
+        Constants of Eq. (28); the paper's by default.
+    name : str
+        Name of the mechanism in the results.
+    """
+
+    mass_ratio: float
+    f_a: float
+    f_b: float
+    restitution: float
+    calibration: ImpactCalibration = PAPER_IMPACT
+    name: str = "impact"
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.calibration, ImpactCalibration):
+            raise InputError("must be an ImpactCalibration", item="calibration")
+        # validates mass_ratio, f_a, f_b and restitution now, naming the bad one
+        self.gradient(1.0)
+
+    def gradient(self, clearance: float) -> float:
+        """Decrement gradient ``C`` of Eq. (28) at this clearance (m/s)."""
+        return float(
+            self.calibration.decrement_gradient(
+                clearance, self.mass_ratio, self.f_a, self.f_b, self.restitution
+            )
+        )
+
+
+Mechanism = ConstrictedFriction | SmallClearanceFriction | GravityFriction | Impact
+
+
+@dataclass(frozen=True)
+class SingleJointDecay:
+    """Result of :func:`predict_single_joint`: arrays with one entry per cycle.
+
+    Entry ``i`` describes cycle ``i + 1``: it starts at amplitude ``a[i-1]``
+    (``a0`` for the first) and ends at ``a[i]``.
+
+    Attributes
+    ----------
+    clearance : float
+        Half clearance ``eps`` (m).
+    a0, peak0 : float
+        Initial overshoot and peak displacement (m), ``peak0 = a0 + eps``.
+    cycle : ndarray, shape (n_cycles,)
+        Cycle numbers 1..n_cycles.
+    t : ndarray, shape (n_cycles,)
+        Time at the end of each cycle (s), ``t^i = t^{i-1} + 1/f^i``.
+    peak : ndarray, shape (n_cycles,)
+        Peak displacement at the end of each cycle (m), ``a + eps``.
+    a : ndarray, shape (n_cycles,)
+        Overshoot beyond the clearance at the end of each cycle (m).
+    freq_hz : ndarray, shape (n_cycles,)
+        Frequency of each cycle (Hz), Eq. (2) at the cycle's starting amplitude.
+    xi : ndarray, shape (n_cycles,)
+        Total loss factor of each cycle (-); >= 1 only on a last cycle that ended the
+        motion.
+    xi_by_mechanism : Mapping[str, ndarray]
+        Loss factor of each mechanism, shape (n_cycles,) each; they sum to ``xi``.
+        ``"structural"`` holds ``xi_SL``.
+    delta_paper, delta_exact : ndarray, shape (n_cycles,)
+        Decrement ``1 - a^i/a^{i-1}`` and ``ln(a^{i-1}/a^i)`` (Eq. 36); on a cycle that
+        ended the motion they are 1 and ``inf``.
+    n_cycles : int
+        Number of cycles computed.
+    ended : bool
+        True when the motion in contact ended (``xi >= 1`` on the last cycle, ``a = 0``).
+        Motion floating inside the clearance after that is outside the model.
+    stop_reason : str
+        ``"ended"``, ``"n_cycles"``, ``"t_end"``, ``"a_floor"`` or ``"max_cycles"``.
+    """
+
+    clearance: float
+    a0: float
+    peak0: float
+    cycle: np.ndarray
+    t: np.ndarray
+    peak: np.ndarray
+    a: np.ndarray
+    freq_hz: np.ndarray
+    xi: np.ndarray
+    xi_by_mechanism: Mapping[str, np.ndarray] = field(repr=False)
+    delta_paper: np.ndarray
+    delta_exact: np.ndarray
+    n_cycles: int
+    ended: bool
+    stop_reason: str
+
+
+def predict_single_joint(
+    clearance: float,
+    f0: float,
+    f1: float,
+    stiffness: float,
+    *,
+    peak: float | None = None,
+    a0: float | None = None,
+    mechanisms: Sequence[Mechanism] = (),
+    delta_sl: float = 0.0,
+    n_cycles: int | None = None,
+    t_end: float | None = None,
+    a_floor: float | None = None,
+) -> SingleJointDecay:
+    r"""Free decay of one joint, cycle by cycle (Sec. II.E, steps 1-4).
+
+    .. math::
+
+        f^i = f(\varepsilon, a^{i-1}) \ \text{(Eq. 2)}, \quad t^i = t^{i-1} + 1/f^i,
+        \quad a^i = \sqrt{1 - \xi^i}\, a^{i-1} \ \text{(Eq. 35)},
+
+        \xi^i = \frac{4 (E_{FL} + E_{RL} + E_{FLg})}{k (a^{i-1})^2 / 2} + \xi_{SL},
+        \qquad E_{RL} = \frac{k C}{4 f^i}\, \frac{a^{i-1} + a^i}{2}
+
+    The implicit impact term is solved exactly (see the module docstring).
+
+    Parameters
+    ----------
+    clearance : float
+        Half clearance ``eps`` (m or rad), >= 0.
+    f0, f1 : float
+        Noncontact and contact frequencies (Hz); ``f0 >= 0``, ``f1 > 0``.
+    stiffness : float
+        Equivalent stiffness ``k`` in the amplitude coordinate (N/m), ``E_I = k a^2/2``.
+    peak : float, optional
+        Initial peak displacement (m), > ``clearance``; then ``a0 = peak - clearance``.
+    a0 : float, optional
+        Initial overshoot beyond the clearance (m), > 0. Give exactly one of ``peak``
+        and ``a0``.
+    mechanisms : sequence
+        Loss mechanisms (:class:`ConstrictedFriction`, :class:`SmallClearanceFriction`,
+        :class:`GravityFriction`, :class:`Impact`), with distinct names.
+    delta_sl : float
+        Structural decrement (-), ``xi_SL = 1 - (1 - delta_sl)^2``.
+    n_cycles : int, optional
+        Stop after this many cycles.
+    t_end : float, optional
+        Stop after the first cycle that ends at or after ``t_end`` (s).
+    a_floor : float, optional
+        Stop after the first cycle that ends with ``a <= a_floor`` (m).
+
+    Returns
+    -------
+    SingleJointDecay
+
+    Raises
+    ------
+    InputError
+        For a bad argument (``item`` names it), or when no stopping rule is given.
+
+    Notes
+    -----
+    Cost: O(1) plain-float work per cycle. At most 1,000,000 cycles are computed.
+
+    Examples
+    --------
+    >>> d = predict_single_joint(1e-3, 10.0, 10.0, 1000.0, a0=1e-3, n_cycles=100,
+    ...                          mechanisms=[Impact(1.0, 10.0, 15.0, 0.0)])
+    >>> d.n_cycles, d.ended
+    (1, True)
+    >>> d = predict_single_joint(1e-3, 10.0, 10.0, 1000.0, a0=1e-2, n_cycles=100,
+    ...                          mechanisms=[Impact(1.0, 10.0, 15.0, 0.0)])
+    >>> d.n_cycles, round(float(d.a[0]), 9)
+    (9, 0.008867417)
+    """
+    eps = _num(clearance, "clearance")
+    f0_ = _num(f0, "f0")
+    f1_ = _num(f1, "f1", strict=True)
+    k = _num(stiffness, "stiffness", strict=True)
+    if (peak is None) == (a0 is None):
+        raise InputError("give exactly one of peak and a0", item="peak")
+    if peak is not None:
+        pk = _num(peak, "peak")
+        if not pk > eps:
+            raise InputError(
+                f"the peak ({pk:g}) must exceed the clearance ({eps:g}): the joint must be "
+                "in contact to decay by the paper's laws",
+                item="peak",
+            )
+        amp0 = pk - eps
+    else:
+        amp0 = _num(a0, "a0", strict=True)
+    xi_sl_d = _num(delta_sl, "delta_sl")
+    if xi_sl_d > 1.0:
+        raise InputError(f"must lie in [0, 1], got {xi_sl_d!r}", item="delta_sl")
+    xi_sl = 1.0 - (1.0 - xi_sl_d) ** 2
+    if n_cycles is None and t_end is None and a_floor is None:
+        raise InputError("give a stopping rule: n_cycles, t_end or a_floor", item="n_cycles")
+    if n_cycles is not None:
+        if isinstance(n_cycles, bool) or not isinstance(n_cycles, int | np.integer) or n_cycles < 1:
+            raise InputError(f"must be a positive integer, got {n_cycles!r}", item="n_cycles")
+    max_cycles = min(int(n_cycles), _MAX_CYCLES) if n_cycles is not None else _MAX_CYCLES
+    t_stop = math.inf if t_end is None else _num(t_end, "t_end")
+    a_stop = -math.inf if a_floor is None else _num(a_floor, "a_floor")
+
+    names: list[str] = []
+    loss_fns: list[Callable[[float], float]] = []
+    gradients: list[float] = []
+    impact_names: list[str] = []
+    for mech in mechanisms:
+        if not isinstance(
+            mech, ConstrictedFriction | SmallClearanceFriction | GravityFriction | Impact
+        ):
+            raise InputError(f"not a loss mechanism: {mech!r}", item="mechanisms")
+        if mech.name in names or mech.name in impact_names or mech.name == "structural":
+            raise InputError(f"duplicate mechanism name {mech.name!r}", item="mechanisms")
+        if isinstance(mech, Impact):
+            impact_names.append(mech.name)
+            gradients.append(mech.gradient(eps))
+        else:
+            names.append(mech.name)
+            loss_fns.append(mech._xi_fn(k))
+
+    n_other = len(loss_fns)
+    n_imp = len(gradients)
+    c_total = math.fsum(gradients)
+    t_l: list[float] = []
+    a_l: list[float] = []
+    f_l: list[float] = []
+    xi_l: list[float] = []
+    dp_l: list[float] = []
+    de_l: list[float] = []
+    other_l: list[list[float]] = [[] for _ in range(n_other)]
+    imp_l: list[list[float]] = [[] for _ in range(n_imp)]
+
+    a = amp0
+    t = 0.0
+    ended = False
+    stop_reason = "max_cycles"
+    for i in range(max_cycles):
+        f = _transition_frequency_scalar(f0_, f1_, eps, a)
+        t += 1.0 / f
+        parts = [fn(a) for fn in loss_fns]
+        x = math.fsum(parts) + xi_sl
+        s = c_total / (f * a)
+        if x + s >= 1.0:
+            u = 0.0
+        else:
+            u = 2.0 * (1.0 - s - x) / (s + math.sqrt((2.0 - s) ** 2 - 4.0 * x))
+        for j in range(n_other):
+            other_l[j].append(parts[j])
+        for j in range(n_imp):
+            imp_l[j].append(gradients[j] / (f * a) * (1.0 + u))
+        xi_l.append(x + s * (1.0 + u))
+        a = u * a
+        t_l.append(t)
+        a_l.append(a)
+        f_l.append(f)
+        dp_l.append(1.0 - u)
+        de_l.append(-math.log(u) if u > 0.0 else math.inf)
+        if u == 0.0:
+            ended, stop_reason = True, "ended"
+            break
+        if i + 1 == n_cycles:
+            stop_reason = "n_cycles"
+            break
+        if t >= t_stop:
+            stop_reason = "t_end"
+            break
+        if a <= a_stop:
+            stop_reason = "a_floor"
+            break
+
+    by_mech = {name: frozen_array(v) for name, v in zip(names, other_l, strict=True)}
+    by_mech.update({name: frozen_array(v) for name, v in zip(impact_names, imp_l, strict=True)})
+    by_mech["structural"] = frozen_array(np.full(len(a_l), xi_sl))
+    a_arr = frozen_array(a_l)
+    return SingleJointDecay(
+        clearance=eps,
+        a0=amp0,
+        peak0=amp0 + eps,
+        cycle=frozen_array(np.arange(1, len(a_l) + 1), dtype=int),
+        t=frozen_array(t_l),
+        peak=frozen_array(a_arr + eps),
+        a=a_arr,
+        freq_hz=frozen_array(f_l),
+        xi=frozen_array(xi_l),
+        xi_by_mechanism=MappingProxyType(by_mech),
+        delta_paper=frozen_array(dp_l),
+        delta_exact=frozen_array(de_l),
+        n_cycles=len(a_l),
+        ended=ended,
+        stop_reason=stop_reason,
+    )
+
+
+def decay_time(decay: SingleJointDecay, fraction: float, *, quantity: str = "peak") -> float:
+    r"""Time for the peak (or the overshoot ``a``) to fall to a fraction of its start value.
+
+    .. math:: t_\phi = \min\{t : y(t) \le \phi\, y(0)\}
+
+    Linear interpolation between the cycle end points ``(0, y0), (t^1, y^1), ...``; the
+    envelope of impact decay is linear (Eq. 27), so there the interpolation is exact.
+
+    Parameters
+    ----------
+    decay : SingleJointDecay
+        A result of :func:`predict_single_joint`.
+    fraction : float
+        Target fraction of the initial value (-), in (0, 1].
+    quantity : {"peak", "a"}
+        Which envelope: the peak displacement or the overshoot.
+
+    Returns
+    -------
+    float
+        Time (s); ``nan`` when the envelope does not fall that far within the computed
+        cycles (for ``"peak"`` it never falls below the clearance).
+
+    Examples
+    --------
+    >>> d = predict_single_joint(1e-3, 10.0, 10.0, 1000.0, a0=1e-2, n_cycles=20,
+    ...                          mechanisms=[Impact(1.0, 10.0, 15.0, 0.0)])
+    >>> round(decay_time(d, 0.5, quantity="a"), 6)
+    0.441469
+    """
+    if not isinstance(decay, SingleJointDecay):
+        raise InputError("must be a SingleJointDecay", item="decay")
+    phi = _num(fraction, "fraction", strict=True)
+    if phi > 1.0:
+        raise InputError(f"must lie in (0, 1], got {phi!r}", item="fraction")
+    if quantity == "peak":
+        y0, y = decay.peak0, decay.peak
+    elif quantity == "a":
+        y0, y = decay.a0, decay.a
+    else:
+        raise InputError(f'must be "peak" or "a", got {quantity!r}', item="quantity")
+    target = phi * y0
+    ys = np.concatenate(([y0], y))
+    ts = np.concatenate(([0.0], decay.t))
+    hit = np.nonzero(ys <= target)[0]
+    if hit.size == 0:
+        return math.nan
+    j = int(hit[0])
+    if j == 0:
+        return 0.0
+    y_a, y_b = ys[j - 1], ys[j]
+    return float(ts[j - 1] + (ts[j] - ts[j - 1]) * (y_a - target) / (y_a - y_b))
