@@ -6,3 +6,16 @@ All quantities are SI inside (m, kg, s, N, Pa, rad, Hz).
 """
 
 __version__ = "0.1.0"
+
+
+def __getattr__(name: str):
+    # Lazy: `import jointnet` stays cheap; numpy and meshio load on first use of `load`.
+    if name == "load":
+        from jointnet.io import load
+
+        return load
+    if name == "solve_modes":
+        from jointnet.modes import solve_modes
+
+        return solve_modes
+    raise AttributeError(f"module 'jointnet' has no attribute {name!r}")

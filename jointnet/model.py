@@ -290,6 +290,11 @@ class Model:
     analysis : Analysis
     node_tags : dict of str to ndarray of int
         Node sets by tag (physical groups, node sets), node indices.
+    element_ids : ndarray of int, shape (n_elem,), or None
+        Number of each element's line cell in the mesh file (1-based among the file's
+        line cells; both halves of a split ``line3`` share it), for messages.
+    title : str
+        The model file's ``title``.
     """
 
     nodes: np.ndarray
@@ -305,6 +310,8 @@ class Model:
     analysis: Analysis = field(default_factory=Analysis)
     node_tags: dict[str, np.ndarray] = field(default_factory=dict)
     source: Path | None = None
+    element_ids: np.ndarray | None = None
+    title: str = ""
 
     @property
     def n_nodes(self) -> int:
