@@ -18,4 +18,16 @@ def __getattr__(name: str):
         from jointnet.modes import solve_modes
 
         return solve_modes
+    if name == "joint_modes":
+        from jointnet.reduction import joint_modes
+
+        return joint_modes
+    if name == "predict_decay":
+        from jointnet.decay.structure import predict_decay
+
+        return predict_decay
+    if name == "simulate":
+        from jointnet.sim.structure import simulate
+
+        return simulate
     raise AttributeError(f"module 'jointnet' has no attribute {name!r}")

@@ -1,0 +1,767 @@
+"""Natural modes of the assembled frame: shift-invert Lanczos, normalisation, mechanisms.
+
+:func:`solve_modes` solves the generalised eigenproblem of the reduced system
+
+.. math::
+
+    K \\phi = \\omega^2 M \\phi
+
+for the lowest modes with ARPACK (``scipy.sparse.linalg.eigsh``) in shift-invert mode
+about a shift :math:`\\sigma` just below zero, so that a singular ``K`` (a free-free
+structure, a released joint) factorises and its zero-frequency modes come out as the
+eigenvalues nearest the shift instead of as garbage. Zero-frequency modes are possible
+only when the topology allows (:func:`can_move_freely`); they are then detected by their
+strain energy and named (which body floats, which joint DOF moves) in
+:class:`Mechanism` records. Elastic shapes are scaled so that the reference DOF of
+``model.analysis.reference`` equals 1 (the paper's reference coordinate, physics.md
+§2.1): the modal mass and stiffness are then ``m*`` and ``k*`` of that coordinate.
+
+Notes
+-----
+Cost: one to five sparse LUs of ``K - sigma M`` (the shift estimate; fill is small for
+truss masts) and a few dozen solves per mode: 6 modes of a 1,022,400-DOF mast took 59 s
+on 2 cores (docs/modes.md).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import scipy.linalg
+import scipy.sparse as sp
+import scipy.sparse.csgraph
+import scipy.sparse.linalg
+
+from jointnet.errors import InputError
+from jointnet.model import Model, Reference
+
+__all__ = [
+    "Mechanism",
+    "Modes",
+    "solve_modes",
+    "shapes_full",
+    "element_forces",
+    "joint_forces",
+    "mac",
+    "bodies_of",
+    "can_move_freely",
+]
+
+#: Names of a joint's relative DOFs in its own frame (e1, e2, e3), as in the model file.
+_JOINT_DOF_NAMES = ("u1", "u2", "u3", "r1", "r2", "r3")
+#: Below this many DOFs the eigenproblem is solved densely (LAPACK), all modes at once.
+_DENSE_MAX = 600
+
+
+@dataclass(frozen=True)
+class Mechanism:
+    """A zero-frequency mode, named.
+
+    Attributes
+    ----------
+    mode : int
+        Index (0-based) of the mode in :class:`Modes`.
+    kind : str
+        ``"rigid_body"`` (a body, or the whole structure, moves rigidly and no joint
+        opens) or ``"mechanism"`` (a joint's relative DOF moves).
+    body : int
+        Body (connected component of the beam elements, joints cut) that moves most.
+    body_nodes : int
+        Number of nodes of that body.
+    joint : str or None
+        Name of the joint whose relative DOF moves most (``kind == "mechanism"``).
+    rel_dof : str or None
+        That relative DOF in the joint frame: ``u1 u2 u3 r1 r2 r3``.
+    description : str
+        One line for a user.
+    """
+
+    mode: int
+    kind: str
+    body: int
+    body_nodes: int
+    joint: str | None
+    rel_dof: str | None
+    description: str
+
+
+@dataclass(frozen=True)
+class Modes:
+    """Natural modes of a reduced FE system.
+
+    Attributes
+    ----------
+    freq_hz : ndarray, shape (m,)
+        Natural frequencies, Hz (exactly 0 for rigid-body modes and mechanisms).
+    omega : ndarray, shape (m,)
+        Angular frequencies, rad/s.
+    eigenvalue : ndarray, shape (m,)
+        Eigenvalues omega^2 as solved, rad^2/s^2; for zero-frequency modes the Rayleigh
+        quotient of the final shape (round-off, of either sign).
+    shapes : ndarray, shape (n, m)
+        Mode shapes in the reduced DOFs (``u = system.T @ shapes``).
+    modal_mass : ndarray, shape (m,)
+        ``phi^T M phi``: kg for a translation reference (kg m^2 for a rotation), 1 for
+        mass-normalised modes.
+    modal_stiffness : ndarray, shape (m,)
+        ``omega^2 * modal_mass``: N/m for a translation reference (N m/rad for a rotation).
+    normalisation : tuple of str, length m
+        ``"reference"`` (reference DOF = 1) or ``"mass"`` (``phi^T M phi = 1``; no
+        reference given, or the reference DOF does not move in this mode).
+    kind : tuple of str, length m
+        ``"elastic"``, ``"rigid_body"`` or ``"mechanism"``.
+    elastic : ndarray of bool, shape (m,)
+    mechanisms : tuple of Mechanism
+        One record per zero-frequency mode.
+    reference : Reference or None
+    residual : ndarray, shape (m,)
+        ``|K phi - omega^2 M phi| / (|K phi| + omega^2 |M phi|)``, the solve's check;
+        for zero-frequency modes ``|K phi| / ||K| |phi||``.
+    sigma : float
+        Shift used, rad^2/s^2.
+    system : object
+        The :class:`jointnet.fe.FESystem` the modes belong to.
+    """
+
+    freq_hz: np.ndarray
+    omega: np.ndarray
+    eigenvalue: np.ndarray
+    shapes: np.ndarray
+    modal_mass: np.ndarray
+    modal_stiffness: np.ndarray
+    normalisation: tuple[str, ...]
+    kind: tuple[str, ...]
+    elastic: np.ndarray
+    mechanisms: tuple[Mechanism, ...]
+    reference: Reference | None
+    residual: np.ndarray
+    sigma: float
+    system: Any
+
+    @property
+    def n_modes(self) -> int:
+        return int(self.freq_hz.shape[0])
+
+
+def _frozen(a: np.ndarray) -> np.ndarray:
+    a = np.ascontiguousarray(a)
+    a.setflags(write=False)
+    return a
+
+
+def _stiffness_scale(K: sp.spmatrix, M: sp.spmatrix) -> float:
+    """Median of K_ii / M_ii: the squared angular frequency of one element, rad^2/s^2."""
+    kd, md = K.diagonal(), M.diagonal()
+    ok = (kd > 0) & (md > 0)
+    if not np.any(ok):
+        raise InputError("the mass matrix has no positive diagonal entry", item="M")
+    return float(np.median(kd[ok] / md[ok]))
+
+
+def _eig_dense(K, M, n, sigma):
+    """All modes by LAPACK: eigh(M, K - sigma M) gives mu = 1 / (lambda - sigma)."""
+    A = (K - sigma * M).toarray()
+    B = M.toarray()
+    mu, V = scipy.linalg.eigh(B, A)
+    order = np.argsort(-mu)[:n]
+    mu, V = mu[order], V[:, order]
+    return sigma + 1.0 / mu, V
+
+
+def _eig_sparse(K, M, n, sigma, v0=None, lu=None):
+    lu = _factor(K - sigma * M) if lu is None else lu
+    op = scipy.sparse.linalg.LinearOperator(K.shape, matvec=lu.solve, dtype=float)
+    ncv = min(K.shape[0], max(2 * n + 1, 20))
+    lam, V = scipy.sparse.linalg.eigsh(
+        K, k=n, M=M, sigma=sigma, which="LM", OPinv=op, ncv=ncv, mode="normal", v0=v0
+    )
+    return lam, V
+
+
+def _is_zero(K, V, zero_tol):
+    """Zero-frequency columns: strain energy at round-off level of the energy sum.
+
+    ``zero_tol = 0`` (a structure that cannot move freely) marks none."""
+    if zero_tol <= 0:
+        return np.zeros(V.shape[1], dtype=bool)
+    strain = np.einsum("im,im->m", V, K @ V)
+    gross = np.einsum("im,im->m", np.abs(V), abs(K) @ np.abs(V))
+    return strain <= zero_tol * gross
+
+
+def _factor(A):
+    # K - sigma M is symmetric: a symmetric fill-reducing ordering keeps the LU sparse.
+    return scipy.sparse.linalg.splu(
+        A.tocsc(),
+        permc_spec="MMD_AT_PLUS_A",
+        diag_pivot_thresh=0.0,
+        options={"SymmetricMode": True},
+    )
+
+
+def _orthonormal(X):
+    """Orthonormal basis of the columns of a tall X from its Gram matrix.
+
+    Far cheaper than a Householder QR of a tall matrix here (0.04 s vs 2 s for
+    140,000 x 12 on the test machine); the basis is only the start of a Rayleigh-Ritz
+    step, so the squared condition number of the Gram matrix does no harm.
+    """
+    w, U = scipy.linalg.eigh(X.T @ X)
+    keep = w > 1e-14 * w.max()
+    return X @ (U[:, keep] / np.sqrt(w[keep]))
+
+
+def _choose_shift(K, M, n, shift0, zero_tol, rounds=4, iterations=3):
+    """Move the shift to 1 % of the lowest elastic eigenvalue, estimated cheaply.
+
+    ``shift0`` scales with one element's stiffness, which on a fine or slender mesh lies
+    many decades above the lowest modes; shift-invert then sees them clustered near
+    ``1 / |shift0|``, Lanczos crawls and the residuals grow. A few block inverse
+    iterations with the LU of ``K - shift M`` and a Rayleigh-Ritz step give upper bounds
+    ``theta`` of the lowest eigenvalues (zero-frequency Ritz vectors left out); the shift
+    moves to ``-0.01 min(theta)``, and the estimate is repeated (up to ``rounds``
+    times) until the shift is below the estimated lowest eigenvalue. Measured: on a
+    494,400-DOF mast one round moved the shift to -386 (lowest eigenvalue 0.055), four
+    rounds to -0.0025; on the 1,022,400-DOF mast a one-round shift left ARPACK crawling
+    for 400 s.
+
+    Returns the shift, its LU and a start vector for ARPACK (the sum of the Ritz vectors).
+    """
+    shift = shift0
+    lu = _factor(K - shift * M)
+    p = min(K.shape[0] - 1, n + 6)
+    X = np.random.default_rng(0).standard_normal((K.shape[0], p))
+    for _ in range(rounds):
+        for _ in range(iterations):
+            X = _orthonormal(lu.solve(np.asarray(M @ X)))
+        theta, C = scipy.linalg.eigh(X.T @ (K @ X), X.T @ (M @ X))
+        X = X @ C
+        elastic = ~_is_zero(K, X, zero_tol) & (theta > 0)
+        if not np.any(elastic):
+            break
+        new = -1e-2 * float(theta[elastic].min())
+        # A shift below the (estimated) lowest elastic eigenvalue no longer clusters it.
+        if abs(shift) <= 100 * abs(new):
+            break
+        shift = new
+        lu = _factor(K - shift * M)
+    return shift, lu, X.sum(axis=1)
+
+
+def _solve(K, M, n, shift, zero_tol, v0=None, lu=None):
+    """Eigenpairs sorted ascending, M-normalised, and which of them have zero frequency."""
+    if K.shape[0] <= _DENSE_MAX:
+        lam, V = _eig_dense(K, M, n, shift)
+    else:
+        lam, V = _eig_sparse(K, M, n, shift, v0, lu)
+    order = np.argsort(lam)
+    lam, V = lam[order], V[:, order]
+    V = V / np.sqrt(np.einsum("im,im->m", V, M @ V))
+    return lam, V, _is_zero(K, V, zero_tol)
+
+
+def _reference_row(system, ref: Reference) -> np.ndarray:
+    """Row of ``T`` that maps reduced DOFs to the reference DOF, shape (n,)."""
+    row = 6 * int(ref.node) + int(ref.dof)
+    if not 0 <= row < system.T.shape[0]:
+        raise InputError(f"node index {ref.node} out of range", item="analysis.reference")
+    return np.asarray(system.T[[row], :].toarray()).ravel()
+
+
+def _rotate_clusters(lam, V, t, rel_gap=1e-6):
+    """Within each group of repeated eigenvalues, rotate the (M-orthonormal) basis so that
+    only its first vector moves the reference DOF (row ``t``): the eigenspace of a
+    symmetric structure then has one mode "in the reference direction".
+
+    ``rel_gap`` is the relative spread below which eigenvalues count as repeated: the
+    lowest eigenvalues of a slender 10^5-DOF mast carry round-off of ~1e-7 relative
+    (their ratio to the element scale ``s`` is ~1e-11)."""
+    V = V.copy()
+    m = lam.shape[0]
+    i = 0
+    while i < m:
+        j = i + 1
+        while j < m and abs(lam[j] - lam[i]) <= rel_gap * max(abs(lam[i]), abs(lam[j])):
+            j += 1
+        if j - i > 1:
+            r = t @ V[:, i:j]
+            nr = np.linalg.norm(r)
+            if nr > 0:
+                # Householder reflection taking e1 to r / |r|: orthogonal, so the columns
+                # stay M-orthonormal.
+                e1 = np.zeros(j - i)
+                e1[0] = 1.0
+                w = e1 - r / nr
+                Q = (
+                    np.eye(j - i)
+                    if np.linalg.norm(w) < 1e-14
+                    else np.eye(j - i) - 2 * np.outer(w, w) / (w @ w)
+                )
+                V[:, i:j] = V[:, i:j] @ Q
+        i = j
+    return V
+
+
+def bodies_of(model: Model) -> np.ndarray:
+    """Body index of every node: connected components of the beam elements, joints cut.
+
+    Parameters
+    ----------
+    model : Model
+
+    Returns
+    -------
+    ndarray of int, shape (n_nodes,)
+        Body label of each node, 0-based, ordered by the lowest node index in the body.
+
+    Examples
+    --------
+    >>> from jointnet.model import Model, Section, Material
+    >>> m = Model(nodes=np.zeros((4, 3)), node_ids=np.arange(1, 5),
+    ...           elements=np.array([[0, 1], [2, 3]]), element_section=np.zeros(2, int),
+    ...           sections=(), materials={})
+    >>> bodies_of(m).tolist()
+    [0, 0, 1, 1]
+    """
+    n = model.n_nodes
+    e = np.asarray(model.elements, dtype=np.int64)
+    g = sp.coo_matrix((np.ones(e.shape[0]), (e[:, 0], e[:, 1])), shape=(n, n))
+    _, labels = scipy.sparse.csgraph.connected_components(g, directed=False)
+    # Relabel by first appearance so labels do not depend on the graph library's order.
+    _, first = np.unique(labels, return_index=True)
+    remap = np.empty_like(first)
+    remap[np.argsort(first)] = np.arange(first.size)
+    return remap[labels]
+
+
+def _joint_relative(system, model: Model | None, q: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """Relative DOFs of every joint in its frame, shape (n_joints, 6): m and rad."""
+    if model is None or not model.joints:
+        return np.zeros((0, 6))
+    dofs = getattr(system, "dofs", None)
+    if dofs is not None:
+        # The assembly keeps each joint's relative DOFs as reduced DOFs (0 where rigid).
+        qi = dofs.q_of_slot[dofs.joint_slot]
+        return np.where(qi >= 0, q[np.maximum(qi, 0)], 0.0)
+    rel = np.zeros((len(model.joints), 6))
+    for j, joint in enumerate(model.joints):
+        a, b = joint.node_a, joint.node_b
+        arm = model.nodes[b] - model.nodes[a]
+        rel[j, :3] = joint.axes @ (u[b, :3] - u[a, :3] - np.cross(u[a, 3:], arm))
+        rel[j, 3:] = joint.axes @ (u[b, 3:] - u[a, 3:])
+    return rel
+
+
+def can_move_freely(system: Any, model: Model | None) -> bool:
+    """Whether the system can have zero-frequency modes at all, from its topology.
+
+    A frame of rigidly connected beams (joints locked or in contact) is stable as soon as
+    each connected piece has one node with all six DOFs fixed. Only then is the answer
+    ``False``; a free joint DOF, a floating clearance without stiffness, a piece without
+    a clamped node or an unknown model give ``True``. This settles the zero-frequency
+    question where the strain-energy test cannot: on very fine, slender meshes the lowest
+    elastic modes sit within a few decades of round-off (docs/modes.md).
+
+    Parameters
+    ----------
+    system : FESystem
+    model : Model or None
+
+    Returns
+    -------
+    bool
+    """
+    if model is None or system.T.shape[0] != 6 * model.n_nodes:
+        return True
+    for joint in model.joints:
+        jt = model.joint_types.get(joint.type)
+        if jt is None or "free" in jt.dof_states:
+            return True
+    clearance = getattr(system, "clearance", None)
+    contact = getattr(system, "contact", None)
+    if clearance is not None and contact is not None and len(contact):
+        floating = ~np.asarray(contact, bool)
+        if np.any(floating & (np.asarray(clearance.k0, float) <= 0)):
+            return True
+    n = model.n_nodes
+    edges = [np.asarray(model.elements, np.int64).reshape(-1, 2)]
+    if model.joints:
+        edges.append(np.array([[j.node_a, j.node_b] for j in model.joints], np.int64))
+    e = np.concatenate(edges)
+    g = sp.coo_matrix((np.ones(e.shape[0]), (e[:, 0], e[:, 1])), shape=(n, n))
+    n_comp, labels = scipy.sparse.csgraph.connected_components(g, directed=False)
+    clamped = np.zeros(n, dtype=bool)
+    for sup in model.supports:
+        if all(sup.fixed):
+            clamped[np.asarray(sup.nodes, np.int64)] = True
+    return bool(np.bincount(labels, weights=clamped, minlength=n_comp).min() == 0)
+
+
+_RIGID_NAMES = (
+    "translation along x",
+    "translation along y",
+    "translation along z",
+    "rotation about x",
+    "rotation about y",
+    "rotation about z",
+)
+
+
+def _canonical_rigid(system, model, M, V, zero):
+    """For an unsupported single-body structure, replace the six rigid-body modes (an
+    arbitrary basis from the eigensolver) by the pure motions: translations along x, y,
+    z, then rotations about x, y, z through the centre of mass (M-orthonormal). Returns
+    the new shapes and the name of each replaced column, or ``None`` if not applicable.
+    """
+    if model is None or model.supports or np.count_nonzero(zero) < 6:
+        return None
+    if not hasattr(system, "dofs") or int(bodies_of(model).max()) != 0:
+        return None
+    from jointnet.fe import rigid_body_q
+
+    R = np.asarray(rigid_body_q(system), float)
+    Z = V[:, zero]
+    # The six rigid motions must lie in the zero-frequency eigenspace (M-orthonormal Z).
+    C = Z.T @ (M @ R)
+    miss = R - Z @ C
+    if np.any(np.einsum("ij,ij->j", miss, M @ miss) > 1e-12 * np.einsum("ij,ij->j", R, M @ R)):
+        return None
+    # Gram-Schmidt in the M inner product, in this order: rotations lose their
+    # translation part, i.e. turn about the centre of mass.
+    Q = np.empty_like(R)
+    for k in range(6):
+        q = R[:, k] - Q[:, :k] @ (Q[:, :k].T @ (M @ R[:, k]))
+        Q[:, k] = q / np.sqrt(q @ (M @ q))
+    cols = np.flatnonzero(zero)
+    out = V.copy()
+    out[:, cols[:6]] = Q
+    if cols.size > 6:
+        # What remains of the zero space beyond the rigid motions (M-orthogonal to them).
+        rest = Z - Q @ (Q.T @ (M @ Z))
+        w, U = scipy.linalg.eigh(rest.T @ (M @ rest))
+        keep = np.argsort(w)[::-1][: cols.size - 6]
+        B = rest @ U[:, keep] / np.sqrt(w[keep])
+        out[:, cols[6:]] = B
+    return out, {int(c): _RIGID_NAMES[k] for k, c in enumerate(cols[:6])}
+
+
+def _name_zero_mode(model: Model | None, u: np.ndarray, rel: np.ndarray, mode: int, body):
+    """Name a zero-frequency mode from its full shape ``u`` (n_nodes, 6) and the joints'
+    relative DOFs ``rel`` (n_joints, 6)."""
+    trans = np.linalg.norm(u[:, :3], axis=1)
+    rot = np.linalg.norm(u[:, 3:], axis=1)
+    t_max, r_max = trans.max(), rot.max()
+    joint_name, rel_dof, share = None, None, 0.0
+    if rel.size:
+        # Translations compare with the largest nodal translation, rotations likewise.
+        scale = np.array([t_max] * 3 + [r_max] * 3)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            shares = np.where(scale > 0, np.abs(rel) / scale, 0.0)
+        j, k = np.unravel_index(int(np.argmax(shares)), shares.shape)
+        joint_name, rel_dof, share = model.joints[j].name, _JOINT_DOF_NAMES[k], float(shares[j, k])
+    if body is None:
+        body = np.zeros(u.shape[0], dtype=np.int64)
+    motion = trans / (t_max or 1.0) + rot / (r_max or 1.0)
+    per_body = np.bincount(body, weights=motion**2)
+    b = int(np.argmax(per_body))
+    nb = int(np.count_nonzero(body == b))
+    who = "the whole structure" if int(body.max()) == 0 else f"body {b} ({nb} nodes)"
+    # A joint DOF that moves by more than 1 % of the largest motion is what is free.
+    if joint_name is not None and share > 1e-2:
+        desc = (
+            f"mechanism: joint {joint_name} relative DOF {rel_dof} moves freely ({who} moves most)"
+        )
+        return Mechanism(mode, "mechanism", b, nb, joint_name, rel_dof, desc)
+    desc = f"rigid-body mode: {who} moves rigidly"
+    return Mechanism(mode, "rigid_body", b, nb, None, None, desc)
+
+
+def solve_modes(
+    model_or_system: Any,
+    n: int | None = None,
+    *,
+    sigma: float | None = None,
+    lumped: bool | None = None,
+    model: Model | None = None,
+    zero_tol: float = 1e-13,
+    ref_tol: float = 1e-6,
+) -> Modes:
+    """Lowest natural modes, reference-normalised, with zero-frequency modes named.
+
+    .. math::
+
+        K \\phi = \\omega^2 M \\phi, \\qquad
+        (K - \\sigma M)^{-1} M \\phi = \\frac{1}{\\omega^2 - \\sigma} \\phi, \\qquad
+        m^* = \\phi^T M \\phi, \\quad k^* = \\omega^2 m^*
+
+    Parameters
+    ----------
+    model_or_system : Model or FESystem
+        A model (assembled here with :func:`jointnet.fe.assemble`) or an assembled system.
+    n : int, optional
+        Number of modes; default ``model.analysis.modes``.
+    sigma : float, optional
+        Shift, rad^2/s^2. Default: first ``-1e-6 * s`` with ``s`` the median of
+        ``K_ii / M_ii`` (an element's own squared angular frequency), negative so that
+        ``K - sigma M`` is positive definite even when ``K`` is singular; then, on the
+        sparse path, moved to about ``-0.01`` times an estimate of the lowest elastic
+        eigenvalue (it matters on fine or slender meshes).
+    lumped : bool, optional
+        Lumped mass (passed to ``assemble``; default: the model's setting). Ignored when
+        an assembled system is given.
+    model : Model, optional
+        The model of ``model_or_system`` when a bare system is given (for the
+        reference DOF, joints and bodies); default ``system.model`` if it has one.
+    zero_tol : float
+        A mode is zero-frequency when its strain energy ``phi^T K phi`` is below
+        ``zero_tol`` times ``|phi|^T |K| |phi|`` (the energy without cancellation).
+        Rigid-body modes give 1e-17..1e-16 (round-off); the lowest elastic mode of a
+        139,000-DOF, 50 m slender mast gives 6e-12 (see docs/modes.md). Not used when
+        :func:`can_move_freely` says the structure cannot move (all modes elastic).
+    ref_tol : float
+        The reference DOF counts as not moving in a mode when it is below ``ref_tol``
+        times the largest displacement (or rotation) of that kind in the mode.
+
+    Returns
+    -------
+    Modes
+
+    Raises
+    ------
+    InputError
+        If ``n`` is not a positive integer up to the number of DOFs.
+
+    Examples
+    --------
+    A two-DOF spring chain (k = 1 N/m, m = 1 kg, fixed at one end):
+
+    >>> import scipy.sparse as sp
+    >>> from types import SimpleNamespace
+    >>> K = sp.csr_matrix([[2.0, -1.0], [-1.0, 1.0]])
+    >>> s = SimpleNamespace(K=K, M=sp.identity(2, format="csr"), T=sp.identity(2, format="csr"))
+    >>> round(float(solve_modes(s, 2).omega[0]), 6)  # (3 - sqrt 5) / 2, square-rooted
+    0.618034
+    """
+    if isinstance(model_or_system, Model):
+        from jointnet.fe import assemble
+
+        model = model_or_system
+        system = assemble(model, lumped=lumped)
+    else:
+        system = model_or_system
+        if model is None:
+            model = getattr(system, "model", None)
+    K = sp.csr_matrix(system.K)
+    M = sp.csr_matrix(system.M)
+    n_dof = K.shape[0]
+    if n is None:
+        n = model.analysis.modes if model is not None else 6
+    if not isinstance(n, int | np.integer) or isinstance(n, bool) or n < 1:
+        raise InputError(f"must be a positive integer, got {n!r}", item="n")
+    if n > n_dof or (n >= n_dof - 1 and n_dof > _DENSE_MAX):
+        raise InputError(f"asks for {n} modes of a system with only {n_dof} DOFs", item="n")
+
+    if not can_move_freely(system, model):
+        zero_tol = 0.0
+    s = _stiffness_scale(K, M)
+    shift = -1e-6 * s if sigma is None else float(sigma)
+    v0 = lu = None
+    if sigma is None and n_dof > _DENSE_MAX:
+        shift, lu, v0 = _choose_shift(K, M, n, shift, zero_tol)
+    lam, V, zero = _solve(K, M, n, shift, zero_tol, v0, lu)
+
+    canonical = _canonical_rigid(system, model, M, V, zero) if np.any(zero) else None
+    rigid_names: dict[int, str] = {}
+    if canonical is not None:
+        V, rigid_names = canonical
+
+    ref = model.analysis.reference if model is not None else None
+    t = _reference_row(system, ref) if ref is not None else None
+    if t is not None:
+        V[:, ~zero] = _rotate_clusters(lam[~zero], V[:, ~zero], t)
+
+    norm = []
+    for i in range(V.shape[1]):
+        ok = False
+        if t is not None and not zero[i]:
+            r_i = float(t @ V[:, i])
+            u_i = np.asarray(system.T @ V[:, i]).reshape(-1, 6)
+            largest = np.abs(u_i[:, :3] if ref.dof < 3 else u_i[:, 3:]).max()
+            ok = abs(r_i) > ref_tol * largest
+        if ok:
+            V[:, i] /= r_i
+            norm.append("reference")
+        else:
+            # Mass-normalised already; fix the sign so the largest component is positive.
+            j = int(np.argmax(np.abs(V[:, i])))
+            V[:, i] *= np.sign(V[j, i])
+            norm.append("mass")
+
+    omega2 = np.where(zero, 0.0, np.maximum(lam, 0.0))
+    omega = np.sqrt(omega2)
+    MV, KV = M @ V, K @ V
+    modal_mass = np.einsum("im,im->m", V, MV)
+    # Zero-frequency modes: the Rayleigh quotient of the final (possibly rotated) shapes,
+    # and a residual against the size of K phi without cancellation, since K phi ~ 0.
+    lam = np.where(zero, np.einsum("im,im->m", V, KV) / modal_mass, lam)
+    scale = np.where(
+        zero,
+        np.linalg.norm(abs(K) @ np.abs(V), axis=0),
+        np.linalg.norm(KV, axis=0) + np.abs(lam) * np.linalg.norm(MV, axis=0),
+    )
+    residual = np.linalg.norm(KV - MV * lam, axis=0) / scale
+
+    mechanisms = []
+    kinds = []
+    nodal = system.T.shape[0] % 6 == 0
+    body = bodies_of(model) if model is not None and nodal else None
+    for i in range(V.shape[1]):
+        if zero[i]:
+            u_i = np.asarray(system.T @ V[:, i])
+            # A system that is not nodal (a bare K, M) is named as one body of "nodes" = DOFs.
+            u_i = u_i.reshape(-1, 6) if nodal else np.column_stack([u_i, np.zeros((u_i.size, 5))])
+            rel = _joint_relative(system, model if nodal else None, V[:, i], u_i)
+            mech = _name_zero_mode(model if nodal else None, u_i, rel, i, body)
+            if i in rigid_names:
+                desc = f"rigid-body mode: the whole structure, {rigid_names[i]}"
+                mech = dataclasses.replace(mech, description=desc)
+            mechanisms.append(mech)
+            kinds.append(mech.kind)
+        else:
+            kinds.append("elastic")
+
+    return Modes(
+        freq_hz=_frozen(omega / (2 * np.pi)),
+        omega=_frozen(omega),
+        eigenvalue=_frozen(lam),
+        shapes=_frozen(V),
+        modal_mass=_frozen(modal_mass),
+        modal_stiffness=_frozen(omega2 * modal_mass),
+        normalisation=tuple(norm),
+        kind=tuple(kinds),
+        elastic=_frozen(~zero),
+        mechanisms=tuple(mechanisms),
+        reference=ref,
+        residual=_frozen(residual),
+        sigma=shift,
+        system=system,
+    )
+
+
+def shapes_full(modes: Modes) -> np.ndarray:
+    """Mode shapes on all nodes: ``u = T @ phi`` reshaped.
+
+    Parameters
+    ----------
+    modes : Modes
+
+    Returns
+    -------
+    ndarray, shape (n_nodes, 6, m)
+        ``ux uy uz`` (m per unit reference) and ``rx ry rz`` (rad per unit reference).
+
+    Examples
+    --------
+    >>> import scipy.sparse as sp
+    >>> from types import SimpleNamespace
+    >>> I6 = sp.identity(6, format="csr")
+    >>> s = SimpleNamespace(K=I6, M=I6, T=I6)
+    >>> shapes_full(solve_modes(s, 2)).shape
+    (1, 6, 2)
+    """
+    u = np.asarray(modes.system.T @ modes.shapes)
+    return u.reshape(-1, 6, modes.n_modes)
+
+
+def _check_index(modes: Modes, i: int) -> int:
+    if not -modes.n_modes <= int(i) < modes.n_modes:
+        raise InputError(f"mode index {i} out of range (0..{modes.n_modes - 1})", item="i")
+    return int(i) % modes.n_modes
+
+
+def element_forces(modes: Modes, i: int) -> np.ndarray:
+    """Local element end forces of mode ``i`` per unit reference amplitude.
+
+    The forces on each element from its end nodes at the peak of free vibration in mode
+    ``i`` (elastic plus the element's inertia), by :func:`jointnet.fe.element_end_forces`:
+
+    .. math::
+
+        f_e = (k_e - \\omega_i^2 m_e) \\Lambda_e T \\phi_i
+
+    Parameters
+    ----------
+    modes : Modes
+    i : int
+        Mode index, 0-based.
+
+    Returns
+    -------
+    ndarray, shape (n_elem, 12)
+        N and N m per unit reference displacement (m or rad).
+    """
+    from jointnet.fe import element_end_forces
+
+    i = _check_index(modes, i)
+    return element_end_forces(modes.system, modes.shapes[:, i], omega=float(modes.omega[i]))
+
+
+def joint_forces(modes: Modes, i: int) -> np.ndarray:
+    """Joint forces of mode ``i`` per unit reference amplitude (:func:`jointnet.fe.joint_forces`).
+
+    .. math::
+
+        f_{jk} = t_{jk}^T (K_{full} - \\omega_i^2 M_{full}) T \\phi_i
+
+    Parameters
+    ----------
+    modes : Modes
+    i : int
+        Mode index, 0-based.
+
+    Returns
+    -------
+    ndarray, shape (n_joints, 6)
+        Joint-frame forces (N) and moments (N m) per unit reference displacement.
+    """
+    from jointnet.fe import joint_forces as fe_joint_forces
+
+    i = _check_index(modes, i)
+    return fe_joint_forces(modes.system, modes.shapes[:, i], omega=float(modes.omega[i]))
+
+
+def mac(phi_a: np.ndarray, phi_b: np.ndarray, M: Any = None) -> np.ndarray:
+    """Modal assurance criterion between two sets of shapes.
+
+    .. math::
+
+        \\mathrm{MAC}_{ij} = \\frac{|a_i^T M b_j|^2}{(a_i^T M a_i)(b_j^T M b_j)}
+
+    Parameters
+    ----------
+    phi_a : array_like, shape (n,) or (n, p)
+    phi_b : array_like, shape (n,) or (n, q)
+    M : array_like or sparse, shape (n, n), optional
+        Weighting (the mass matrix); identity if omitted.
+
+    Returns
+    -------
+    ndarray, shape (p, q)
+        Values in [0, 1]; 1 for parallel shapes.
+
+    Examples
+    --------
+    >>> mac(np.array([1.0, 0.0]), np.array([1.0, 1.0])).round(6).tolist()
+    [[0.5]]
+    """
+    a = np.asarray(phi_a, float)
+    b = np.asarray(phi_b, float)
+    a = a[:, None] if a.ndim == 1 else a
+    b = b[:, None] if b.ndim == 1 else b
+    Mb = b if M is None else np.asarray(M @ b)
+    Ma = a if M is None else np.asarray(M @ a)
+    cross = a.T @ Mb
+    return cross**2 / np.outer(np.einsum("ip,ip->p", a, Ma), np.einsum("iq,iq->q", b, Mb))
