@@ -1,0 +1,435 @@
+"""``jointnet decay-single``: the free decay of one joint, cycle by cycle (Sec. II.E).
+
+Two ways to give the joint:
+
+- a bundled example of the paper (``--example config2``, ``config1-constricted``,
+  ``config1-small-clearance``; :mod:`jointnet.examples.paper`), with overrides
+  ``--theta0`` (rad), ``--sigma`` (Pa), ``--eps`` (m), ``--peak`` (m), ``--restitution``,
+  ``--delta-sl`` and ``--impact-constants calibrated|paper``;
+- explicit parameters: ``--f0 --f1 --clearance --peak`` (Hz, Hz, m, m), optional
+  ``--stiffness`` (N/m), ``--delta-sl`` and an impact joint ``--fa --fb --mass-ratio
+  --restitution`` (Eq. 28 with the calibrated constants unless
+  ``--impact-constants paper`` or ``--calibration FILE``).
+
+Writes into ``-o DIR`` (default ``out/<name>``), all atomically:
+
+- ``decay.csv``: per cycle ``cycle, t_s, peak_m, a_m, freq_hz, xi, xi_<mechanism>...,
+  log_decrement_paper, log_decrement_exact``;
+- ``summary.json``: the inputs, the readings used, times to decay to 50 % and 10 % of
+  the initial peak, first and last frequency (and, with ``--reference``, the agreement
+  with the time-domain reference);
+- ``log_decrement.png``, ``frequency.png``, ``envelope.png`` (unless ``--no-plot``).
+
+``--reference`` also runs the time-domain reference (configuration 1: the bilinear
+oscillator of Eq. 1 with structural damping only; configuration 2: the two-cantilever
+impact simulation) and overlays it. ``--json`` prints the summary and the per-cycle
+arrays on stdout.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import math
+import time
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from jointnet.errors import InputError
+
+HELP = "free decay of a single joint, cycle by cycle (paper examples or explicit parameters)"
+
+_EXPLICIT = ("f0", "f1", "clearance", "stiffness", "fa", "fb", "mass_ratio")
+
+
+def add_args(parser: argparse.ArgumentParser) -> None:
+    """Add the subcommand's options."""
+    from jointnet.examples.paper import EXAMPLE_NAMES
+
+    g = parser.add_argument_group("paper example")
+    g.add_argument("--example", choices=EXAMPLE_NAMES, help="a bundled paper configuration")
+    g.add_argument(
+        "--theta0", type=float, help="rotating-free angle, rad (config1-small-clearance)"
+    )
+    g.add_argument("--sigma", type=float, help="constricting stress n, Pa (config1-constricted)")
+    g.add_argument("--eps", type=float, help="clearance, m (config2: half clearance of the pin)")
+    e = parser.add_argument_group("explicit parameters")
+    e.add_argument("--f0", type=float, help="noncontact frequency, Hz")
+    e.add_argument("--f1", type=float, help="contact frequency, Hz")
+    e.add_argument("--clearance", type=float, help="half clearance eps, m")
+    e.add_argument("--stiffness", type=float, help="modal stiffness k, N/m (default 1)")
+    e.add_argument("--fa", type=float, help="impact: noncontact frequency of side a, Hz")
+    e.add_argument("--fb", type=float, help="impact: noncontact frequency of side b, Hz")
+    e.add_argument("--mass-ratio", type=float, help="impact: m_a/m_b <= 1 (default 1)")
+    c = parser.add_argument_group("common")
+    c.add_argument("--peak", type=float, help="initial peak displacement, m")
+    c.add_argument("--restitution", type=float, help="impact: coefficient of restitution")
+    c.add_argument("--delta-sl", type=float, help="structural decrement (default 0.01)")
+    c.add_argument(
+        "--impact-constants",
+        choices=("calibrated", "paper"),
+        default="calibrated",
+        help="constants of Eq. (28) (default: calibrated, jointnet/data/impact_calibration.json)",
+    )
+    c.add_argument("--calibration", type=Path, help="an impact calibration JSON file")
+    c.add_argument("--cycles", type=int, help="at most this many cycles")
+    c.add_argument("--reference", action="store_true", help="also run the time-domain reference")
+    c.add_argument("--no-plot", action="store_true", help="skip the PNG plots")
+    c.add_argument("-o", "--out", type=Path, help="output folder (default out/<name>)")
+
+
+@dataclass(frozen=True)
+class Run:
+    """A computed decay with everything the writers need."""
+
+    case: Any
+    decay: Any
+    pred: Any
+    refs: tuple[Any, ...]
+    extra: tuple[Any, ...]
+    comparison: Any
+    elapsed_s: float
+    reference_s: float
+
+
+def _finite(value: float | None, item: str, *, positive: bool = False) -> float | None:
+    if value is None:
+        return None
+    if not math.isfinite(value) or value < 0.0 or (positive and value == 0.0):
+        rel = "> 0" if positive else ">= 0"
+        raise InputError(f"must be finite and {rel}, got {value!r}", item=item)
+    return float(value)
+
+
+def _calibration(args: argparse.Namespace) -> Any:
+    from jointnet.examples.paper import calibrated_impact
+    from jointnet.laws import PAPER_IMPACT, load_impact_calibration
+
+    if args.calibration is not None:
+        return load_impact_calibration(args.calibration)
+    return calibrated_impact() if args.impact_constants == "calibrated" else PAPER_IMPACT
+
+
+def build_case(args: argparse.Namespace) -> Any:
+    """The :class:`~jointnet.examples.paper.SingleJointCase` the options describe."""
+    from jointnet.examples.paper import SingleJointCase, case_from_config, example_config
+
+    explicit = [k for k in _EXPLICIT if getattr(args, k, None) is not None]
+    for item in ("theta0", "sigma", "eps", "peak", "restitution", "delta_sl", *_EXPLICIT):
+        _finite(getattr(args, item, None), "--" + item.replace("_", "-"))
+    if args.cycles is not None and args.cycles < 1:
+        raise InputError(f"must be >= 1, got {args.cycles}", item="--cycles")
+    if args.example and explicit:
+        raise InputError(
+            "give either --example or explicit parameters, not both "
+            f"(--{explicit[0].replace('_', '-')})",
+            item="--example",
+        )
+    if args.example:
+        name = args.example
+        if args.theta0 is not None and name != "config1-small-clearance":
+            raise InputError("only for --example config1-small-clearance", item="--theta0")
+        if args.sigma is not None and name != "config1-constricted":
+            raise InputError("only for --example config1-constricted", item="--sigma")
+        if args.restitution is not None and name != "config2":
+            raise InputError("only for --example config2", item="--restitution")
+        over: dict[str, Any] = {
+            "peak": args.peak,
+            "delta_sl": args.delta_sl,
+            "eps": args.eps,
+        }
+        if name == "config1-small-clearance":
+            over["theta0"] = args.theta0
+        elif name == "config1-constricted":
+            over["n"] = args.sigma
+        else:
+            over["restitution"] = args.restitution
+            over["impact_constants"] = args.impact_constants
+        cfg = example_config(name, **over)
+        cal = _calibration(args) if name == "config2" else None
+        case = case_from_config(cfg, cal)
+    else:
+        if args.theta0 is not None or args.sigma is not None or args.eps is not None:
+            raise InputError("--theta0/--sigma/--eps go with --example", item="--example")
+        missing = [k for k in ("f0", "f1", "clearance", "peak") if getattr(args, k) is None]
+        if missing:
+            raise InputError(
+                "give --example NAME, or --f0 --f1 --clearance --peak (missing: "
+                + ", ".join("--" + m for m in missing)
+                + ")",
+                item="--example",
+            )
+        case = _explicit_case(args, SingleJointCase)
+    if args.cycles is not None:
+        case = replace(case, n_cycles=int(args.cycles))
+    return case
+
+
+def _explicit_case(args: argparse.Namespace, case_cls: Any) -> Any:
+    from jointnet.decay.single import Impact
+    from jointnet.examples.paper import reference_damping_ratio
+    from jointnet.sim.bilinear import BilinearOscillator
+
+    eps, peak = float(args.clearance), float(args.peak)
+    if not peak > eps:
+        raise InputError(
+            f"the peak ({peak:g} m) must exceed the clearance ({eps:g} m)", item="--peak"
+        )
+    if not args.f1 > 0.0:
+        raise InputError("must be > 0", item="--f1")
+    delta_sl = 0.01 if args.delta_sl is None else float(args.delta_sl)
+    if delta_sl >= 1.0:
+        raise InputError("must lie in [0, 1)", item="--delta-sl")
+    stiffness = 1.0 if args.stiffness is None else float(args.stiffness)
+    if not stiffness > 0.0:
+        raise InputError("must be > 0", item="--stiffness")
+    mechs: list[Any] = []
+    params: dict[str, Any] = {"explicit": True}
+    if (args.fa is None) != (args.fb is None):
+        raise InputError("give both --fa and --fb for an impact joint", item="--fa")
+    if args.fa is not None:
+        rho = 1.0 if args.mass_ratio is None else float(args.mass_ratio)
+        cal = _calibration(args)
+        imp = Impact(
+            mass_ratio=rho,
+            f_a=float(args.fa),
+            f_b=float(args.fb),
+            restitution=0.0 if args.restitution is None else float(args.restitution),
+            calibration=cal,
+            name="impact",
+        )
+        mechs.append(imp)
+        params.update(impact_calibration=cal.to_dict(), decrement_gradient_m_s=imp.gradient(eps))
+    elif args.mass_ratio is not None or args.restitution is not None:
+        raise InputError("needs --fa and --fb", item="--mass-ratio")
+    f0 = float(args.f0)
+    osc = BilinearOscillator(
+        f0=f0, f1=float(args.f1), eps=eps, damping_ratio=reference_damping_ratio(delta_sl)
+    )
+    return case_cls(
+        name="decay-single",
+        title=f"single joint, f0 = {f0:g} Hz, f1 = {args.f1:g} Hz, eps = {eps * 1e3:g} mm",
+        clearance=eps,
+        f0=f0,
+        f1=float(args.f1),
+        stiffness=stiffness,
+        a0=peak - eps,
+        peak_offset=eps,
+        mechanisms=tuple(mechs),
+        delta_sl=delta_sl,
+        n_cycles=100_000,
+        a_floor=1e-3 * (peak - eps),
+        reference="bilinear",
+        reference_system=osc,
+        parameters=params,
+        notes=(
+            "explicit parameters; the reference is the bilinear oscillator of Eq. (1) "
+            "with structural damping only",
+        ),
+    )
+
+
+def compute(case: Any, *, reference: bool = False) -> Run:
+    """Predict the decay of ``case`` (and run its reference, if asked)."""
+    from jointnet.examples.paper import (
+        compare_curves,
+        predict_case,
+        prediction_curves,
+        reference_curves,
+    )
+
+    t0 = time.perf_counter()
+    decay = predict_case(case)
+    elapsed = time.perf_counter() - t0
+    pred = prediction_curves(case, decay)
+    refs: tuple[Any, ...] = ()
+    extra: tuple[Any, ...] = ()
+    comparison = None
+    t_ref = 0.0
+    if reference:
+        t1 = time.perf_counter()
+        ref = reference_curves(case, float(decay.t[-1]), decay=decay)
+        t_ref = time.perf_counter() - t1
+        refs = (ref,)
+        comparison = compare_curves(pred, ref, down_to=0.1)
+    return Run(case, decay, pred, refs, extra, comparison, elapsed, t_ref)
+
+
+def _time_to(run: Run, fraction: float) -> float:
+    peak = np.asarray(run.pred.peak)
+    t = np.asarray(run.pred.t_peak)
+    target = fraction * peak[0]
+    hit = np.nonzero(peak <= target)[0]
+    if hit.size == 0:
+        return math.nan
+    j = int(hit[0])
+    return float(t[j - 1] + (t[j] - t[j - 1]) * (peak[j - 1] - target) / (peak[j - 1] - peak[j]))
+
+
+def _mechanism_dict(m: Any) -> dict[str, Any]:
+    from dataclasses import fields
+
+    out: dict[str, Any] = {"kind": type(m).__name__}
+    for f in fields(m):
+        v = getattr(m, f.name)
+        if f.name == "calibration":
+            v = v.to_dict()
+        elif callable(v):
+            v = repr(v)
+        out[f.name] = v
+    return out
+
+
+def summary(run: Run) -> dict[str, Any]:
+    """The machine-readable result (also ``summary.json``)."""
+    c, d = run.case, run.decay
+    out: dict[str, Any] = {
+        "name": c.name,
+        "title": c.title,
+        "inputs": {
+            "clearance_m": c.clearance,
+            "f0_hz": c.f0,
+            "f1_hz": c.f1,
+            "stiffness_N_m": c.stiffness,
+            "peak0_m": c.peak0,
+            "a0_m": c.a0,
+            "peak_offset_m": c.peak_offset,
+            "delta_sl": c.delta_sl,
+            "mechanisms": [_mechanism_dict(m) for m in c.mechanisms],
+            "parameters": dict(c.parameters),
+        },
+        "notes": list(c.notes),
+        "n_cycles": d.n_cycles,
+        "stop_reason": d.stop_reason,
+        "ended": d.ended,
+        "t_end_s": float(d.t[-1]),
+        "time_to_50pct_s": _time_to(run, 0.5),
+        "time_to_10pct_s": _time_to(run, 0.1),
+        "freq_first_hz": float(d.freq_hz[0]),
+        "freq_last_hz": float(d.freq_hz[-1]),
+        "peak_last_m": float(d.a[-1] + c.peak_offset),
+        "prediction_s": run.elapsed_s,
+    }
+    if run.comparison is not None:
+        out["reference"] = {
+            "kind": c.reference,
+            "label": run.refs[0].label,
+            "run_time_s": run.reference_s,
+            "compared_with": run.pred.label,
+            **run.comparison.to_dict(),
+        }
+    return out
+
+
+def columns(run: Run) -> dict[str, np.ndarray]:
+    """Per-cycle arrays, in the order of ``decay.csv``."""
+    d, c = run.decay, run.case
+    cols: dict[str, np.ndarray] = {
+        "cycle": np.asarray(d.cycle),
+        "t_s": np.asarray(d.t),
+        "peak_m": np.asarray(d.a) + c.peak_offset,
+        "a_m": np.asarray(d.a),
+        "freq_hz": np.asarray(d.freq_hz),
+        "xi": np.asarray(d.xi),
+    }
+    for name, v in d.xi_by_mechanism.items():
+        cols[f"xi_{name}"] = np.asarray(v)
+    cols["log_decrement_paper"] = np.asarray(d.delta_paper)
+    cols["log_decrement_exact"] = np.asarray(d.delta_exact)
+    return cols
+
+
+def csv_text(run: Run) -> str:
+    """``decay.csv`` as text (``inf`` for the decrement of a cycle that ended the motion)."""
+    cols = columns(run)
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(list(cols))
+    n = len(cols["cycle"])
+    for i in range(n):
+        w.writerow([int(v[i]) if k == "cycle" else f"{float(v[i]):.10g}" for k, v in cols.items()])
+    return buf.getvalue()
+
+
+def write_outputs(run: Run, out: Path, *, plot: bool = True) -> dict[str, Path]:
+    """Write decay.csv, summary.json and the plots into ``out``; return them by name."""
+    from jointnet._atomic import write_json, write_text
+
+    files = {
+        "csv": write_text(out / "decay.csv", csv_text(run)),
+        "summary": write_json(out / "summary.json", _json_safe(summary(run))),
+    }
+    if plot:
+        from jointnet.report.decay_plots import plot_decay
+
+        files.update(
+            plot_decay(
+                out,
+                run.pred,
+                run.refs,
+                extra=run.extra,
+                xi_by_mechanism=run.decay.xi_by_mechanism,
+                xi=run.decay.xi,
+                title=run.case.title,
+            )
+        )
+    return files
+
+
+def _json_safe(obj: Any) -> Any:
+    if isinstance(obj, dict):
+        return {k: _json_safe(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [_json_safe(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return _json_safe(obj.tolist())
+    if isinstance(obj, float | np.floating) and not math.isfinite(float(obj)):
+        return None
+    if isinstance(obj, np.generic):
+        return obj.item()
+    return obj
+
+
+def run(args: argparse.Namespace) -> int:
+    """Build the case, predict (and simulate), write, report; return the exit code."""
+    case = build_case(args)
+    out = args.out if args.out is not None else Path("out") / case.name
+    if out.exists() and not out.is_dir():
+        raise InputError("exists and is not a folder", item=f"-o {out}")
+    result = compute(case, reference=args.reference)
+    files = write_outputs(result, out, plot=not args.no_plot)
+    if args.json:
+        from jointnet.cli import emit_json
+
+        doc = summary(result)
+        doc["cycles"] = {k: v for k, v in columns(result).items()}
+        doc["files"] = {k: str(v) for k, v in files.items()}
+        emit_json(_json_safe(doc))
+        return 0
+    s = summary(result)
+    print(f"{case.title}")
+    print(
+        f"  {s['n_cycles']} cycles ({s['stop_reason']}), peak {case.peak0 * 1e3:.4g} mm -> "
+        f"{s['peak_last_m'] * 1e3:.4g} mm in {s['t_end_s']:.4g} s"
+    )
+
+    def when(x: float) -> str:
+        return "not reached" if not math.isfinite(x) else f"{x:.4g} s"
+
+    print(f"  time to 50 %: {when(s['time_to_50pct_s'])}, to 10 %: {when(s['time_to_10pct_s'])}")
+    print(f"  frequency: first {s['freq_first_hz']:.5g} Hz, last {s['freq_last_hz']:.5g} Hz")
+    if "reference" in s:
+        r = s["reference"]
+        env = r["max_envelope_error"]
+        env_s = "not compared" if not math.isfinite(env) else f"{env:.3g}"
+        print(
+            f"  vs {r['label']} (down to {r['down_to']:.0%}): max relative error of the "
+            f"envelope {env_s}, of the frequency {r['max_freq_error']:.3g} "
+            f"(reference {r['run_time_s']:.3g} s, prediction {s['prediction_s'] * 1e3:.3g} ms)"
+        )
+    print("wrote " + ", ".join(str(p) for p in files.values()))
+    return 0
