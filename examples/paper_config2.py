@@ -4,6 +4,8 @@ The pin sits at 0.55 of the length (ours: Fig. 13 is missing; off centre so that
 halves differ, f_a != f_b), in an 8-mm hole with 6- and 7-mm pins (eps = 1.0 and
 0.5 mm). The decay is predicted with Eq. (28) using the calibrated constants
 (jointnet/data/impact_calibration.json) and, for comparison, the paper's; the
+prediction also uses jointnet's amplitude law (decrement per cycle and frequency
+as functions of a / eps, docs/theory.md), shipped in the same file; the
 reference is the two-cantilever impact simulation with the same tip masses,
 frequencies, clearance, restitution (0) and structural damping (delta_SL = 0.01).
 
@@ -40,8 +42,8 @@ from jointnet.examples.paper import (
 from jointnet.laws import PAPER_IMPACT
 
 CASES: dict[str, Config2] = {
-    "eps1.0": Config2(eps=1.0e-3),
-    "eps0.5": Config2(eps=0.5e-3),
+    "eps1.0": Config2(eps=1.0e-3, amplitude_law=True),
+    "eps0.5": Config2(eps=0.5e-3, amplitude_law=True),
 }
 
 
@@ -55,10 +57,13 @@ def investigate(cfg: Config2, run) -> dict:
     m = measure_decrement_gradient(system, cfg.peak, max_cycles=200)
     c_cal = imp.gradient(cfg.eps)
     oracle = replace(imp.calibration, kappa=imp.calibration.kappa * m.C / c_cal, source="oracle")
-    case_o = replace(case, mechanisms=(replace(imp, calibration=oracle),))
+    case_o = replace(case, mechanisms=(replace(imp, calibration=oracle, amplitude_law=None),))
     pred_o = prediction_curves(case_o, predict_case(case_o), "prediction, C of the simulation")
     ref = run.refs[0]
+    case_c = config2_case(replace(cfg, amplitude_law=False))
+    pred_c = prediction_curves(case_c, predict_case(case_c))
     return {
+        "constant_C_to_10pct": compare_curves(pred_c, ref, down_to=0.1).to_dict(),
         "C_calibrated_m_s": c_cal,
         "C_paper_m_s": replace(imp, calibration=PAPER_IMPACT).gradient(cfg.eps),
         "C_simulation_undamped_m_s": m.C,
@@ -78,7 +83,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         run = compute(case, reference=True)
         case_p = config2_case(cfg, calibration=PAPER_IMPACT)
         paper = prediction_curves(case_p, predict_case(case_p), "prediction, paper's constants")
-        run = replace(run, extra=(paper,))
+        case_c = config2_case(replace(cfg, amplitude_law=False))
+        const = prediction_curves(case_c, predict_case(case_c), "prediction, constant C (Eq. 28)")
+        run = replace(run, extra=(paper, const))
         write_outputs(run, out / label)
         s = summary(run)
         s["investigation"] = investigate(cfg, run)

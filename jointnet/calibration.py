@@ -29,8 +29,21 @@ from scipy.optimize import least_squares
 
 from jointnet.errors import InputError
 from jointnet.laws import PAPER_IMPACT, ImpactCalibration, decrement_gradient
+from jointnet.laws.impact import (
+    GAP_CLOSING_CONSTANT,
+    ImpactAmplitudeLaw,
+    ImpactAmplitudeTable,
+    gap_closing_parameter,
+    pair_frequency,
+    pair_offset_ratio,
+)
 from jointnet.model import frozen_array
-from jointnet.sim.extract import LinearEnvelopeFit, find_peaks, fit_linear_envelope
+from jointnet.sim.extract import (
+    LinearEnvelopeFit,
+    find_peaks,
+    fit_linear_envelope,
+    zero_crossings,
+)
 from jointnet.sim.two_cantilever import TwoCantilever, simulate_impact_events
 
 __all__ = [
@@ -44,6 +57,16 @@ __all__ = [
     "fit_impact_law",
     "calibrate",
     "plot_sweeps",
+    "CycleDecrements",
+    "measure_cycle_decrements",
+    "AmplitudeFit",
+    "fit_amplitude_law",
+    "calibrate_amplitude_law",
+    "TABLE_PHI",
+    "TABLE_RATIO",
+    "TABLE_S",
+    "tabulate_amplitude_law",
+    "plot_amplitude_table",
 ]
 
 #: The four sweeps of Fig. 11, in the paper's order (a)-(d).
@@ -497,3 +520,350 @@ def plot_sweeps(result: CalibrationResult, directory: str | os.PathLike[str]) ->
         written.append(save_figure(fig, directory / f"calibration_{name}.png"))
         plt.close(fig)
     return written
+
+
+# -- The amplitude law (jointnet's extension of Eqs. 27-29, docs/theory.md) -----------
+
+
+@dataclass(frozen=True)
+class CycleDecrements:
+    """Per-cycle decrements and frequencies of one undamped simulated decay.
+
+    Attributes
+    ----------
+    system : TwoCantilever
+        The simulated pair.
+    s, D : ndarray, shape (k,)
+        Gap-closing parameter at the cycle's mean peak and the peak drop of the cycle
+        over ``eps q`` (-): what ``G(s)`` of the amplitude law predicts.
+    s_f, H : ndarray, shape (j,)
+        The same at the mean peak of each zero-crossing cycle, and
+        ``(1 - f / f_c) a / (q eps)`` (-): what ``H(s)`` predicts.
+    """
+
+    system: TwoCantilever
+    s: np.ndarray
+    D: np.ndarray
+    s_f: np.ndarray
+    H: np.ndarray
+
+
+def measure_cycle_decrements(
+    system: TwoCantilever, x0: float = 0.02, *, max_cycles: int = 1500, skip: int = 2
+) -> CycleDecrements:
+    r"""Per-cycle decrement and frequency of a decay from ``x0`` until impacts stop.
+
+    .. math::
+
+        D_k = \frac{p_{k-1} - p_k}{\varepsilon q}, \quad
+        H_j = \left(1 - \frac{f_j}{f_c}\right)\frac{\bar p_j}{q \varepsilon}
+
+    on the mass-centre peaks ``p_k`` (both tips released from rest at ``x0``, no
+    structural damping) and the zero-crossing cycles ``f_j``; the first ``skip``
+    cycles (the release transient) are left out.
+
+    Parameters
+    ----------
+    system : TwoCantilever
+    x0 : float
+        Release displacement (m), > eps.
+    max_cycles : int
+        Longest span in cycles of the stuck pair.
+    skip : int
+        Leading cycles dropped.
+
+    Returns
+    -------
+    CycleDecrements
+    """
+    if not (x0 > system.eps and math.isfinite(x0)):
+        raise InputError("must be finite and larger than eps", item="x0")
+    m1, f1, m2, f2, eps = system.m1, system.f1, system.m2, system.f2, system.eps
+    q = pair_offset_ratio(m1, f1, m2, f2)
+    f_c = pair_frequency(m1, f1, m2, f2)
+    # Per cycle a / eps falls by q G(s) with G >= about 0.6 K s^(-1/3) above the
+    # threshold (K s^(-1/3) is the large-s limit): this bounds the cycles to the end.
+    s0 = float(gap_closing_parameter(x0, eps, m1, f1, m2, f2))
+    g_low = 0.6 * GAP_CLOSING_CONSTANT * max(s0, 1.0) ** (-1.0 / 3.0)
+    n = min(max_cycles, (x0 / eps) / (q * g_low) + 30.0)
+    h = simulate_impact_events(system, x0, n / f_c, dt_out=1.0 / (64.0 * max(f1, f2)))
+    mt = m1 + m2
+    x = (m1 * np.asarray(h.x1) + m2 * np.asarray(h.x2)) / mt
+    v = (m1 * np.asarray(h.v1) + m2 * np.asarray(h.v2)) / mt
+    pk = find_peaks(np.asarray(h.t), x)
+    p = np.concatenate(([x0], pk.value))
+    tp = np.concatenate(([0.0], pk.t))
+    mean = 0.5 * (p[1:] + p[:-1])
+    s = np.asarray(gap_closing_parameter(np.abs(mean), eps, m1, f1, m2, f2))
+    D = -np.diff(p) / (eps * q)
+    tc = zero_crossings(np.asarray(h.t), x, v, direction="up")
+    f = 1.0 / np.diff(tc)
+    pm = 0.5 * (np.interp(tc[1:], tp, p) + np.interp(tc[:-1], tp, p))
+    s_f = np.asarray(gap_closing_parameter(np.abs(pm), eps, m1, f1, m2, f2))
+    H = (1.0 - f / f_c) * pm / (q * eps)
+    return CycleDecrements(
+        system=system,
+        s=frozen_array(s[skip:]),
+        D=frozen_array(D[skip:]),
+        s_f=frozen_array(s_f[skip:]),
+        H=frozen_array(H[skip:]),
+    )
+
+
+@dataclass(frozen=True)
+class AmplitudeFit:
+    """The fitted amplitude law and how well it reproduces the per-cycle data.
+
+    Attributes
+    ----------
+    law : ImpactAmplitudeLaw
+    s_min : float
+        Cycles with ``s >= s_min`` were fitted (-).
+    rms_rel, max_rel : float
+        Of ``G_law / D - 1`` over the fitted cycles (-).
+    rms_H, max_H : float
+        Of ``H_law - H`` (-).
+    n_cycles : int
+        Fitted cycles (decrement).
+    """
+
+    law: ImpactAmplitudeLaw
+    s_min: float
+    rms_rel: float
+    max_rel: float
+    rms_H: float
+    max_H: float
+    n_cycles: int
+
+    def summary(self) -> dict[str, object]:
+        """JSON-ready: the law and the residuals."""
+        return {
+            **self.law.to_dict(),
+            "fit_s_min": self.s_min,
+            "fit_rms_rel_decrement": self.rms_rel,
+            "fit_max_rel_decrement": self.max_rel,
+            "fit_rms_H": self.rms_H,
+            "fit_max_H": self.max_H,
+            "fit_n_cycles": self.n_cycles,
+        }
+
+
+def fit_amplitude_law(
+    records: Sequence[CycleDecrements], *, s_min: float = 1.0, source: str = "jointnet"
+) -> AmplitudeFit:
+    r"""Least-squares fit of ``G(s)`` and ``H(s)`` of :class:`ImpactAmplitudeLaw`.
+
+    .. math::
+
+        \min_{b,m,s_t,n} \sum_k \left[\frac{G(s_k)}{D_k} - 1\right]^2, \qquad
+        \min_{h_0,h_1,s_h} \sum_j \left[H(s_j) - H_j\right]^2
+
+    over the cycles with ``s >= s_min`` of records with ``e = 0`` (restitution enters
+    through ``gamma_e`` of Eq. 28's calibration).
+
+    Parameters
+    ----------
+    records : sequence of CycleDecrements
+    s_min : float
+        Smallest ``s`` fitted (-); below it the gap-closing threshold scatters.
+    source : str
+        ``source`` of the law.
+
+    Returns
+    -------
+    AmplitudeFit
+    """
+    rec = [r for r in records if r.system.restitution == 0.0]
+    if not rec:
+        raise InputError("needs records with restitution 0", item="records")
+    s = np.concatenate([np.asarray(r.s) for r in rec])
+    D = np.concatenate([np.asarray(r.D) for r in rec])
+    sf = np.concatenate([np.asarray(r.s_f) for r in rec])
+    H = np.concatenate([np.asarray(r.H) for r in rec])
+    sel = (s >= s_min) & (D > 0.0)
+    s, D = s[sel], D[sel]
+    self_ = (sf >= s_min) & np.isfinite(H)
+    sf, H = sf[self_], H[self_]
+    if s.size < 8 or sf.size < 4:
+        raise InputError("too few cycles above s_min", item="records")
+
+    def g_res(p: np.ndarray) -> np.ndarray:
+        law = ImpactAmplitudeLaw(
+            b=math.exp(p[0]), m=p[1], s_t=math.exp(p[2]), n=p[3], h0=0.0, h1=0.0, s_h=1.0
+        )
+        return np.asarray(law.shape(s)) / D - 1.0
+
+    rg = least_squares(g_res, [0.0, 0.6, -0.7, 0.6], bounds=([-10, 0.05, -8, 0.1], [10, 5, 3, 20]))
+
+    def h_res(p: np.ndarray) -> np.ndarray:
+        return p[0] + p[1] * np.log(sf / math.exp(p[2])) ** 2 - H
+
+    rh = least_squares(h_res, [0.3, 0.02, 0.0], bounds=([-2.0, 0.0, -3.0], [2.0, 2.0, 3.0]))
+    law = ImpactAmplitudeLaw(
+        b=float(math.exp(rg.x[0])),
+        m=float(rg.x[1]),
+        s_t=float(math.exp(rg.x[2])),
+        n=float(rg.x[3]),
+        h0=float(rh.x[0]),
+        h1=float(rh.x[1]),
+        s_h=float(math.exp(rh.x[2])),
+        source=source,
+    )
+    eg, eh = g_res(rg.x), h_res(rh.x)
+    return AmplitudeFit(
+        law=law,
+        s_min=float(s_min),
+        rms_rel=float(np.sqrt(np.mean(eg**2))),
+        max_rel=float(np.max(np.abs(eg))),
+        rms_H=float(np.sqrt(np.mean(eh**2))),
+        max_H=float(np.max(np.abs(eh))),
+        n_cycles=int(s.size),
+    )
+
+
+def _cycles_one(args: tuple[TwoCantilever, float]) -> CycleDecrements:
+    return measure_cycle_decrements(args[0], args[1])
+
+
+def calibrate_amplitude_law(
+    quick: bool = False, *, workers: int = 1, x0: float = 0.02, s_min: float = 1.0
+) -> AmplitudeFit:
+    """Run the ``e = 0`` systems of the Fig. 11 sweeps to the end and fit the law.
+
+    Full: 22 simulations (the mass, frequency and clearance sweeps and the baseline),
+    about 40 s on 2 cores. Quick: the 6 ``e = 0`` systems of the quick sweeps.
+    """
+    systems = []
+    for _name, sys_ in default_sweeps(quick):
+        if sys_.restitution == 0.0 and sys_ not in systems:
+            systems.append(sys_)
+    jobs = [(sys_, x0) for sys_ in systems]
+    if workers > 1 and len(jobs) > 1:
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            recs = list(pool.map(_cycles_one, jobs))
+    else:
+        recs = [_cycles_one(j) for j in jobs]
+    source = (
+        f"jointnet calibrate_amplitude_law ({'quick' if quick else 'full'}): "
+        f"{len(recs)} undamped two-cantilever decays from x0 = {x0 * 1e3:g} mm, "
+        f"cycles with s >= {s_min:g}"
+    )
+    return fit_amplitude_law(recs, s_min=s_min, source=source)
+
+
+#: Grid of the amplitude table: mass fraction of the lower-frequency side (-).
+TABLE_PHI: tuple[float, ...] = (0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9)
+#: Grid of the amplitude table: frequency ratio f_low / f_high (-).
+TABLE_RATIO: tuple[float, ...] = (0.4, 0.5, 0.6, 0.7, 0.8, 0.9)
+#: Grid of the amplitude table: gap-closing parameter s (-), log-spaced 0.2-200.
+TABLE_S: tuple[float, ...] = tuple(float(v) for v in np.geomspace(0.2, 200.0, 61))
+
+
+def _table_system(phi: float, ratio: float) -> TwoCantilever:
+    # Scale-free: only phi, ratio and x0/eps matter (checked in test_calibration.py);
+    # the low side is 10 Hz, the pair weighs 2 kg, eps = 1 mm.
+    return TwoCantilever(m1=2.0 * phi, m2=2.0 * (1.0 - phi), f1=10.0, f2=10.0 / ratio, eps=1e-3)
+
+
+def _curve_on_grid(rec: CycleDecrements, s_grid: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """A record's ``D(s)`` and ``H(s)`` on ``s_grid`` (0 below its last impact cycle)."""
+    s, D = np.asarray(rec.s)[::-1], np.asarray(rec.D)[::-1]
+    sf, H = np.asarray(rec.s_f)[::-1], np.asarray(rec.H)[::-1]
+    # s falls monotonically along the decay; once impacts stop, D is ~0 and s stalls
+    keep = np.concatenate(([True], np.diff(s) > 0))
+    s, D = s[keep], D[keep]
+    keep = np.concatenate(([True], np.diff(sf) > 0)) & np.isfinite(H)
+    sf, H = sf[keep], H[keep]
+    ls = np.log(s_grid)
+    g = np.interp(ls, np.log(s), D, left=0.0, right=np.nan)
+    h = np.interp(ls, np.log(sf), H, left=np.nan, right=np.nan)
+    # above the simulated range: the derived large-s law for G, H held at its last value
+    top = ~np.isfinite(g)
+    g[top] = D[-1] * (s_grid[top] / s[-1]) ** (-1.0 / 3.0)
+    h[s_grid > sf[-1]] = H[-1]
+    h[s_grid < sf[0]] = H[0]
+    return g, h
+
+
+def tabulate_amplitude_law(
+    *,
+    phi: Sequence[float] = TABLE_PHI,
+    ratio: Sequence[float] = TABLE_RATIO,
+    s: Sequence[float] = TABLE_S,
+    x0_over_eps: float = 50.0,
+    workers: int = 1,
+) -> ImpactAmplitudeTable:
+    """Tabulate ``G`` and ``H`` of the two-tip model (e = 0) on a regular grid.
+
+    One undamped decay per ``(phi, ratio)`` node, released from ``x0_over_eps`` clearances
+    and run until the impacts stop (:func:`measure_cycle_decrements`); its per-cycle
+    ``D`` and ``H`` are interpolated onto the ``s`` grid (linear in ``ln s``). The grid
+    is regular and generic: no configuration is a node of it.
+
+    Returns
+    -------
+    ImpactAmplitudeTable
+    """
+    phis, ratios, s_grid = (np.asarray(v, dtype=float) for v in (phi, ratio, s))
+    jobs = [(_table_system(p, r), x0_over_eps * 1e-3) for p in phis for r in ratios]
+    if workers > 1:
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            recs = list(pool.map(_cycles_one, jobs))
+    else:
+        recs = [_cycles_one(j) for j in jobs]
+    G = np.empty((phis.size, ratios.size, s_grid.size))
+    H = np.empty_like(G)
+    for k, rec in enumerate(recs):
+        i, j = divmod(k, ratios.size)
+        G[i, j], H[i, j] = _curve_on_grid(rec, s_grid)
+    source = (
+        f"jointnet tabulate_amplitude_law: {len(recs)} undamped two-cantilever decays "
+        f"(e = 0) on phi x f_low/f_high = {phis.size} x {ratios.size} nodes, "
+        f"from x0 = {x0_over_eps:g} eps"
+    )
+    return ImpactAmplitudeTable(phi=phis, ratio=ratios, s=s_grid, G=G, H=H, source=source)
+
+
+def plot_amplitude_table(
+    table: ImpactAmplitudeTable, directory: str | os.PathLike[str]
+) -> list[Path]:
+    """Write ``calibration_amplitude.png``: ``G(s)`` and ``H(s)`` of the table.
+
+    Curves for ``phi = 0.2, 0.5, 0.8`` at ``r_f = 0.6`` and for ``r_f = 0.4, 0.6, 0.9``
+    at ``phi = 0.5``, with the derived large-``s`` limit ``K s^(-1/3)``. Needs matplotlib.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from jointnet._atomic import save_figure
+    from jointnet.laws.impact import GAP_CLOSING_CONSTANT
+
+    s = np.asarray(table.s)
+    fig, (ax_g, ax_h) = plt.subplots(1, 2, figsize=(9.0, 3.6), dpi=90)
+    picks = [(0.2, 0.6), (0.5, 0.6), (0.8, 0.6), (0.5, 0.4), (0.5, 0.9)]
+    for k, (phi, rf) in enumerate(picks):
+        # a pair with these shape variables (the table depends on nothing else)
+        sys_ = _table_system(phi, rf)
+        _, g, h = table.curves(sys_.m1, sys_.f1, sys_.m2, sys_.f2)
+        style = {"color": f"C{k}", "label": f"phi = {phi:g}, f_low/f_high = {rf:g}"}
+        ax_g.plot(s, g, **style)
+        ax_h.plot(s, h, **style)
+    ax_g.plot(s, GAP_CLOSING_CONSTANT * s ** (-1.0 / 3.0), "k--", lw=0.8, label="K s^(-1/3)")
+    for ax, name in (
+        (ax_g, "G = peak drop per cycle / (eps q)"),
+        (ax_h, "H = (1 - f/f_c) a / (q eps)"),
+    ):
+        ax.set_xscale("log")
+        ax.set_xlabel("gap-closing parameter s (-)")
+        ax.set_ylabel(name)
+        ax.grid(alpha=0.3)
+    ax_g.set_ylim(0.0, 4.0)
+    ax_h.set_ylim(0.0, 1.0)
+    ax_g.legend(fontsize=6)
+    fig.suptitle("two-tip impact decay, e = 0: tabulated amplitude law", fontsize=9)
+    fig.tight_layout()
+    out = [save_figure(fig, Path(directory) / "calibration_amplitude.png")]
+    plt.close(fig)
+    return out

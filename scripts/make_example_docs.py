@@ -58,10 +58,13 @@ def _copy(src: Path, dst: Path) -> None:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--img", type=Path, default=ROOT / "docs" / "img")
+    parser.add_argument("--only", choices=tuple(FIGURES), help="run only this script")
     args = parser.parse_args(argv)
     with tempfile.TemporaryDirectory() as tmp:
         results = {}
         for script, cases in FIGURES.items():
+            if args.only and script != args.only:
+                continue
             out = Path(tmp) / script
             results[script] = _run(script, out)
             for case, plots in cases.items():
@@ -69,7 +72,14 @@ def main(argv: list[str] | None = None) -> int:
                     name = f"{script.replace('_', '-')}-{case}-{plot}.png"
                     _copy(out / case / f"{plot}.png", args.img / name)
                     print(f"wrote {args.img / name}")
-    r1 = results["paper_config1"]
+    if "paper_config1" in results:
+        _print_config1(results["paper_config1"])
+    if "paper_config2" in results:
+        _print_config2(results["paper_config2"])
+    return 0
+
+
+def _print_config1(r1: dict) -> None:
     print(
         "\n| case | cycles | stop | f first (Hz) | f last (Hz) | t 50 % (s) | t 10 % (s) | "
         "max freq error vs Eq. (1) |"
@@ -81,22 +91,26 @@ def main(argv: list[str] | None = None) -> int:
             f"{s['freq_last_hz']:.4g} | {_g(s['time_to_50pct_s'])} | {_g(s['time_to_10pct_s'])} | "
             f"{s['reference']['max_freq_error']:.1e} |"
         )
-    r2 = results["paper_config2"]
+
+
+def _print_config2(r2: dict) -> None:
     print(
         "\n| eps | C calibrated | C simulated | C paper | envelope 10 % (rel.) | "
-        "(of peak0) | envelope 40 % | frequency 10 % | oracle-C envelope 10 % |"
+        "(of peak0) | envelope 40 % | frequency 10 % | constant C: envelope 10 % | "
+        "constant C: frequency 10 % |"
     )
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for case, s in r2.items():
         r, inv = s["reference"], s["investigation"]
+        cc = inv["constant_C_to_10pct"]
         print(
             f"| {case} | {inv['C_calibrated_m_s']:.4g} | {inv['C_simulation_undamped_m_s']:.4g} |"
-            f" {inv['C_paper_m_s']:.4g} | {r['max_envelope_error']:.3f} | "
-            f"{r['max_envelope_error_of_peak0']:.3f} | "
-            f"{inv['calibrated_to_40pct']['max_envelope_error']:.3f} | "
-            f"{r['max_freq_error']:.4f} | {inv['oracle_to_10pct']['max_envelope_error']:.3f} |"
+            f" {inv['C_paper_m_s']:.4g} | {r['max_envelope_error']:.4f} | "
+            f"{r['max_envelope_error_of_peak0']:.4f} | "
+            f"{inv['calibrated_to_40pct']['max_envelope_error']:.4f} | "
+            f"{r['max_freq_error']:.5f} | {cc['max_envelope_error']:.3f} | "
+            f"{cc['max_freq_error']:.4f} |"
         )
-    return 0
 
 
 if __name__ == "__main__":

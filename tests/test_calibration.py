@@ -136,3 +136,36 @@ def test_full_calibration_matches_shipped_file():
     )
     # Stated fit quality of the shipped calibration (docs/calibration.md).
     assert res.rms_log_residual < 0.12 and res.max_abs_log_residual < 0.45
+
+
+def test_cycle_decrements_are_self_similar() -> None:
+    from jointnet.calibration import measure_cycle_decrements
+
+    s1 = TwoCantilever(m1=1.0, m2=1.0, f1=10.0, f2=15.0, eps=1e-3)
+    s2 = TwoCantilever(m1=1.0, m2=1.0, f1=10.0, f2=15.0, eps=0.5e-3)
+    # the model's only length scale is eps: D(s) is the same curve for both clearances
+    r1 = measure_cycle_decrements(s1, 0.02, max_cycles=30)
+    r2 = measure_cycle_decrements(s2, 0.01, max_cycles=30)
+    common = np.asarray(r1.s)[(r1.s > 6) & (r1.s < 12)]
+    d2 = np.interp(common, np.asarray(r2.s)[::-1], np.asarray(r2.D)[::-1])
+    d1 = np.asarray(r1.D)[(r1.s > 6) & (r1.s < 12)]
+    # same release x0/eps = 20: identical up to the peak refinement (~1e-4)
+    np.testing.assert_allclose(d1, d2, rtol=2e-3)
+    # the envelope steepens as the amplitude falls (D grows as s falls, s > 2)
+    assert np.all(np.diff(d1) > 0)
+
+
+def test_tabulated_table_reproduces_its_simulation() -> None:
+    from jointnet.calibration import measure_cycle_decrements, tabulate_amplitude_law
+
+    tab = tabulate_amplitude_law(phi=(0.3, 0.5), ratio=(0.6, 0.7), x0_over_eps=12.0)
+    # a node of the table: its simulation, scaled (2.5x masses, eps 0.4 mm, 3x
+    # frequencies: G depends on phi, r_f and s only), must give the tabulated curve
+    s = TwoCantilever(m1=2.5 * 0.6, m2=2.5 * 1.4, f1=30.0, f2=30.0 / 0.7, eps=0.4e-3)
+    rec = measure_cycle_decrements(s, 12.0 * 0.4e-3)
+    sg, g, _ = tab.curves(s.m1, s.f1, s.m2, s.f2)
+    pick = (np.asarray(rec.s) > 1.5) & (np.asarray(rec.s) < 0.9 * np.asarray(rec.s)[0])
+    got = np.interp(np.log(np.asarray(rec.s)[pick]), np.log(sg), g)
+    # scale-free model (peaks refined the same way) plus linear interpolation in ln s on
+    # a 0.05-decade grid of a smooth curve: ~1e-3; 5e-3 is margin
+    np.testing.assert_allclose(got, np.asarray(rec.D)[pick], rtol=5e-3)

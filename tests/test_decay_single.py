@@ -309,3 +309,61 @@ def test_stuck_constricted_joint_dissipates_nothing() -> None:
     assert slip0 < 0
     np.testing.assert_array_equal(d.xi_by_mechanism["constricted_friction"], 0.0)
     np.testing.assert_array_equal(d.a, d.a0)
+
+
+def test_impact_amplitude_law_steps_the_law() -> None:
+    from jointnet.laws.impact import ImpactAmplitudeLaw
+
+    law = ImpactAmplitudeLaw(b=0.9, m=0.6, s_t=0.5, n=0.6, h0=0.3, h1=0.01, s_h=0.5)
+    pair = (1.0, 10.0, 1.0, 15.0)
+    imp = Impact(1.0, 10.0, 15.0, 0.0, amplitude_law=law, pair=pair)
+    eps, fc = 1e-3, math.sqrt(325.0 / 2.0)
+    d = predict_single_joint(eps, fc, fc, 1000.0, a0=0.02, mechanisms=[imp], n_cycles=30)
+    a = np.concatenate(([0.02], d.a))
+    mean = 0.5 * (a[1:] + a[:-1])
+    # impact only: each cycle drops by the law's decrement at the cycle's mean amplitude
+    # (4 fixed-point passes on a slowly varying law converge to ~1e-9 of the drop)
+    np.testing.assert_allclose(-np.diff(a), law.decrement_per_cycle(mean, eps, *pair), rtol=1e-6)
+    np.testing.assert_allclose(
+        d.freq_hz, fc * np.asarray(law.frequency_ratio(mean, eps, *pair)), rtol=1e-6
+    )
+    with pytest.raises(InputError):
+        Impact(1.0, 10.0, 15.0, 0.0, amplitude_law=law)
+
+
+def test_structural_at_mean_amplitude() -> None:
+    # structural only: exactly delta_SL per cycle either way
+    for at_mean in (False, True):
+        d = predict_single_joint(
+            1e-3,
+            10.0,
+            10.0,
+            1000.0,
+            a0=0.02,
+            delta_sl=0.01,
+            n_cycles=5,
+            structural_at_mean=at_mean,
+        )
+        # closed form (1 - delta)^n; rounding only
+        np.testing.assert_allclose(d.a, 0.02 * 0.99 ** np.arange(1, 6), rtol=1e-12)
+    imp = Impact(1.0, 10.0, 15.0, 0.0)
+    c = imp.gradient(1e-3)
+    d = predict_single_joint(
+        1e-3,
+        10.0,
+        10.0,
+        1000.0,
+        a0=0.02,
+        delta_sl=0.01,
+        n_cycles=10,
+        mechanisms=[imp],
+        structural_at_mean=True,
+    )
+    assert d.n_cycles == 10  # the motion has not ended (that cycle would be excluded)
+    a = np.concatenate(([0.02], d.a))
+    # the two losses add at the cycle's mean amplitude: a0 - a1 = C/f + d_m a_mean with
+    # d_m = 2 delta/(2 - delta) (so that structural alone loses delta a0); an algebraic
+    # identity of the quadratic, rounding only
+    d_m = 2 * 0.01 / (2 - 0.01)
+    np.testing.assert_allclose(-np.diff(a), c / 10.0 + d_m * 0.5 * (a[1:] + a[:-1]), rtol=1e-10)
+    np.testing.assert_allclose(d.xi_by_mechanism["structural"] + d.xi_by_mechanism["impact"], d.xi)

@@ -215,8 +215,13 @@ def test_config2_script_outputs(config2_run: Path) -> None:
         d = _read_csv(config2_run / label / "decay.csv")
         # peak = a for configuration 2 (the clearance is in the relative coordinate)
         np.testing.assert_array_equal(d["peak_m"], d["a_m"])
-        # the constant frequency f = f0 = f1 (Sec. III)
-        np.testing.assert_allclose(d["freq_hz"], s["inputs"]["f1_hz"], rtol=1e-9)
+        # the amplitude law lowers the frequency below f1 by q eps H(s)/a, with
+        # q = 0.196 and H about 0.4-0.5: about 0.5 % at the start (a = 20 eps; the
+        # simulation's first cycles run at 0.9953 f1), a few percent at a = 2 eps, and
+        # it falls as the amplitude falls
+        f, f1 = d["freq_hz"], s["inputs"]["f1_hz"]
+        assert np.all(f < f1) and np.all(np.diff(f) <= 0)
+        assert 0.993 * f1 < f[0] < 0.998 * f1
         inv = s["investigation"]
         # the calibration and the simulation agree on C to ~8 % here (measured 8.4 %
         # and 7.1 %); 12 % flags a regression of either
@@ -229,22 +234,23 @@ def test_config2_agreement_measured(config2_run: Path) -> None:
     """The agreement reached (docs/examples/paper-config2.md); bounds just above it."""
     res = json.loads((config2_run / "results.json").read_text())
     r1, r05 = res["eps1.0"]["reference"], res["eps0.5"]["reference"]
-    # measured down to 10 %: envelope 0.073 and 0.028 of the initial peak, frequency
-    # 0.027 and 0.017; the bounds are 10-25 % above them to flag regressions
-    assert r1["max_envelope_error_of_peak0"] < 0.085
-    assert r05["max_envelope_error_of_peak0"] < 0.035
-    assert r1["max_freq_error"] < 0.03
-    assert r05["max_freq_error"] < 0.02
-    # down to 40 % of the initial peak the relative envelope error was 0.074 (eps = 1 mm)
-    assert res["eps1.0"]["investigation"]["calibrated_to_40pct"]["max_envelope_error"] < 0.09
+    # with the tabulated amplitude law, measured down to 10 %: envelope 0.011 and 0.014
+    # relative (0.0015 of the initial peak both), frequency 0.0018 and 0.00063; Eq. (28)'s
+    # constant C and f = f1 gave 0.63 / 0.10 and 0.027 / 0.017. Bounds ~25 % above.
+    assert r1["max_envelope_error"] < 0.014
+    assert r05["max_envelope_error"] < 0.018
+    assert r1["max_freq_error"] < 0.0023
+    assert r05["max_freq_error"] < 0.0008
+    inv1, inv05 = res["eps1.0"]["investigation"], res["eps0.5"]["investigation"]
+    # down to 40 % of the initial peak the relative envelope error was 0.0029 and 0.0027
+    assert inv1["calibrated_to_40pct"]["max_envelope_error"] < 0.004
+    # the constant-C prediction is the one that failed (the amplitude dependence matters)
+    assert inv1["constant_C_to_10pct"]["max_envelope_error"] > 0.3
+    assert inv05["constant_C_to_10pct"]["max_freq_error"] > 0.01
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="done-when criterion not met: envelope 59 % / 6.5 %, frequency 2.7 % / 1.7 % "
-    "(docs/examples/paper-config2.md explains why)",
-)
 def test_config2_done_when_criterion(config2_run: Path) -> None:
+    """Issue 2: envelope within 5 % down to 10 % of the start, frequency within 0.5 %."""
     res = json.loads((config2_run / "results.json").read_text())
     for label in ("eps1.0", "eps0.5"):
         r = res[label]["reference"]

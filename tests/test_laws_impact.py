@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -147,3 +148,102 @@ def test_calibration_file_errors(tmp_path) -> None:
     # source is optional and extra keys (fit metadata) are ignored
     path.write_text(json.dumps({k: v for k, v in good.items() if k != "source"} | {"rms": 0.1}))
     assert load_impact_calibration(path).source == str(path)
+
+
+# -- amplitude law (jointnet's extension of Eqs. 27-29) ---------------------------------
+
+
+def test_pair_quantities_closed_form() -> None:
+    from jointnet.laws.impact import gap_closing_parameter, pair_frequency, pair_offset_ratio
+
+    m1, f1, m2, f2 = 0.3, 8.0, 0.7, 13.0
+    w1, w2 = (2 * np.pi * f1) ** 2, (2 * np.pi * f2) ** 2
+    k = m1 * w1 + m2 * w2
+    wc2 = k / (m1 + m2)
+    # stuck at x1 - x2 = eps: force balance k1 x1 + k2 x2 = 0 with x1 = xc + m2/M eps,
+    # x2 = xc - m1/M eps gives the shifted centre |xc| / eps = q, solved here directly
+    xc = np.linalg.solve([[m1 * w1 + m2 * w2]], [-(m1 * w1 * m2 - m2 * w2 * m1) / (m1 + m2)])[0]
+    # rounding only (a 1x1 solve against the closed form)
+    np.testing.assert_allclose(pair_offset_ratio(m1, f1, m2, f2), abs(xc), rtol=1e-12)
+    np.testing.assert_allclose(pair_frequency(m1, f1, m2, f2), np.sqrt(wc2) / (2 * np.pi))
+    np.testing.assert_allclose(
+        gap_closing_parameter(0.02, 1e-3, m1, f1, m2, f2), 20 * abs(w2 - w1) / wc2, rtol=1e-12
+    )
+    # symmetric in the two sides
+    assert pair_offset_ratio(m2, f2, m1, f1) == pytest.approx(pair_offset_ratio(m1, f1, m2, f2))
+
+
+def test_amplitude_law_limits() -> None:
+    from jointnet.laws.impact import GAP_CLOSING_CONSTANT, ImpactAmplitudeLaw
+
+    law = ImpactAmplitudeLaw(b=0.9, m=0.6, s_t=0.5, n=0.6, h0=0.3, h1=0.01, s_h=0.5)
+    s = np.array([1e6, 1e8])
+    # b s^-m and the threshold vanish at large s: G -> K s^(-1/3) (the derived limit);
+    # at s = 1e6 the correction is 0.9e-3.6 = 2.3e-4, so 1e-3 bounds it
+    np.testing.assert_allclose(law.shape(s), GAP_CLOSING_CONSTANT * s ** (-1 / 3), rtol=1e-3)
+    # the threshold: far below s_t the gap seldom closes and G is small
+    assert law.shape(0.0) == 0.0 and law.shape(0.01) < 0.1 * law.shape(2.0)
+    assert law.frequency_ratio(0.02, 1e-3, 1.0, 10.0, 1.0, 15.0) < 1.0
+    with pytest.raises(InputError):
+        ImpactAmplitudeLaw(b=-1.0, m=0.6, s_t=0.5, n=0.6, h0=0.3, h1=0.01, s_h=0.5)
+
+
+def test_amplitude_law_file(tmp_path) -> None:
+    import json
+
+    from jointnet.laws.impact import load_amplitude_law
+
+    shipped = Path(__file__).resolve().parent.parent / "jointnet" / "data"
+    law = load_amplitude_law(shipped / "impact_calibration.json")
+    assert law is not None and law.s_t > 0
+    # the file still loads as a plain Eq. (28) calibration (backward compatible)
+    assert load_impact_calibration(shipped / "impact_calibration.json").kappa > 0
+    p = tmp_path / "old.json"
+    p.write_text(json.dumps(PAPER_IMPACT.to_dict()))
+    assert load_amplitude_law(p) is None
+    p.write_text(json.dumps({**PAPER_IMPACT.to_dict(), "amplitude_law": {"b": 1.0}}))
+    with pytest.raises(InputError, match="missing"):
+        load_amplitude_law(p)
+
+
+def test_amplitude_table_nodes_and_file(tmp_path) -> None:
+    import json
+
+    from jointnet.laws.impact import (
+        ImpactAmplitudeTable,
+        load_amplitude_table,
+        pair_offset_ratio,
+        pair_shape_variables,
+    )
+
+    phi, ratio, s = [0.2, 0.5, 0.8], [0.5, 0.7, 0.9], [0.5, 1.0, 2.0, 4.0]
+    P, R, S = np.meshgrid(phi, ratio, s, indexing="ij")
+    G = 1.0 + P + 2 * R + 0.1 * np.log(S)  # linear in phi, r_f, ln s: interpolated exactly
+    t = ImpactAmplitudeTable(phi, ratio, s, G, 0.5 * G)
+    m1, f1, m2, f2 = 1.3, 7.0, 0.7, 10.0  # phi = 0.65, r_f = 0.7
+    p_, r_ = pair_shape_variables(m1, f1, m2, f2)
+    q = pair_offset_ratio(m1, f1, m2, f2)
+    spread = abs(f2**2 - f1**2) / ((m1 * f1**2 + m2 * f2**2) / 2.0)
+    eps, a = 1e-3, 1.5e-3 / spread  # s = 1.5
+    g = 1.0 + p_ + 2 * r_ + 0.1 * np.log(1.5)
+    # splines reproduce a linear function exactly; linear in ln s too: rounding only
+    np.testing.assert_allclose(
+        t.decrement_per_cycle(a, eps, m1, f1, m2, f2), eps * q * g, rtol=1e-12
+    )
+    np.testing.assert_allclose(
+        t.frequency_ratio(a, eps, m1, f1, m2, f2), 1 - q * eps / a * 0.5 * g, rtol=1e-12
+    )
+    # below the grid the gap does not close: no loss, no shift
+    assert t.decrement_per_cycle(0.1 * a, eps, m1, f1, m2, f2) == 0.0
+    # above it, the derived s^(-1/3) continuation of the last node
+    big = t.decrement_per_cycle(8 * a / 1.5 * 4, eps, m1, f1, m2, f2)
+    top = t.decrement_per_cycle(4 * a / 1.5, eps, m1, f1, m2, f2)
+    np.testing.assert_allclose(big / top, 8 ** (-1 / 3), rtol=1e-12)
+    p = tmp_path / "tab.json"
+    p.write_text(json.dumps({**PAPER_IMPACT.to_dict(), "amplitude_table": t.to_dict()}))
+    assert load_amplitude_table(p) == t
+    with pytest.raises(InputError, match="shape"):
+        ImpactAmplitudeTable(phi, ratio, s, G[:, :, :2], G)
+    shipped = Path(__file__).resolve().parent.parent / "jointnet" / "data"
+    tab = load_amplitude_table(shipped / "impact_calibration.json")
+    assert tab is not None and tab.G.shape == (9, 6, 61)

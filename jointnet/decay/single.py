@@ -34,7 +34,13 @@ import numpy as np
 
 from jointnet.errors import InputError
 from jointnet.laws.friction import Reaction, _effective_length_scalar, printed_reaction
-from jointnet.laws.impact import PAPER_IMPACT, ImpactCalibration
+from jointnet.laws.impact import (
+    PAPER_IMPACT,
+    ImpactAmplitudeLaw,
+    ImpactAmplitudeTable,
+    ImpactCalibration,
+    restitution_factor,
+)
 from jointnet.laws.transition import _transition_frequency_scalar
 from jointnet.model import frozen_array
 
@@ -299,6 +305,15 @@ class Impact:
         Constants of Eq. (28); the paper's by default.
     name : str
         Name of the mechanism in the results.
+    amplitude_law : ImpactAmplitudeLaw, ImpactAmplitudeTable or None
+        jointnet's amplitude-dependent extension (docs/theory.md): when given (with
+        ``pair``), the decrement per cycle is ``amplitude_law`` at the cycle's mean
+        amplitude times ``gamma_e`` of ``calibration``, instead of the constant
+        ``C / f`` of Eq. (28), and the cycle's frequency is multiplied by the law's
+        frequency ratio. None (default): the paper's constant ``C``.
+    pair : tuple of 4 floats or None
+        ``(m1, f1, m2, f2)``: the two sides' masses (kg) and noncontact frequencies
+        (Hz), paired (the amplitude law needs which mass goes with which frequency).
     """
 
     mass_ratio: float
@@ -307,12 +322,33 @@ class Impact:
     restitution: float
     calibration: ImpactCalibration = PAPER_IMPACT
     name: str = "impact"
+    amplitude_law: ImpactAmplitudeLaw | ImpactAmplitudeTable | None = None
+    pair: tuple[float, float, float, float] | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.calibration, ImpactCalibration):
             raise InputError("must be an ImpactCalibration", item="calibration")
         # validates mass_ratio, f_a, f_b and restitution now, naming the bad one
         self.gradient(1.0)
+        if self.amplitude_law is not None:
+            if not isinstance(self.amplitude_law, ImpactAmplitudeLaw | ImpactAmplitudeTable):
+                raise InputError(
+                    "must be an ImpactAmplitudeLaw or ImpactAmplitudeTable", item="amplitude_law"
+                )
+            if self.pair is None or len(self.pair) != 4:
+                raise InputError("the amplitude law needs (m1, f1, m2, f2)", item="pair")
+            for value, item in zip(self.pair, ("m1", "f1", "m2", "f2"), strict=True):
+                _num(value, f"pair.{item}", strict=True)
+            object.__setattr__(self, "pair", tuple(float(v) for v in self.pair))
+
+    def _amplitude_fns(self):
+        """``(delta_a(a, eps), freq_ratio(a, eps))`` plain-float closures, or None."""
+        if self.amplitude_law is None:
+            return None
+        delta_a, ratio = self.amplitude_law._scalar(*self.pair)  # type: ignore[misc]
+        cal = self.calibration
+        gam = float(restitution_factor(self.restitution, cal.e_knee, cal.gamma_power))
+        return (lambda a, eps: gam * delta_a(a, eps)), ratio
 
     def gradient(self, clearance: float) -> float:
         """Decrement gradient ``C`` of Eq. (28) at this clearance (m/s)."""
@@ -348,7 +384,8 @@ class SingleJointDecay:
     a : ndarray, shape (n_cycles,)
         Overshoot beyond the clearance at the end of each cycle (m).
     freq_hz : ndarray, shape (n_cycles,)
-        Frequency of each cycle (Hz), Eq. (2) at the cycle's starting amplitude.
+        Frequency of each cycle (Hz), Eq. (2) at the cycle's starting amplitude (times
+        the frequency ratio of any impact amplitude law, at the cycle's mean amplitude).
     xi : ndarray, shape (n_cycles,)
         Total loss factor of each cycle (-); >= 1 only on a last cycle that ended the
         motion.
@@ -384,6 +421,21 @@ class SingleJointDecay:
     stop_reason: str
 
 
+def _next_ratio(x: float, s: float, xi_m: float) -> float:
+    """Stable root ``u = a^i / a^{i-1}`` of ``1 - u^2 = x + s (1 + u) + xi_m (1 + u)^2 / 4``.
+
+    0 when the motion in contact ends (no root in (0, 1]).
+    """
+    if x + s + 0.25 * xi_m >= 1.0:
+        return 0.0
+    if xi_m == 0.0:
+        return 2.0 * (1.0 - s - x) / (s + math.sqrt((2.0 - s) ** 2 - 4.0 * x))
+    A = 1.0 + 0.25 * xi_m
+    B = 0.5 * xi_m + s
+    c = 1.0 - x - s - 0.25 * xi_m
+    return 2.0 * c / (B + math.sqrt(B * B + 4.0 * A * c))
+
+
 def predict_single_joint(
     clearance: float,
     f0: float,
@@ -397,6 +449,7 @@ def predict_single_joint(
     n_cycles: int | None = None,
     t_end: float | None = None,
     a_floor: float | None = None,
+    structural_at_mean: bool = False,
 ) -> SingleJointDecay:
     r"""Free decay of one joint, cycle by cycle (Sec. II.E, steps 1-4).
 
@@ -434,6 +487,21 @@ def predict_single_joint(
         Stop after the first cycle that ends at or after ``t_end`` (s).
     a_floor : float, optional
         Stop after the first cycle that ends with ``a <= a_floor`` (m).
+    structural_at_mean : bool
+        False (default, the paper's Eqs. 33-35): ``xi_SL`` is a fraction of the
+        cycle's starting energy. True: the structural loss is taken at the cycle's mean
+        amplitude, as Eq. (32) takes the impact loss (docs/theory.md),
+
+        .. math::
+
+            1 - u^2 = x + s (1 + u) + \xi'_{SL} \frac{(1 + u)^2}{4}, \qquad
+            \xi'_{SL} = \frac{4 \delta_{SL}}{2 - \delta_{SL}}
+
+        (``xi'_SL`` makes a structural-only decay lose exactly ``delta_SL`` per
+        cycle); with impact it gives ``a^{i-1} - a^i = C/f + d_m a_mean``,
+        ``d_m = 2 delta_SL / (2 - delta_SL)``: the two losses additive at the mean
+        amplitude, as the two-tip simulation with viscous damping shows. Matters when
+        the impact removes a large part of the amplitude per cycle.
 
     Returns
     -------
@@ -480,6 +548,11 @@ def predict_single_joint(
     if xi_sl_d > 1.0:
         raise InputError(f"must lie in [0, 1], got {xi_sl_d!r}", item="delta_sl")
     xi_sl = 1.0 - (1.0 - xi_sl_d) ** 2
+    if not isinstance(structural_at_mean, bool):
+        raise InputError("must be true or false", item="structural_at_mean")
+    # at the mean amplitude: xi_m (1 + u)^2 / 4 in place of xi_sl (see the docstring)
+    xi_m = 4.0 * xi_sl_d / (2.0 - xi_sl_d) if structural_at_mean else 0.0
+    x_sl = 0.0 if structural_at_mean else xi_sl
     if n_cycles is None and t_end is None and a_floor is None:
         raise InputError("give a stopping rule: n_cycles, t_end or a_floor", item="n_cycles")
     if n_cycles is not None:
@@ -493,6 +566,8 @@ def predict_single_joint(
     loss_fns: list[Callable[[float], float]] = []
     gradients: list[float] = []
     impact_names: list[str] = []
+    amp_fns: list[tuple[int, Callable[[float, float], float], Callable[[float, float], float]]]
+    amp_fns = []
     for mech in mechanisms:
         if not isinstance(
             mech, ConstrictedFriction | SmallClearanceFriction | GravityFriction | Impact
@@ -501,8 +576,13 @@ def predict_single_joint(
         if mech.name in names or mech.name in impact_names or mech.name == "structural":
             raise InputError(f"duplicate mechanism name {mech.name!r}", item="mechanisms")
         if isinstance(mech, Impact):
+            fns = mech._amplitude_fns()
+            if fns is not None:
+                if not eps > 0.0:
+                    raise InputError("the amplitude law needs a clearance > 0", item="clearance")
+                amp_fns.append((len(gradients), fns[0], fns[1]))
             impact_names.append(mech.name)
-            gradients.append(mech.gradient(eps))
+            gradients.append(0.0 if fns is not None else mech.gradient(eps))
         else:
             names.append(mech.name)
             loss_fns.append(mech._xi_fn(k))
@@ -523,21 +603,34 @@ def predict_single_joint(
     t = 0.0
     ended = False
     stop_reason = "max_cycles"
+    grad_i = list(gradients)
     for i in range(max_cycles):
-        f = _transition_frequency_scalar(f0_, f1_, eps, a)
-        t += 1.0 / f
+        f = f_eq2 = _transition_frequency_scalar(f0_, f1_, eps, a)
         parts = [fn(a) for fn in loss_fns]
-        x = math.fsum(parts) + xi_sl
+        x = math.fsum(parts) + x_sl
         s = c_total / (f * a)
-        if x + s >= 1.0:
-            u = 0.0
-        else:
-            u = 2.0 * (1.0 - s - x) / (s + math.sqrt((2.0 - s) ** 2 - 4.0 * x))
+        u = _next_ratio(x, s, xi_m)
+        if amp_fns:
+            # The amplitude law is evaluated at the cycle's mean peak (as Eq. 32 takes
+            # the mean amplitude); the mean depends on the cycle's end, so iterate. The
+            # decrement changes slowly with a: 4 passes converge to ~1e-8 relative.
+            for _ in range(4):
+                a_mean = 0.5 * a * (1.0 + u)
+                f = f_eq2
+                for _j, _da, ratio in amp_fns:
+                    f *= ratio(a_mean, eps)
+                for j, da, _r in amp_fns:
+                    grad_i[j] = f * da(a_mean, eps)
+                s = math.fsum(grad_i) / (f * a)
+                u = _next_ratio(x, s, xi_m)
+                if u == 0.0:
+                    break
+        t += 1.0 / f
         for j in range(n_other):
             other_l[j].append(parts[j])
         for j in range(n_imp):
-            imp_l[j].append(gradients[j] / (f * a) * (1.0 + u))
-        xi_l.append(x + s * (1.0 + u))
+            imp_l[j].append(grad_i[j] / (f * a) * (1.0 + u))
+        xi_l.append(x + s * (1.0 + u) + xi_m * (1.0 + u) ** 2 / 4.0)
         a = u * a
         t_l.append(t)
         a_l.append(a)
@@ -559,7 +652,11 @@ def predict_single_joint(
 
     by_mech = {name: frozen_array(v) for name, v in zip(names, other_l, strict=True)}
     by_mech.update({name: frozen_array(v) for name, v in zip(impact_names, imp_l, strict=True)})
-    by_mech["structural"] = frozen_array(np.full(len(a_l), xi_sl))
+    if structural_at_mean:
+        u_l = 1.0 - np.asarray(dp_l)
+        by_mech["structural"] = frozen_array(xi_m * (1.0 + u_l) ** 2 / 4.0)
+    else:
+        by_mech["structural"] = frozen_array(np.full(len(a_l), xi_sl))
     a_arr = frozen_array(a_l)
     return SingleJointDecay(
         clearance=eps,

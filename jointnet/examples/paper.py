@@ -95,7 +95,15 @@ from jointnet.decay.single import (
     predict_single_joint,
 )
 from jointnet.errors import InputError
-from jointnet.laws.impact import PAPER_IMPACT, ImpactCalibration, load_impact_calibration
+from jointnet.laws.impact import (
+    PAPER_IMPACT,
+    ImpactAmplitudeLaw,
+    ImpactAmplitudeTable,
+    ImpactCalibration,
+    load_amplitude_law,
+    load_amplitude_table,
+    load_impact_calibration,
+)
 from jointnet.model import frozen_array
 
 __all__ = [
@@ -112,6 +120,7 @@ __all__ = [
     "case_from_config",
     "example_config",
     "calibrated_impact",
+    "calibrated_amplitude_law",
     "predict_case",
     "DecayCurves",
     "prediction_curves",
@@ -385,6 +394,16 @@ class Config2:
         ``"calibrated"`` (jointnet/data/impact_calibration.json) or ``"paper"``.
     a_floor_fraction : float
         Stop when the amplitude falls below this fraction of its start (-).
+    amplitude_law : bool
+        With ``impact_constants = "calibrated"``: also use the shipped amplitude law
+        (jointnet's extension of Eqs. 27-29: the tabulated two-tip ``G, H``,
+        ``"amplitude_table"`` in the calibration file, see ``amplitude_law_kind``),
+        which makes the decrement per cycle and the frequency depend on ``a / eps``,
+        and takes the structural loss at the cycle's mean amplitude. False (default,
+        the paper's reading): Eq. (28)'s constant ``C`` and ``f = f1`` (Sec. III).
+        Never used with the paper's constants.
+    amplitude_law_kind : str
+        ``"table"`` (default) or ``"fit"`` (the closed-form ``G, H``).
     """
 
     length: float = 1.0
@@ -399,8 +418,14 @@ class Config2:
     delta_sl: float = 0.01
     impact_constants: str = "calibrated"
     a_floor_fraction: float = 0.02
+    amplitude_law: bool = False
+    amplitude_law_kind: str = "table"
 
     def __post_init__(self) -> None:
+        if not isinstance(self.amplitude_law, bool):
+            raise InputError("must be true or false", item="amplitude_law")
+        if self.amplitude_law_kind not in ("table", "fit"):
+            raise InputError('must be "table" or "fit"', item="amplitude_law_kind")
         for item in ("length", "width", "thickness", "E", "rho", "eps", "peak"):
             _pos(getattr(self, item), item)
         if not 0.0 < _pos(self.pin_position, "pin_position") < 1.0:
@@ -461,6 +486,9 @@ class SingleJointCase:
         The configuration's parameters for reports (SI, named).
     notes : tuple of str
         Readings and choices to print with the results.
+    structural_at_mean : bool
+        Passed to :func:`jointnet.decay.predict_single_joint` (structural loss at the
+        cycle's mean amplitude); False is the paper's Eqs. (33)-(35).
     """
 
     name: str
@@ -479,6 +507,7 @@ class SingleJointCase:
     reference_system: Any = field(default=None, repr=False)
     parameters: Mapping[str, Any] = field(default_factory=dict, repr=False)
     notes: tuple[str, ...] = ()
+    structural_at_mean: bool = False
 
     @property
     def peak0(self) -> float:
@@ -660,6 +689,29 @@ def calibrated_impact() -> ImpactCalibration:
     return load_impact_calibration(path)
 
 
+def calibrated_amplitude_law(
+    kind: str = "table",
+) -> ImpactAmplitudeLaw | ImpactAmplitudeTable | None:
+    """The amplitude law shipped in ``jointnet/data/impact_calibration.json`` (or None).
+
+    Parameters
+    ----------
+    kind : {"table", "fit"}
+        ``"table"``: the tabulated ``G, H`` of the two-tip model (falls back to the fit
+        when the file has no table); ``"fit"``: the closed-form fit.
+    """
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parent.parent / "data" / "impact_calibration.json"
+    if kind == "table":
+        table = load_amplitude_table(path)
+        if table is not None:
+            return table
+    elif kind != "fit":
+        raise InputError(f'must be "table" or "fit", got {kind!r}', item="kind")
+    return load_amplitude_law(path)
+
+
 def config2_case(cfg: Config2, calibration: ImpactCalibration | None = None) -> SingleJointCase:
     """Single-joint inputs of configuration 2 (module notes).
 
@@ -691,6 +743,9 @@ def config2_case(cfg: Config2, calibration: ImpactCalibration | None = None) -> 
     m_sum = ma_.m_star + mb_.m_star
     f_c = math.sqrt(k_sum / m_sum) / (2.0 * math.pi)
     rho_m = min(ma_.m_star, mb_.m_star) / max(ma_.m_star, mb_.m_star)
+    law = None
+    if cfg.impact_constants == "calibrated" and cfg.amplitude_law:
+        law = calibrated_amplitude_law(cfg.amplitude_law_kind)
     impact = Impact(
         mass_ratio=rho_m,
         f_a=ma_.freq_hz,
@@ -698,6 +753,8 @@ def config2_case(cfg: Config2, calibration: ImpactCalibration | None = None) -> 
         restitution=cfg.restitution,
         calibration=calibration,
         name="impact",
+        amplitude_law=law,
+        pair=(ma_.m_star, ma_.freq_hz, mb_.m_star, mb_.freq_hz),
     )
     system = TwoCantilever(
         m1=ma_.m_star,
@@ -706,7 +763,13 @@ def config2_case(cfg: Config2, calibration: ImpactCalibration | None = None) -> 
         f2=mb_.freq_hz,
         eps=cfg.eps,
         restitution=cfg.restitution,
-        damping_ratio=reference_damping_ratio(cfg.delta_sl),
+        # delta_SL is the decrement of the structure in contact (the pinned beam: the
+        # stuck pair, Sec. III); viscous c_i = 2 zeta m_i w_i per tip gives the pair the
+        # ratio zeta (m_a w_a + m_b w_b) / (M w_c) (0.98 zeta here), so scale it back
+        damping_ratio=reference_damping_ratio(cfg.delta_sl)
+        * m_sum
+        * f_c
+        / (ma_.m_star * ma_.freq_hz + mb_.m_star * mb_.freq_hz),
     )
     params = {
         "configuration": 2,
@@ -726,14 +789,26 @@ def config2_case(cfg: Config2, calibration: ImpactCalibration | None = None) -> 
         "mass_ratio": rho_m,
         "impact_calibration": calibration.to_dict(),
         "decrement_gradient_m_s": impact.gradient(cfg.eps),
+        "amplitude_law": None if law is None else law.source,
     }
     notes = (
         "dimensions are ours: Fig. 13 of the paper is missing; the pin is off centre so "
         "that f_a != f_b (identical halves give no impact by Eq. 28)",
         "reference coordinate: mass centre of the two tips; peak = a (the clearance is "
         "in the relative coordinate)",
-        "f = f0 = f1 = stuck pair's frequency sqrt((k_a + k_b)/(m_a + m_b))/(2 pi) (Sec. III)",
+        "f = f0 = f1 = stuck pair's frequency sqrt((k_a + k_b)/(m_a + m_b))/(2 pi) (Sec. III)"
+        + ("" if law is None else ", times the amplitude law's frequency ratio"),
         f"Eq. (28) constants: {calibration.source}",
+    ) + (
+        ()
+        if law is None
+        else (
+            "amplitude law (jointnet's extension of Eqs. 27-29, docs/theory.md): "
+            f"decrement per cycle eps q G(s) and f = f1 (1 - q eps H(s)/a); {law.source}",
+            "structural loss taken at the cycle's mean amplitude (as Eq. 32 takes the "
+            "impact loss); the reference's per-tip damping is scaled so that the stuck "
+            "pair decays by delta_SL per cycle",
+        )
     )
     return SingleJointCase(
         name="config2",
@@ -752,6 +827,7 @@ def config2_case(cfg: Config2, calibration: ImpactCalibration | None = None) -> 
         reference_system=system,
         parameters=MappingProxyType(params),
         notes=notes,
+        structural_at_mean=law is not None,
     )
 
 
@@ -822,6 +898,7 @@ def predict_case(case: SingleJointCase) -> SingleJointDecay:
         delta_sl=case.delta_sl,
         n_cycles=case.n_cycles,
         a_floor=case.a_floor,
+        structural_at_mean=case.structural_at_mean,
     )
 
 
