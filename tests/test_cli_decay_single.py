@@ -233,3 +233,42 @@ def test_subprocess_exit_code(tmp_path: Path) -> None:
     )
     assert p.returncode == 2, p.stderr
     assert "restitution" in p.stderr
+
+
+def test_amplitude_law_meets_config2_criterion_from_the_cli(tmp_path, capsys):
+    """Issue 2's done-when through the user's command: with the tabulated amplitude law the
+    config-2 envelope stays within 5 % and the frequency within 0.5 % of the simulation."""
+    from jointnet.cli import main
+
+    assert (
+        main(
+            [
+                "decay-single",
+                "--example",
+                "config2",
+                "--amplitude-law",
+                "--reference",
+                "--no-plot",
+                "--json",
+                "-o",
+                str(tmp_path),
+            ]
+        )
+        == 0
+    )
+    out = json.loads(capsys.readouterr().out)
+    cmp = out["reference"]
+    assert cmp["down_to"] == 0.1
+    # the done-when bounds themselves (issue 2), not loosened
+    assert cmp["max_envelope_error"] < 0.05
+    assert cmp["max_freq_error"] < 0.005
+
+
+def test_amplitude_law_only_for_config2(tmp_path, capsys):
+    from jointnet.cli import main
+
+    code = main(
+        ["decay-single", "--example", "config1-constricted", "--amplitude-law", "-o", str(tmp_path)]
+    )
+    assert code == 2
+    assert "--amplitude-law" in capsys.readouterr().err

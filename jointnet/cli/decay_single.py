@@ -76,6 +76,12 @@ def add_args(parser: argparse.ArgumentParser) -> None:
         help="constants of Eq. (28) (default: calibrated, jointnet/data/impact_calibration.json)",
     )
     c.add_argument("--calibration", type=Path, help="an impact calibration JSON file")
+    c.add_argument(
+        "--amplitude-law",
+        action="store_true",
+        help="config2: the amplitude-dependent impact law tabulated from the two-cantilever "
+        "simulation (docs/calibration.md) instead of the constant C of Eq. (28)",
+    )
     c.add_argument("--cycles", type=int, help="at most this many cycles")
     c.add_argument("--reference", action="store_true", help="also run the time-domain reference")
     c.add_argument("--no-plot", action="store_true", help="skip the PNG plots")
@@ -129,6 +135,8 @@ def build_case(args: argparse.Namespace) -> Any:
             f"(--{explicit[0].replace('_', '-')})",
             item="--example",
         )
+    if args.amplitude_law and args.example != "config2":
+        raise InputError("only for --example config2", item="--amplitude-law")
     if args.example:
         name = args.example
         if args.theta0 is not None and name != "config1-small-clearance":
@@ -149,6 +157,7 @@ def build_case(args: argparse.Namespace) -> Any:
         else:
             over["restitution"] = args.restitution
             over["impact_constants"] = args.impact_constants
+            over["amplitude_law"] = True if args.amplitude_law else None
         cfg = example_config(name, **over)
         cal = _calibration(args) if name == "config2" else None
         case = case_from_config(cfg, cal)
