@@ -1,0 +1,306 @@
+"""``jointnet run MODEL -o DIR``: the whole-structure decay and mode-switch history.
+
+For each mode in ``analysis.decay_modes`` (or ``--mode``): the contact and noncontact
+modes of the joints (:func:`jointnet.reduction.joint_modes`), the mode's force law and
+losses (:func:`jointnet.decay.structure.decay_input`) and the cycle stepping
+(:func:`jointnet.decay.structure.step_decay`). Prints a summary table and writes into
+DIR (all atomically):
+
+- ``decay.csv``: one row per cycle and mode (time, peak, frequency, loss factors,
+  decrements, joints in contact);
+- ``joints.csv``: one row per joint and mode (clearance, eps_ref, share of the loss,
+  when it stops making contact);
+- ``summary.json``: the summary printed on the terminal;
+- per mode ``envelope_modeN.png``, ``log_decrement_modeN.png``,
+  ``frequency_modeN.png``, ``contact_timeline_modeN.png``, ``loss_share_modeN.png``.
+
+``--example NAME`` instead of MODEL writes the bundled example into ``DIR/model`` and
+runs it. ``--json`` prints the summary and the per-cycle arrays on stdout.
+``docs/decay.md`` says how to read every output.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from jointnet.errors import InputError
+
+HELP = "predict the free decay, frequency history and joint mode switches of a structure"
+
+
+def add_args(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("model", nargs="?", type=Path, help="model file (TOML)")
+    parser.add_argument(
+        "-o", "--out", type=Path, default=None, help="output folder (default: ./run-<model>)"
+    )
+    parser.add_argument(
+        "--example",
+        default=None,
+        metavar="NAME",
+        help="run a bundled example (written to OUT/model) instead of MODEL",
+    )
+    parser.add_argument(
+        "--mode",
+        type=int,
+        action="append",
+        default=None,
+        help="1-based mode to predict (repeatable; default analysis.decay_modes)",
+    )
+    parser.add_argument(
+        "--amplitude",
+        type=float,
+        default=None,
+        help="initial peak of the reference DOF in SI units (m or rad; default analysis.amplitude)",
+    )
+    parser.add_argument(
+        "--cycles",
+        type=int,
+        default=None,
+        help="maximum number of cycles (default analysis.cycles)",
+    )
+    parser.add_argument(
+        "--top", type=int, default=10, help="joints listed as dominating the loss (default 10)"
+    )
+    parser.add_argument(
+        "--exact",
+        action="store_true",
+        help="full eigen re-solves instead of the Ritz reduction (slow)",
+    )
+    parser.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+
+
+@dataclass(frozen=True)
+class Options:
+    model: Path | None
+    example: str | None
+    out: Path
+    modes: tuple[int, ...] | None
+    amplitude: float | None
+    cycles: int | None
+    top: int
+    exact: bool
+    plots: bool
+
+
+def options(args: argparse.Namespace) -> Options:
+    """Check the command-line options (bad values are InputError, exit code 2)."""
+    if (args.model is None) == (args.example is None):
+        raise InputError("give a MODEL file or --example NAME (one of them)", item="MODEL")
+    if args.model is not None and not Path(args.model).is_file():
+        raise InputError("no such file", file=str(args.model))
+    if args.amplitude is not None and not args.amplitude > 0:
+        raise InputError(f"must be > 0, got {args.amplitude}", item="--amplitude")
+    if args.cycles is not None and args.cycles < 1:
+        raise InputError(f"must be at least 1, got {args.cycles}", item="--cycles")
+    if args.mode is not None and any(m < 1 for m in args.mode):
+        raise InputError("modes are numbered from 1", item="--mode")
+    if args.top < 0:
+        raise InputError(f"must be >= 0, got {args.top}", item="--top")
+    stem = args.example if args.example is not None else Path(args.model).stem
+    out = args.out if args.out is not None else Path(f"run-{stem}")
+    if out.exists() and not out.is_dir():
+        raise InputError("exists and is not a folder", item=f"-o {out}")
+    return Options(
+        model=None if args.model is None else Path(args.model),
+        example=args.example,
+        out=out,
+        modes=None if args.mode is None else tuple(dict.fromkeys(args.mode)),
+        amplitude=args.amplitude,
+        cycles=args.cycles,
+        top=args.top,
+        exact=args.exact,
+        plots=not args.no_plots,
+    )
+
+
+def model_path(opts: Options) -> Path:
+    """The model file: MODEL, or the example written into ``OUT/model``."""
+    if opts.example is None:
+        assert opts.model is not None
+        return opts.model
+    from jointnet.examples_data import write_example
+
+    return write_example(opts.example, opts.out / "model", force=True)["model"]
+
+
+def solve(model: Any, opts: Options) -> list[Any]:
+    """Every requested mode's decay, as :class:`jointnet.report.decay_writers.ModeResult`."""
+    from jointnet.decay.structure import decay_input, step_decay
+    from jointnet.reduction import joint_modes
+    from jointnet.report.decay_writers import ModeResult
+
+    an = model.analysis
+    modes = opts.modes if opts.modes is not None else tuple(an.decay_modes)
+    cycles = int(opts.cycles if opts.cycles is not None else an.cycles)
+    results = []
+    for mode in modes:
+        jm = joint_modes(model, mode, exact=opts.exact)
+        inp = decay_input(model, jm, mode)
+        amp = opts.amplitude if opts.amplitude is not None else an.amplitude
+        note = ""
+        if amp is None:
+            fin = inp.eps_ref[np.isfinite(inp.eps_ref) & (inp.eps_ref > 0)]
+            if not fin.size:
+                raise InputError(
+                    "needs the initial peak of the reference DOF (--amplitude)",
+                    item="analysis.amplitude",
+                )
+            # every joint in contact at the start: the whole mode-switch history shows
+            amp = 3.0 * float(fin.max())
+            note = "analysis.amplitude not given: 3 x the largest eps_ref (all joints in contact)"
+        decay = step_decay(inp, float(amp), cycles=cycles, peak_floor=an.amplitude_floor)
+        f0 = np.full(inp.n_joints, np.nan)
+        mac = np.full(inp.n_joints, np.nan)
+        pos = {name: p for p, name in enumerate(jm.names)}
+        for j, name in enumerate(inp.names):
+            if name in pos:
+                f0[j] = jm.f_noncontact[pos[name]]
+                mac[j] = jm.mac[pos[name]]
+        kinds = {jt.name: model.joint_types[jt.type].kind for jt in model.joints}
+        results.append(ModeResult(decay, inp, f0, mac, note, tuple(kinds[n] for n in inp.names)))
+    return results
+
+
+def summary(model: Any, path: Path, results: list[Any], opts: Options) -> dict[str, Any]:
+    """The machine-readable summary (also ``summary.json``)."""
+    from jointnet.report.decay_writers import mode_summary
+
+    ref = model.analysis.reference
+    return {
+        "model": str(path),
+        "title": model.title,
+        "example": opts.example,
+        "reference": None
+        if ref is None
+        else {
+            "node": int(model.node_ids[ref.node]),
+            "dof": ("ux", "uy", "uz", "rx", "ry", "rz")[ref.dof],
+        },
+        "modes": [mode_summary(r, top=opts.top) for r in results],
+    }
+
+
+def write(opts: Options, results: list[Any], summ: dict[str, Any]) -> list[Path]:
+    """Write the tables, the summary and the plots into ``opts.out``."""
+    from jointnet.report import decay_writers as w
+
+    out = opts.out
+    files = [
+        w.write_decay_csv(out / "decay.csv", results),
+        w.write_joints_csv(out / "joints.csv", results),
+        w.write_summary_json(out / "summary.json", summ),
+    ]
+    if opts.plots:
+        from jointnet.report import structure_plots as sp
+
+        for r in results:
+            m = r.decay.mode
+            files.append(sp.plot_envelope(out / f"envelope_mode{m}.png", r))
+            files.append(sp.plot_log_decrement(out / f"log_decrement_mode{m}.png", r))
+            files.append(sp.plot_frequency(out / f"frequency_mode{m}.png", r))
+            files.append(sp.plot_contact_timeline(out / f"contact_timeline_mode{m}.png", r))
+            files.append(sp.plot_loss_share(out / f"loss_share_mode{m}.png", r))
+    return files
+
+
+def _length(x: float | None, unit: str) -> str:
+    if x is None:
+        return "-"
+    return f"{x * 1e3:.4g} mm" if unit == "m" else f"{x:.4g} rad"
+
+
+def _time(x: float | None) -> str:
+    return "not reached" if x is None else f"{x:.4g} s"
+
+
+def text(summ: dict[str, Any], files: list[Path]) -> str:
+    """The terminal summary."""
+    ref = summ["reference"]
+    unit = "rad" if ref and ref["dof"].startswith("r") else "m"
+    lines = [f"jointnet run: {summ['model']}" + (f"  ({summ['title']})" if summ["title"] else "")]
+    if ref:
+        lines.append(f"reference DOF: node {ref['node']} {ref['dof']}")
+    for m in summ["modes"]:
+        ff = m["f_floating_hz"]
+        lines += [
+            "",
+            f"mode {m['mode']}: all joints in contact {m['f_contact_hz']:.4g} Hz, all floating "
+            + (f"{ff:.4g} Hz" if ff > 0 else "0 Hz (a mechanism)")
+            + f"; {m['n_joints']} joints with losses",
+            f"  start peak {_length(m['peak0_m'], unit)}"
+            + (f"  [{m['amplitude_note']}]" if m["amplitude_note"] else "")
+            + f", {m['joints_in_contact_at_start']} joints in contact",
+            f"  {m['n_cycles']} cycles ({_reason(m['stop_reason'])}), "
+            f"end peak {_length(m['peak_end_m'], unit)} at {m['t_end_s']:.4g} s",
+            f"  frequency: first cycle {m['freq_first_hz']:.4g} Hz, "
+            f"last {m['freq_last_hz']:.4g} Hz",
+            f"  time to 50 % of the start peak: {_time(m['t_50_s'])}, "
+            f"to 10 %: {_time(m['t_10_s'])}",
+            f"  {m['joints_switched']} joints stopped making contact",
+            "  loss by mechanism: "
+            + ", ".join(f"{k} {100 * v:.1f} %" for k, v in m["loss_share_by_mechanism"].items()),
+        ]
+        if m["dominant_joints"]:
+            lines.append("  joints that dominate the loss:")
+            width = max(len(j["joint"]) for j in m["dominant_joints"])
+            lines.append(
+                f"    {'joint':<{width}}  {'kind':<15}  {'share':>7}  {'eps_ref':>11}"
+                "  stops contact"
+            )
+            for j in m["dominant_joints"]:
+                lines.append(
+                    f"    {j['joint']:<{width}}  {j['kind']:<15}  {100 * j['loss_share']:6.2f} %"
+                    f"  {_length(j['eps_ref_m'], unit):>11}  "
+                    + (
+                        "still in contact"
+                        if j["switch_t_s"] is None
+                        else f"{j['switch_t_s']:.4g} s"
+                    )
+                )
+    if files:
+        lines += [
+            "",
+            f"wrote {len(files)} files into {files[0].parent}: " + ", ".join(p.name for p in files),
+        ]
+    return "\n".join(lines) + "\n"
+
+
+def _reason(r: str) -> str:
+    return {
+        "ended": "ended: the motion in contact dissipated",
+        "cycles": "cycle limit",
+        "t_end": "time limit",
+        "peak_floor": "amplitude floor",
+        "no_loss": "no joint in contact and no damping left",
+        "max_cycles": "cycle limit",
+    }.get(r, r)
+
+
+def run(args: argparse.Namespace) -> int:
+    from jointnet.cli import emit_json
+    from jointnet.io import load
+    from jointnet.report.decay_writers import per_cycle_json
+
+    opts = options(args)
+    path = model_path(opts)
+    model = load(path)
+    results = solve(model, opts)
+    summ = summary(model, path, results, opts)
+    files = write(opts, results, summ)
+    if args.json:
+        emit_json(
+            {
+                **summ,
+                "files": [str(p) for p in files],
+                "cycles": [per_cycle_json(r) for r in results],
+            }
+        )
+    else:
+        sys.stdout.write(text(summ, files))
+    return 0

@@ -1,0 +1,9 @@
+"""Per-joint contact / noncontact modes by modal reduction (physics.md §2, items 1-4).
+
+>>> from jointnet.reduction import joint_modes, nested_states
+"""
+
+from jointnet.reduction.joint_modes import JointModes, joint_modes
+from jointnet.reduction.nested import NestedStates, nested_states
+
+__all__ = ["JointModes", "joint_modes", "NestedStates", "nested_states"]

@@ -1,0 +1,245 @@
+"""Nested release states: the slopes of the mode's piecewise-linear force law (physics.md §2.4).
+
+Sort the joints by ``eps_ref`` descending. While the reference amplitude lies between
+the s-th and (s+1)-th breakpoint, the ``s`` joints with the largest ``eps_ref`` are
+still floating and the rest are in contact: state ``s`` releases exactly those. State 0
+is the contact state. Each state's frequency and modal stiffness in the reference
+coordinate come from the same Ritz machinery with all the floating joints' static
+vectors at once,
+
+.. math::
+
+    V_s = [\\Phi, \\Psi_{S_1 \\cup \\dots \\cup S_s}], \\qquad
+    k^*_s = \\theta_s \\frac{\\phi_s^T M \\phi_s}{\\phi_s(\\mathrm{ref})^2}
+
+with the full ``Psi^T K0 Psi`` and ``Psi^T M Psi`` computed once and sliced. The mode
+is followed from state to state by MAC (each state against the previous one), so it is
+the same physical mode all along the force law.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from jointnet.fe import with_contact
+from jointnet.model import Model
+from jointnet.reduction.basis import eig_lowest, zero_modes
+from jointnet.reduction.joint_modes import (
+    MECHANISM_RTOL,
+    REF_TOL,
+    JointModes,
+    _reference_row,
+    contact_vector,
+    joint_modes,
+)
+from jointnet.reduction.ritz import small_eig, track
+
+__all__ = ["NestedStates", "nested_states"]
+
+
+@dataclass(frozen=True)
+class NestedStates:
+    """Frequencies and modal stiffnesses of the nested release states.
+
+    Attributes
+    ----------
+    order : ndarray of int, shape (J,)
+        Joint indices (into ``model.joints``) by ``eps_ref`` descending.
+    names : tuple of str, length J
+    eps_ref : ndarray, shape (J,)
+        The breakpoints, descending, m (or rad).
+    freq_hz : ndarray, shape (J + 1,)
+        State s (s joints floating) frequency, Hz; ``freq_hz[0]`` is the contact one.
+    m_star, k_star : ndarray, shape (J + 1,)
+        Modal mass and stiffness in the reference coordinate (kg, N/m).
+    mac_previous : ndarray, shape (J + 1,)
+        MAC of each state's mode against the previous state's (1 for state 0).
+    mac_contact : ndarray, shape (J + 1,)
+        MAC against the contact mode.
+    mechanism, floating : ndarray of bool, shape (J + 1,)
+        As in :class:`jointnet.reduction.JointModes`, per state.
+    n_zero : ndarray of int, shape (J + 1,)
+        Zero-frequency modes of each state (rigid-body modes and mechanisms).
+    exact : bool
+    """
+
+    order: np.ndarray
+    names: tuple[str, ...]
+    eps_ref: np.ndarray
+    freq_hz: np.ndarray
+    m_star: np.ndarray
+    k_star: np.ndarray
+    mac_previous: np.ndarray
+    mac_contact: np.ndarray
+    mechanism: np.ndarray
+    floating: np.ndarray
+    n_zero: np.ndarray
+    exact: bool
+
+
+def _frozen(a):
+    a = np.ascontiguousarray(a)
+    a.setflags(write=False)
+    return a
+
+
+def nested_states(
+    jm: JointModes | Model,
+    mode: int = 1,
+    *,
+    exact: bool = False,
+    n_base: int | None = None,
+    mech_rtol: float = MECHANISM_RTOL,
+) -> NestedStates:
+    """Each nested release state's tracked frequency and modal stiffness (module notes).
+
+    .. math::
+
+        K_{V_s} y = \\theta M_{V_s} y, \\quad f_s = \\sqrt{\\theta_s} / 2\\pi
+
+    Parameters
+    ----------
+    jm : JointModes or Model
+        From :func:`jointnet.reduction.joint_modes` (reduced, for its basis and
+        ``eps_ref``), or a model (solved here for ``mode``).
+    mode : int
+        1-based elastic contact mode, used only when ``jm`` is a model.
+    exact : bool
+        Full re-solves per state instead of the Ritz solve.
+    n_base : int, optional
+        Passed to :func:`joint_modes` when ``jm`` is a model.
+    mech_rtol : float
+
+    Returns
+    -------
+    NestedStates
+
+    Notes
+    -----
+    Cost (reduced): ``Psi^T K0 Psi`` and ``Psi^T M Psi`` once, O(nnz(K) k + n k^2), then
+    O((m + |S_s|)^3) per state. Exact: one factorisation and eigensolve per state.
+
+    Examples
+    --------
+    >>> from jointnet.reduction._examples import configuration_1
+    >>> ns = nested_states(configuration_1(n_el=10))
+    >>> ns.freq_hz.shape, bool(ns.floating[1])
+    ((2,), True)
+    """
+    if not isinstance(jm, JointModes) or jm.basis is None:
+        model = jm if isinstance(jm, Model) else jm.system.model
+        jm = joint_modes(model, mode, n_base=n_base, sides=False, mech_rtol=mech_rtol)
+    b = jm.basis
+    system = jm.system
+    cs = system.clearance
+    order_p = np.argsort(-jm.eps_ref, kind="stable")
+    J = order_p.size
+    elastic = np.flatnonzero(~b.zero)
+    coef = np.asarray(jm.contact_coef)
+    lam_c = float(b.lam @ coef**2)
+    n_zero = int(np.count_nonzero(b.zero))
+    t = _reference_row(system, jm.reference)
+    r_c = float(t @ (b.Phi @ coef))
+
+    freq = np.zeros(J + 1)
+    mstar = np.zeros(J + 1)
+    kstar = np.zeros(J + 1)
+    mac_prev = np.ones(J + 1)
+    mac_con = np.ones(J + 1)
+    mech = np.zeros(J + 1, bool)
+    floating = np.zeros(J + 1, bool)
+    zeros = np.zeros(J + 1, int)
+    zeros[0] = n_zero
+    freq[0] = jm.f_contact
+    mstar[0] = jm.m_star_contact
+    kstar[0] = jm.k_star_contact
+
+    def normalise(r):
+        ok = jm.reference is not None and abs(r) > REF_TOL * abs(r_c)
+        return (1.0 / r**2) if ok else 1.0
+
+    if exact:
+        # The exact solve of state s asks for as many modes as the reduced one found
+        # zero-frequency modes, plus the basis' m: the followed mode must be among them.
+        red = nested_states(jm, exact=False, mech_rtol=mech_rtol)
+        n_zero_red = red.n_zero
+        sig = -1e-4 * float(b.lam[elastic[0]])
+        lamx, Xc, _ = eig_lowest(system.K, system.M, b.m, sig)
+        zc = zero_modes(system.K, lamx, Xc)
+        lam_c, coef_x = contact_vector(lamx, zc, t @ Xc, jm.mode)
+        q_c = Xc @ coef_x
+        n_zero = int(np.count_nonzero(zc))
+        freq[0] = np.sqrt(lam_c) / (2 * np.pi)
+        m0 = normalise(float(t @ q_c))
+        mstar[0], kstar[0] = m0, lam_c * m0
+        prev = q_c
+        contact = np.ones(cs.k, bool)
+        for s in range(1, J + 1):
+            contact[jm.entries[order_p[s - 1]]] = False
+            K = with_contact(system, contact).K
+            n_want = min(b.m + int(n_zero_red[s]), system.n - 2)
+            theta, X, _ = eig_lowest(K, system.M, n_want, sig)
+            Mp = system.M @ prev
+            c = X.T @ Mp / np.sqrt(prev @ Mp)
+            tr = track(theta, X, c, lam_c, n_zero, mech_rtol)
+            zeros[s] = int(np.count_nonzero(theta <= mech_rtol * lam_c))
+            mac_con[s] = float((tr.y @ (system.M @ q_c)) ** 2)
+            mac_prev[s] = tr.mac
+            mstar[s] = normalise(float(t @ tr.y))
+            kstar[s] = tr.theta * mstar[s]
+            freq[s] = np.sqrt(tr.theta) / (2 * np.pi)
+            mech[s], floating[s] = tr.mechanism, tr.floating
+            prev = tr.y
+    else:
+        S_all = np.concatenate([jm.entries[p] for p in order_p]) if J else np.zeros(0, int)
+        cols_all = np.concatenate([b.columns(jm.entries[p]) for p in order_p]) if J else S_all
+        Ps = b.Psi[:, cols_all]
+        KPs, MPs = b.products(cols_all)
+        SKS = Ps.T @ KPs
+        SMS = Ps.T @ MPs
+        rows_all = np.hstack([b.row_Phi[S_all], b.row_Psi[S_all][:, cols_all]])
+        tv_all = np.concatenate([t @ b.Phi, t @ Ps])
+        m = b.m
+        prev = coef.copy()
+        ns = 0
+        for s in range(1, J + 1):
+            ns += jm.entries[order_p[s - 1]].size
+            nc = ns * b.n_blocks
+            d = m + nc
+            S = S_all[:ns]
+            C = cols_all[:nc]
+            Kv = np.block([[b.PKP, b.PKS[:, C]], [b.PKS[:, C].T, SKS[:nc, :nc]]])
+            Mv = np.block([[b.PMP, b.PMS[:, C]], [b.PMS[:, C].T, SMS[:nc, :nc]]])
+            rows = rows_all[:ns, :d]
+            Kv = Kv + (rows.T * b.dk[S]) @ rows
+            Kv, Mv = 0.5 * (Kv + Kv.T), 0.5 * (Mv + Mv.T)
+            theta, X = small_eig(Kv, Mv)
+            pv = np.zeros(d)
+            pv[: prev.size] = prev
+            Mp = Mv @ pv
+            c = X.T @ Mp / np.sqrt(pv @ Mp)
+            tr = track(theta, X, c, lam_c, n_zero, mech_rtol)
+            zeros[s] = int(np.count_nonzero(theta <= mech_rtol * lam_c))
+            mac_con[s] = float(tr.y @ (Mv[:, :m] @ coef)) ** 2
+            mac_prev[s] = tr.mac
+            mstar[s] = normalise(float(tv_all[:d] @ tr.y))
+            kstar[s] = tr.theta * mstar[s]
+            freq[s] = np.sqrt(tr.theta) / (2 * np.pi)
+            mech[s], floating[s] = tr.mechanism, tr.floating
+            prev = tr.y
+    return NestedStates(
+        order=_frozen(jm.joints[order_p]),
+        names=tuple(jm.names[p] for p in order_p),
+        eps_ref=_frozen(jm.eps_ref[order_p]),
+        freq_hz=_frozen(freq),
+        m_star=_frozen(mstar),
+        k_star=_frozen(kstar),
+        mac_previous=_frozen(mac_prev),
+        mac_contact=_frozen(mac_con),
+        mechanism=_frozen(mech),
+        floating=_frozen(floating),
+        n_zero=_frozen(zeros),
+        exact=bool(exact),
+    )
