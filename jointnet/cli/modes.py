@@ -7,7 +7,10 @@ Writes into DIR (all atomically):
   mass-normalised mode has modal mass 1);
 - ``modes.json``: the same and the zero-frequency modes named, the reference, the shift;
 - ``modes.vtu``: every mode shape as point data ``mode_01``, ``mode_01_rotation``, ...;
-- ``mode_shapes.png``: the first modes in 3D.
+- ``mode_shapes.png``: the first modes in 3D;
+- with ``--joints``: the mode-switch study of :mod:`jointnet.cli.joints_study`
+  (``joints.csv``, ``joint_states.csv``, ``joint_shapes.vtu``, two PNGs; ``--json``
+  adds it under ``joint_study``).
 
 The handler is split into option parsing, solving and writing so that options
 (``--joints``, ``--exact``) can be added without touching the rest.
@@ -40,6 +43,9 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--no-plot", action="store_true", help="skip mode_shapes.png")
     parser.add_argument("--no-vtu", action="store_true", help="skip modes.vtu")
+    from jointnet.cli.joints_study import add_joint_args
+
+    add_joint_args(parser)  # --joints, --exact, --mode: the mode-switch study
 
 
 @dataclass(frozen=True)
@@ -161,14 +167,25 @@ def write_outputs(modes: Any, opts: Options) -> dict[str, Path]:
 
 
 def run(args: argparse.Namespace) -> int:
+    from jointnet.cli.joints_study import check_joint_args
+
     opts = options(args)
+    check_joint_args(args)
     modes = solve(opts)
     files = write_outputs(modes, opts)
+    study = None
+    if getattr(args, "joints", False):
+        from jointnet.cli.joints_study import run_joint_study
+
+        study = run_joint_study(args, modes.system.model, opts.out)
+        files.update({k: Path(v) for k, v in study["files"].items()})
     if args.json:
         from jointnet.cli import emit_json
 
         result = summary(modes, opts)
         result["files"] = {k: str(v) for k, v in files.items()}
+        if study is not None:
+            result["joint_study"] = study
         emit_json(result)
         return 0
     print(f"{opts.model}: {modes.shapes.shape[0]} DOFs, {modes.n_modes} modes")
@@ -180,5 +197,9 @@ def run(args: argparse.Namespace) -> int:
         )
     for m in modes.mechanisms:
         print(f"mode {m.mode + 1}: {m.description}")
+    if study is not None:
+        from jointnet.cli.joints_study import text_summary
+
+        print("\n".join(text_summary(study)))
     print("wrote " + ", ".join(str(p) for p in files.values()))
     return 0

@@ -1,0 +1,180 @@
+"""Plots of a mode-switch study: frequency drop per joint, frequency vs floating joints.
+
+Both take plain arrays (from :class:`jointnet.reduction.JointModes` and
+:class:`jointnet.reduction.NestedStates`) and write through
+:func:`jointnet._atomic.save_figure` (matplotlib, Agg backend).
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+
+from jointnet._atomic import save_figure
+
+__all__ = ["frequency_drop_percent", "plot_frequency_drop", "plot_floating_frequency"]
+
+
+def frequency_drop_percent(f_contact: float, f_noncontact: np.ndarray) -> np.ndarray:
+    """Frequency drop when a joint floats, percent of the contact frequency.
+
+    .. math::
+
+        \\Delta f\\,[\\%] = 100 \\, \\frac{f_1 - f_{0,j}}{f_1}
+
+    Parameters
+    ----------
+    f_contact : float
+        Contact frequency ``f1``, Hz.
+    f_noncontact : ndarray, shape (J,)
+        Noncontact frequency ``f0`` of each joint released alone, Hz.
+
+    Returns
+    -------
+    ndarray, shape (J,)
+        Percent; 100 for a joint that floats as a mechanism (``f0 = 0``).
+
+    Examples
+    --------
+    >>> frequency_drop_percent(10.0, np.array([9.0, 0.0])).tolist()
+    [10.0, 100.0]
+    """
+    f0 = np.asarray(f_noncontact, dtype=float)
+    return 100.0 * (float(f_contact) - f0) / float(f_contact)
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def plot_frequency_drop(
+    path: str | os.PathLike[str],
+    names: list[str] | tuple[str, ...],
+    drop_percent: np.ndarray,
+    *,
+    mechanism: np.ndarray | None = None,
+    switch_amplitude: np.ndarray | None = None,
+    title: str = "",
+    max_bars: int = 60,
+) -> Path:
+    """Bar chart of the frequency drop per joint, in the order given (switching order).
+
+    Parameters
+    ----------
+    path : str or PathLike
+        Target image (``.png``).
+    names : sequence of str, length J
+        Joint names.
+    drop_percent : ndarray, shape (J,)
+        From :func:`frequency_drop_percent`, percent.
+    mechanism : ndarray of bool, shape (J,), optional
+        Joints whose release makes a mechanism: drawn in another colour.
+    switch_amplitude : ndarray, shape (J,), optional
+        Switching amplitude of each joint, m (shown on a second axis as points).
+    title : str
+    max_bars : int
+        Only the first ``max_bars`` joints are drawn (the rest are counted in the title).
+
+    Returns
+    -------
+    Path
+    """
+    plt = _pyplot()
+    drop = np.asarray(drop_percent, dtype=float)
+    n = min(drop.size, int(max_bars))
+    mech = np.zeros(drop.size, bool) if mechanism is None else np.asarray(mechanism, bool)
+    x = np.arange(n)
+    fig, ax = plt.subplots(figsize=(max(6.0, 0.22 * n + 2.0), 4.2))
+    colours = np.where(mech[:n], "tab:red", "tab:blue")
+    ax.bar(x, drop[:n], color=colours)
+    ax.set_xticks(x)
+    ax.set_xticklabels([str(s) for s in list(names)[:n]], rotation=90, fontsize=6)
+    ax.set_ylabel("frequency drop when floating (%)")
+    ax.set_xlabel("joint, in switching order (largest switching amplitude first)")
+    more = f" (first {n} of {drop.size})" if n < drop.size else ""
+    ax.set_title((title + more) or f"{drop.size} joints", fontsize=10)
+    if switch_amplitude is not None:
+        amp = np.asarray(switch_amplitude, dtype=float)[:n]
+        ax2 = ax.twinx()
+        ok = np.isfinite(amp) & (amp > 0)
+        ax2.plot(x[ok], amp[ok], "k.", markersize=4)
+        if ok.any():
+            ax2.set_yscale("log")
+        ax2.set_ylabel("switching amplitude (m), dots")
+    if mech[:n].any():
+        from matplotlib.patches import Patch
+
+        ax.legend(
+            handles=[
+                Patch(color="tab:blue", label="elastic"),
+                Patch(color="tab:red", label="mechanism"),
+            ],
+            fontsize=8,
+            loc="upper right",
+        )
+    fig.tight_layout()
+    try:
+        return save_figure(fig, path, dpi=110)
+    finally:
+        plt.close(fig)
+
+
+def plot_floating_frequency(
+    path: str | os.PathLike[str],
+    freq_hz: np.ndarray,
+    eps_ref: np.ndarray | None = None,
+    *,
+    title: str = "",
+) -> Path:
+    """Frequency of the mode against the number of floating joints (nested states).
+
+    Parameters
+    ----------
+    path : str or PathLike
+    freq_hz : ndarray, shape (J + 1,)
+        Frequency of state ``s`` (``s`` joints floating, ``s = 0``: all in contact), Hz.
+    eps_ref : ndarray, shape (J,), optional
+        Breakpoints (descending switching amplitudes), m: the amplitude below which
+        state ``s + 1`` holds, plotted on a second panel.
+    title : str
+
+    Returns
+    -------
+    Path
+    """
+    plt = _pyplot()
+    f = np.asarray(freq_hz, dtype=float)
+    s = np.arange(f.size)
+    panels = 2 if eps_ref is not None and np.size(eps_ref) else 1
+    fig, axes = plt.subplots(1, panels, figsize=(5.0 * panels, 3.8), squeeze=False)
+    ax = axes[0, 0]
+    ax.step(s, f, where="post", color="tab:blue")
+    ax.plot(s, f, "o", color="tab:blue", markersize=3)
+    ax.set_xlabel("number of floating joints")
+    ax.set_ylabel("frequency (Hz)")
+    ax.set_title(title or "nested release states", fontsize=10)
+    ax.grid(alpha=0.3)
+    if panels == 2:
+        amp = np.asarray(eps_ref, dtype=float)
+        ok = np.isfinite(amp) & (amp > 0)
+        ax = axes[0, 1]
+        # Below amplitude eps_ref[s] the first s + 1 joints float: state s + 1.
+        ax.step(amp[ok], f[1:][ok], where="post", color="tab:green")
+        ax.plot(amp[ok], f[1:][ok], "o", color="tab:green", markersize=3)
+        ax.set_xscale("log")
+        ax.invert_xaxis()
+        ax.set_xlabel("reference amplitude (m), decaying to the right")
+        ax.set_ylabel("frequency of the state below it (Hz)")
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    try:
+        return save_figure(fig, path, dpi=110)
+    finally:
+        plt.close(fig)
