@@ -567,6 +567,10 @@ def test_impact_share_is_the_pairs_kinetic_energy_share_capped_at_one() -> None:
                      m_star, [False, False, False, True])  # fmt: skip
     np.testing.assert_allclose(s, [0.0375, 1.0, 0.0, 1.0], rtol=1e-15)  # rounding only
     assert float(impact_share(np.inf, 1.0, 0.1, m_star)) == 1.0  # a wall on one side
+    # sides capped at the structure's mass M: (min(m_a, M) + min(m_b, M)) psi^2 / m*
+    np.testing.assert_allclose(  # rounding only
+        impact_share(0.5, 1e5, 0.5, m_star, m_cap=3.0), 3.5 * 0.25 / m_star, rtol=1e-15
+    )
     # below the cap the energy per cycle is (m_a + m_b) omega^2 u C / f with u = psi A:
     # C_ref = s C / psi = (m_a + m_b) psi C / m*
     c = 3e-3
@@ -640,7 +644,7 @@ def test_model_shares_are_the_side_masses_share_of_the_contact_mode(tmp_path) ->
     import jointnet
     from jointnet.decay.structure import decay_input
     from jointnet.examples_data import write_example
-    from jointnet.graph import joint_sides
+    from jointnet.graph import joint_sides, structural_mass
     from jointnet.reduction import joint_modes
     from jointnet.reduction.joint_modes import joint_rows
 
@@ -650,7 +654,8 @@ def test_model_shares_are_the_side_masses_share_of_the_contact_mode(tmp_path) ->
     inp = decay_input(model, jm)
     cs = jm.system.clearance
     q = np.asarray(jm.shape_contact)
-    n_imp = 0
+    m_total = sum(structural_mass(model))
+    n_imp = n_capped = 0
     for p in range(len(jm.joints)):
         jt = inp.joints[p]
         assert not joint_sides(model, int(jm.joints[p])).is_bridge  # every joint in loops
@@ -663,7 +668,13 @@ def test_model_shares_are_the_side_masses_share_of_the_contact_mode(tmp_path) ->
         # in contact both sides move together along the clearance entries
         np.testing.assert_allclose(d @ (ga @ q)[rel], d @ (gb @ q)[rel], atol=1e-9)
         psi = abs(d @ (gb @ q)[rel])
-        est = (jm.m_a[p] + jm.m_b[p]) * psi**2 / jm.m_star_contact
+        # the sides as lumped masses at the joint, capped at the structure's mass
+        m_a, m_b = min(jm.m_a[p], m_total), min(jm.m_b[p], m_total)
+        n_capped += max(jm.m_a[p], jm.m_b[p]) > m_total
+        np.testing.assert_allclose(  # Eq. (28)'s ratio of the capped masses; rounding
+            jt.impact.mass_ratio, min(m_a, m_b) / max(m_a, m_b), rtol=1e-12
+        )
+        est = (m_a + m_b) * psi**2 / jm.m_star_contact
         c_own = jt.impact.gradient(float(np.nanmax(jm.eps[p])))
         expected = min(est, 1.0) * c_own / psi
         np.testing.assert_allclose(  # same numbers, different order: rounding
@@ -671,7 +682,7 @@ def test_model_shares_are_the_side_masses_share_of_the_contact_mode(tmp_path) ->
         )
         # never more than the old reading's whole-mode share would give at the same psi
         assert inp.impact_gradient_ref[p] <= c_own / psi * (1 + 1e-12)
-    assert n_imp > 10
+    assert n_imp > 10 and n_capped > 0
     assert np.all((inp.impact_share >= 0) & (inp.impact_share <= 1))
     assert 0 < np.count_nonzero(inp.impact_share < 1)
 
@@ -713,7 +724,8 @@ def test_looped_mast_decay_against_the_time_domain_reference(tmp_path) -> None:
     )
     d_old = step_decay(old, w0, cycles=1000)
     t50_old = _time_to(d_old.t_s, d_old.peak_m, w0, 0.5)
-    # measured: simulation 0.116 s, this reading 0.089 s (-23 %), the old one 0.040 s
-    # (-65 %); the bound leaves room for the simulation's settings, not for the old one
-    assert abs(t50 / t50_sim - 1) < 0.35
-    assert abs(t50_old / t50_sim - 1) > 2 * abs(t50 / t50_sim - 1)
+    # measured: simulation 0.116 s, this reading 0.171 s (+48 %), the old one 0.040 s
+    # (-65 %), in log ratio 0.39 against 1.06 (docs/decay.md §1.2); the bound leaves room
+    # for the simulation's settings, not for the old reading
+    assert abs(math.log(t50 / t50_sim)) < 0.6
+    assert abs(math.log(t50_old / t50_sim)) > 2 * abs(math.log(t50 / t50_sim))

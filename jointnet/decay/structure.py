@@ -21,7 +21,9 @@ reference DOF, m). Cycle ``i`` starts at the peak ``W = W^{i-1}`` (``W^0 = peak0
      joint's amplitude ``u = psi F(W)/k*``) loses ``(m_a + m_b) omega^2 u C / f`` per
      cycle, the two-cantilever law's ``E_pair 2C/(f u)``, and no more than the mode
      holds (``s <= 1``; ``s = 1`` for a bridge, whose sides are the whole structure, as
-     in the paper's configuration 2). Eq. (32) is Eq. (31) for a drop of the
+     in the paper's configuration 2; side masses capped at the structure's). Checked
+     against the time-domain reference in ``docs/decay.md`` §1.2: it is an energy
+     bound, still 5x too lossy on a 6-bay looped mast. Eq. (32) is Eq. (31) for a drop of the
      amplitude by ``C/f`` (Eq. 29): ``4 E_RL = E_I(a_1) - E_I(a_2) = k \bar a\, C/f``,
      where ``k \bar a = dE_I/da`` at the mean amplitude. With ``E_I = V(W)`` the same
      step gives ``4 E_RL_j = F(\bar W)\, D_j`` with ``F = dV/dW`` the force law at the
@@ -191,13 +193,13 @@ class JointDecayInput:
         object.__setattr__(self, "kind", kind)
 
 
-def impact_share(m_a, m_b, psi, m_star, bridge=False) -> np.ndarray:
+def impact_share(m_a, m_b, psi, m_star, bridge=False, m_cap=np.inf) -> np.ndarray:
     r"""Share of the mode's energy that a joint's two sides carry (Eqs. 28-32 in a structure).
 
     .. math::
 
-        s_j = \min\left(1, \frac{(m_a + m_b)\, \psi_j^2}{m^*}\right), \qquad
-        s_j = 1 \text{ for a graph bridge}
+        s_j = \min\left(1, \frac{(\min(m_a, M) + \min(m_b, M))\, \psi_j^2}{m^*}
+        \right), \qquad s_j = 1 \text{ for a graph bridge}
 
     The two-cantilever law (Eqs. 28-32) is a law of the pair: two sides of masses
     ``m_a, m_b`` at the joint, moving together in contact with the joint's amplitude
@@ -209,7 +211,10 @@ def impact_share(m_a, m_b, psi, m_star, bridge=False) -> np.ndarray:
     grow without bound for a side mode that barely moves the joint). Where the joint
     is a bridge the two sides are the two substructures, which together carry all of
     the mode's energy: the share is then exactly 1, as in the paper's configuration 2
-    (where the estimate gives 0.989).
+    (where the estimate gives 0.989). Each side's mass is first capped at ``M``, the
+    structure's mass (``m_cap``): the law's sides are lumped masses at the joint, and an
+    apparent mass above the whole structure's is a side mode that barely moves the
+    joint, not inertia that the impact can engage.
 
     Parameters
     ----------
@@ -223,6 +228,8 @@ def impact_share(m_a, m_b, psi, m_star, bridge=False) -> np.ndarray:
         The contact mode's modal mass in the reference coordinate (kg), > 0.
     bridge : array_like of bool
         The joint is a bridge of the structure's graph.
+    m_cap : float
+        Cap on each side's mass (kg), > 0; default none.
 
     Returns
     -------
@@ -236,8 +243,11 @@ def impact_share(m_a, m_b, psi, m_star, bridge=False) -> np.ndarray:
 
     >>> float(impact_share(0.1, 0.1, 0.5, 0.5))
     0.1
+    >>> float(impact_share(0.1, 1e4, 0.5, 0.5, m_cap=0.3))  # a side mode barely moving it
+    0.2
     """
-    m = np.asarray(m_a, dtype=float) + np.asarray(m_b, dtype=float)
+    cap = float(m_cap)
+    m = np.minimum(np.asarray(m_a, dtype=float), cap) + np.minimum(np.asarray(m_b, float), cap)
     psi = np.asarray(psi, dtype=float)
     with np.errstate(invalid="ignore"):
         est = np.where(psi > 0, m * psi * psi / float(m_star), 0.0)
@@ -1184,7 +1194,8 @@ def decay_input(
       constants), with ``psi`` the joint's motion along its clearance direction in the
       contact mode per unit reference and the share
       ``s = min(1, (m_a + m_b) psi^2 / m*)`` of the mode its sides carry (1 for a graph
-      bridge: the sides are the whole structure), so ``C_ref = s C / psi``
+      bridge: the sides are the whole structure), so ``C_ref = s C / psi``; ``m_a, m_b``
+      (in ``s`` and in ``rho``) capped at the structure's mass
       (:func:`impact_share`). A side held by a support has ``m = inf``: ``rho = 0`` and
       no impact loss, as for the paper's configuration 1 (impact negligible). A joint
       that does not move in the contact mode (``psi = 0``) has no impact loss.
@@ -1259,6 +1270,7 @@ def decay_input(
     gvec = an.gravity
     g = float(np.linalg.norm(gvec)) if gvec is not None else 0.0
     joints: list[JointDecayInput] = []
+    m_total = None
     for p, j in enumerate(np.asarray(jm.joints, dtype=int)):
         joint = model.joints[int(j)]
         jt = model.joint_types[joint.type]
@@ -1288,6 +1300,12 @@ def decay_input(
             and m_b > 0
         ):
             psi = _contact_psi(jm, p)
+            if m_total is None:
+                from jointnet.graph import structural_mass
+
+                m_total = float(sum(structural_mass(model)))
+            # the law's lumped side masses, capped at the structure's (impact_share)
+            m_a, m_b = min(m_a, m_total), min(m_b, m_total)
             if psi > 0:
                 from jointnet.graph import joint_sides
 
