@@ -5,8 +5,9 @@ A square truss mast with one longeron hinge (rotational clearance) and one batte
 (:func:`jointnet.reduction.joint_modes`) does all joints; the full re-solves
 (``exact=True``: a new factorisation and eigensolve per joint) are timed on a random
 sample of joints and extrapolated to all of them (the sample is stated in the output).
-Then the reduced solver's cost per joint is measured against the DOF count, next to the
-cost of one back-substitution with the same factorisation.
+The reduced nested release states (:func:`jointnet.reduction.nested_states`) are timed
+on the same basis. Then the reduced solver's cost per joint is measured against the DOF
+count, next to the cost of one back-substitution with the same factorisation.
 
 Run::
 
@@ -29,7 +30,7 @@ import numpy as np
 
 from jointnet._atomic import write_text
 from jointnet.fe import assemble
-from jointnet.reduction import joint_modes
+from jointnet.reduction import joint_modes, nested_states
 from jointnet.reduction._examples import truss_mast
 from jointnet.reduction.basis import reduced_basis
 from jointnet.reduction.joint_modes import default_n_base
@@ -181,6 +182,15 @@ def main(argv=None) -> int:
                     f"    n_blocks={nb}: reduced {t_nb:6.2f} s, speed-up "
                     f"{t_full_all / t_nb:5.1f} x, f0 error {eb.max():.1e}"
                 )
+        if not sides:
+            # The nested release states (the force law's slopes) on the same basis.
+            t_ns = np.inf
+            for _ in range(args.repeats):
+                t0 = time.perf_counter()
+                nested_states(jm)
+                t_ns = min(t_ns, time.perf_counter() - t0)
+            big["nested_states_s"] = t_ns
+            print(f"    nested states ({J} states), reduced: {t_ns:.2f} s")
         big["f_contact_hz"] = jm.f_contact
         big["mechanisms"] = int(jm.mechanism.sum())
         what = "f0, shapes, eps_ref, M0/P and sides" if sides else "f0, shapes, eps_ref, M0/P"

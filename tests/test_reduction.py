@@ -3,6 +3,7 @@ against full re-solves (``exact=True``: a new factorisation and eigensolve per s
 
 import numpy as np
 import pytest
+import scipy.linalg
 
 import jointnet
 from jointnet.fe import assemble
@@ -19,7 +20,7 @@ from jointnet.reduction._examples import (
     tube,
 )
 from jointnet.reduction.joint_modes import contact_vector, joint_rows
-from jointnet.reduction.ritz import small_eig, track
+from jointnet.reduction.ritz import lowest_eigh, nested_cholesky, small_eig, track
 
 BETA1 = 1.8751040687119611  # first root of cos(x) cosh(x) = -1
 
@@ -156,6 +157,10 @@ def test_finite_contact_and_floating_stiffness():
     # Finite springs stay interior: a plain Ritz problem, same spec as the rigid case.
     np.testing.assert_allclose(jr.f_contact, jx.f_contact, rtol=1e-10)
     np.testing.assert_allclose(jr.f_noncontact, jx.f_noncontact, rtol=1e-4)
+    # Nested states with finite springs: a contact entry's row is not zero on the
+    # earlier states' vectors, so the springs enter only as each entry is released.
+    ns, nx = nested_states(jr), nested_states(jr, exact=True)
+    np.testing.assert_allclose(ns.freq_hz, nx.freq_hz, rtol=1e-3)  # the spec (1.2e-6 seen)
 
 
 def _arm_model(free=False):
@@ -244,6 +249,42 @@ def test_small_eig_drops_a_dependent_direction():
     assert theta.size == 4  # the dependent column is dropped
     np.testing.assert_allclose(theta, theta_ref, rtol=1e-8)  # conditioning of the basis
     np.testing.assert_allclose(X.T @ (Vd.T @ Vd) @ X, np.eye(4), atol=1e-8)
+
+
+def test_nested_cholesky_leading_blocks_are_the_leading_states():
+    rng = np.random.default_rng(3)
+    V = rng.standard_normal((40, 6))
+    # Column 3 depends on columns 0 and 1: dropped, and every later block still works.
+    V = np.column_stack([V[:, :3], V[:, 0] - 2 * V[:, 1], V[:, 3:]])
+    K = np.diag(np.linspace(1.0, 9.0, 40))
+    Kv, Mv = V.T @ K @ V, V.T @ V
+    nr = nested_cholesky(Kv, Mv)
+    assert nr.keep.tolist() == [True, True, True, False, True, True, True]
+    for j in (2, 3, 5, 7):
+        p = int(nr.n_kept[j])
+        Vj = V[:, :j][:, nr.keep[:j]]
+        ref = scipy.linalg.eigh(Vj.T @ K @ Vj, Vj.T @ Vj, eigvals_only=True)
+        # Leading block of one factor = the factor of the leading block: round-off of a
+        # well-conditioned basis (residuals >= 1e-2) only.
+        np.testing.assert_allclose(np.linalg.eigvalsh(nr.A[:p, :p]), ref, rtol=1e-10)
+    # A row functional and a vector's coordinates: t . y = transform(t) . coords(y).
+    y = np.zeros(7)
+    y[[0, 2, 5]] = [0.3, -1.0, 2.0]
+    t = rng.standard_normal(7)
+    np.testing.assert_allclose(nr.transform(t) @ nr.coords(y), t @ y, rtol=1e-12)  # round-off
+    # coords are M-orthonormal: |z|^2 = y^T Mv y (round-off).
+    np.testing.assert_allclose(nr.coords(y) @ nr.coords(y), y @ Mv @ y, rtol=1e-12)
+
+
+def test_lowest_eigh_matches_the_full_decomposition():
+    rng = np.random.default_rng(4)
+    B = rng.standard_normal((120, 120))
+    A = B @ B.T
+    w, _ = np.linalg.eigh(A)
+    theta, Z = lowest_eigh(A, 7)
+    # Two LAPACK routines on a well-separated spectrum: round-off relative to |A|.
+    np.testing.assert_allclose(theta, w[:7], atol=1e-10 * w[-1])
+    np.testing.assert_allclose(A @ Z, Z * theta, atol=1e-9 * w[-1])  # residual, round-off
 
 
 def test_track_follows_the_shape_across_a_crossing():

@@ -12,9 +12,32 @@ vectors at once,
     V_s = [\\Phi, \\Psi_{S_1 \\cup \\dots \\cup S_s}], \\qquad
     k^*_s = \\theta_s \\frac{\\phi_s^T M \\phi_s}{\\phi_s(\\mathrm{ref})^2}
 
-with the full ``Psi^T K0 Psi`` and ``Psi^T M Psi`` computed once and sliced. The mode
-is followed from state to state by MAC (each state against the previous one), so it is
-the same physical mode all along the force law.
+with the full ``Psi^T K0 Psi`` and ``Psi^T M Psi`` computed once. The mode is followed
+from state to state by MAC (each state against the previous one), so it is the same
+physical mode all along the force law.
+
+The states are nested, ``S_1 ⊂ S_2 ⊂ ...``, and with the Ritz vectors ordered state by
+state the basis of state ``s`` is the leading ``d_s`` columns of the largest state's.
+One Cholesky factorisation of the largest state's (Jacobi-scaled) projected mass,
+``M_V = D L L^T D``, therefore gives every state's M-orthonormal coordinates at once:
+the factor of a leading block is the leading block of the factor
+(:func:`jointnet.reduction.ritz.nested_cholesky`, which drops a numerically dependent
+vector instead of pivoting). In those coordinates
+
+.. math::
+
+    A_s = \\left[ L^{-1} D^{-1} K^0_V D^{-1} L^{-T}
+          + \\sum_{c \\in S_s} \\Delta k_c \\, w_c w_c^T \\right]_{[:p_s, :p_s]},
+    \\qquad w_c = L^{-1} D^{-1} v_c
+
+(``L^-1`` is lower triangular, so the leading entries of ``w_c`` are those of state
+``s``), the previous state's tracked mode is the same coordinate vector padded with
+zeros, and only the lowest ``m`` + (zero modes) eigenpairs of ``A_s`` are computed
+(:func:`jointnet.reduction.ritz.lowest_eigh`), as many as the exact re-solve asks for.
+Per state: one partial symmetric eigensolve of size ``p_s``, no factorisation of the
+mass and no generalised problem. On the 72-joint hinged-mast example (1,008 DOF, up to
+448 Ritz vectors) this took the states from 1.37 s to 0.37 s of CPU with one BLAS
+thread, and from 19 s to 0.6-4 s wall with the default threads on a loaded machine.
 """
 
 from __future__ import annotations
@@ -34,7 +57,7 @@ from jointnet.reduction.joint_modes import (
     contact_vector,
     joint_modes,
 )
-from jointnet.reduction.ritz import small_eig, track
+from jointnet.reduction.ritz import lowest_eigh, nested_cholesky, track
 
 __all__ = ["NestedStates", "nested_states"]
 
@@ -118,8 +141,12 @@ def nested_states(
 
     Notes
     -----
-    Cost (reduced): ``Psi^T K0 Psi`` and ``Psi^T M Psi`` once, O(nnz(K) k + n k^2), then
-    O((m + |S_s|)^3) per state. Exact: one factorisation and eigensolve per state.
+    Cost (reduced): ``Psi^T K0 Psi`` and ``Psi^T M Psi`` once, O(nnz(K) k + n k^2), one
+    Cholesky factorisation and two triangular solves of the largest state's size
+    ``d = m + k n_blocks``, O(d^3), then per state a partial eigensolve of the leading
+    block, O(d_s^3) with a small constant (the tridiagonal reduction) plus
+    O(d_s^2 p_s) for the ``p_s`` eigenvectors (module notes). Exact: one factorisation
+    and eigensolve per state.
 
     Examples
     --------
@@ -192,43 +219,52 @@ def nested_states(
             freq[s] = np.sqrt(tr.theta) / (2 * np.pi)
             mech[s], floating[s] = tr.mechanism, tr.floating
             prev = tr.y
-    else:
-        S_all = np.concatenate([jm.entries[p] for p in order_p]) if J else np.zeros(0, int)
-        cols_all = np.concatenate([b.columns(jm.entries[p]) for p in order_p]) if J else S_all
+    elif J:
+        S_all = np.concatenate([jm.entries[p] for p in order_p])
+        cols_all = np.concatenate([b.columns(jm.entries[p]) for p in order_p])
         Ps = b.Psi[:, cols_all]
         KPs, MPs = b.products(cols_all)
-        SKS = Ps.T @ KPs
-        SMS = Ps.T @ MPs
+        m = b.m
+        # The largest state's projected matrices, ordered state by state: state s is a
+        # leading block of them (springs aside, added below as each entry is released).
+        Kv = np.block([[b.PKP, b.PKS[:, cols_all]], [b.PKS[:, cols_all].T, Ps.T @ KPs]])
+        Mv = np.block([[b.PMP, b.PMS[:, cols_all]], [b.PMS[:, cols_all].T, Ps.T @ MPs]])
         rows_all = np.hstack([b.row_Phi[S_all], b.row_Psi[S_all][:, cols_all]])
         tv_all = np.concatenate([t @ b.Phi, t @ Ps])
-        m = b.m
-        prev = coef.copy()
+        nb = nested_cholesky(0.5 * (Kv + Kv.T), 0.5 * (Mv + Mv.T))
+        W = nb.transform(rows_all.T)  # (d_kept, entries): each spring's vector
+        tz = nb.transform(tv_all)
+        cz = nb.coords(np.concatenate([coef, np.zeros(Kv.shape[0] - m)]))
+        A = nb.A.copy()
+        prev = cz
         ns = 0
+        d_full = m
         for s in range(1, J + 1):
-            ns += jm.entries[order_p[s - 1]].size
-            nc = ns * b.n_blocks
-            d = m + nc
-            S = S_all[:ns]
-            C = cols_all[:nc]
-            Kv = np.block([[b.PKP, b.PKS[:, C]], [b.PKS[:, C].T, SKS[:nc, :nc]]])
-            Mv = np.block([[b.PMP, b.PMS[:, C]], [b.PMS[:, C].T, SMS[:nc, :nc]]])
-            rows = rows_all[:ns, :d]
-            Kv = Kv + (rows.T * b.dk[S]) @ rows
-            Kv, Mv = 0.5 * (Kv + Kv.T), 0.5 * (Mv + Mv.T)
-            theta, X = small_eig(Kv, Mv)
-            pv = np.zeros(d)
-            pv[: prev.size] = prev
-            Mp = Mv @ pv
-            c = X.T @ Mp / np.sqrt(pv @ Mp)
-            tr = track(theta, X, c, lam_c, n_zero, mech_rtol)
+            new = np.arange(ns, ns + jm.entries[order_p[s - 1]].size)
+            ns += new.size
+            d_full += new.size * b.n_blocks
+            Wn = W[:, new]
+            A += (Wn * b.dk[S_all[new]]) @ Wn.T
+            dk_ = int(nb.n_kept[d_full])
+            # The lowest m + (zero modes) eigenpairs, as the exact re-solve asks for: a
+            # state has at most one zero mode more per newly released entry.
+            p = min(dk_, m + int(zeros[s - 1]) + new.size)
+            theta, Z = lowest_eigh(A[:dk_, :dk_], p)
+            while p < dk_ and np.count_nonzero(theta <= mech_rtol * lam_c) > p - m:
+                # More near-zero modes than released entries (soft springs): widen.
+                p = min(dk_, 2 * p)
+                theta, Z = lowest_eigh(A[:dk_, :dk_], p)
+            c = Z.T @ prev[:dk_]
+            tr = track(theta, Z, c, lam_c, n_zero, mech_rtol)
             zeros[s] = int(np.count_nonzero(theta <= mech_rtol * lam_c))
-            mac_con[s] = float(tr.y @ (Mv[:, :m] @ coef)) ** 2
+            mac_con[s] = float(tr.y @ cz[:dk_]) ** 2
             mac_prev[s] = tr.mac
-            mstar[s] = normalise(float(tv_all[:d] @ tr.y))
+            mstar[s] = normalise(float(tz[:dk_] @ tr.y))
             kstar[s] = tr.theta * mstar[s]
             freq[s] = np.sqrt(tr.theta) / (2 * np.pi)
             mech[s], floating[s] = tr.mechanism, tr.floating
-            prev = tr.y
+            prev = np.zeros(nb.A.shape[0])
+            prev[:dk_] = tr.y
     return NestedStates(
         order=_frozen(jm.joints[order_p]),
         names=tuple(jm.names[p] for p in order_p),

@@ -22,8 +22,19 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.linalg
 
-__all__ = ["projected", "small_eig", "Tracked", "track", "CLUSTER_RTOL", "ORTH_TOL"]
+__all__ = [
+    "projected",
+    "small_eig",
+    "NestedRitz",
+    "nested_cholesky",
+    "lowest_eigh",
+    "Tracked",
+    "track",
+    "CLUSTER_RTOL",
+    "ORTH_TOL",
+]
 
 #: Eigenvalues within this relative distance form one (repeated) cluster. 1e-5: a
 #: square mast's two bending modes are split by ~2e-6 and their shapes inside the pair
@@ -123,6 +134,154 @@ def small_eig(Kv: np.ndarray, Mv: np.ndarray, tol: float = ORTH_TOL):
     Kt = W.T @ Ks @ W
     theta, Y = np.linalg.eigh(0.5 * (Kt + Kt.T))
     return theta, (W @ Y) / d[:, None]
+
+
+@dataclass(frozen=True)
+class NestedRitz:
+    """Orthonormal coordinates of a nested family of Ritz bases (:func:`nested_cholesky`).
+
+    Attributes
+    ----------
+    keep : ndarray of bool, shape (d,)
+        Basis vectors kept (the others are numerically dependent on earlier ones).
+    n_kept : ndarray of int, shape (d + 1,)
+        ``n_kept[j]``: kept vectors among the first ``j``; the leading ``j`` basis
+        vectors have the leading ``n_kept[j]`` orthonormal coordinates.
+    L : ndarray, shape (p, p)
+        Lower Cholesky factor of the kept, Jacobi-scaled mass ``D^-1 M_V D^-1``.
+    scale : ndarray, shape (p,)
+        ``D`` on the kept vectors: ``sqrt(diag(M_V))``.
+    A : ndarray, shape (p, p)
+        ``L^-1 D^-1 K_V D^-1 L^-T``: the stiffness in the orthonormal coordinates.
+    """
+
+    keep: np.ndarray
+    n_kept: np.ndarray
+    L: np.ndarray
+    scale: np.ndarray
+    A: np.ndarray
+
+    def transform(self, r: np.ndarray) -> np.ndarray:
+        """A row functional ``r . y`` in orthonormal coordinates: ``L^-1 D^-1 r``.
+
+        ``r`` has shape (d,) or (d, q); the result (p,) or (p, q). Lower triangular,
+        so its leading entries depend only on the leading entries of ``r``.
+        """
+        rk = np.asarray(r, float)[self.keep]
+        rk = rk / (self.scale if rk.ndim == 1 else self.scale[:, None])
+        return scipy.linalg.solve_triangular(self.L, rk, lower=True, check_finite=False)
+
+    def coords(self, y: np.ndarray) -> np.ndarray:
+        """Orthonormal coordinates ``z = L^T D y`` of a vector ``y`` (shape (d,)) that
+        has no component along the dropped basis vectors."""
+        return self.L.T @ (np.asarray(y, float)[self.keep] * self.scale)
+
+
+def nested_cholesky(Kv: np.ndarray, Mv: np.ndarray, tol: float = ORTH_TOL) -> NestedRitz:
+    """M-orthonormal coordinates of every leading block of a Ritz basis at once.
+
+    .. math::
+
+        D^{-1} M_V D^{-1} = L L^T, \\quad A = L^{-1} D^{-1} K_V D^{-1} L^{-T}, \\quad
+        y = D^{-1} L^{-T} z
+
+    The Cholesky factor of a leading block of a matrix is the leading block of its
+    factor, and ``L^-1`` is lower triangular too: the first ``j`` basis vectors have as
+    coordinates the first ``n_kept[j]`` of ``z``, with stiffness ``A[:p, :p]``. So a
+    family of nested states ``S_1 ⊂ S_2 ⊂ ...`` needs one factorisation, not one
+    eigendecomposition of the mass per state. Pivoting would break the nesting; a basis
+    vector whose residual (squared M-distance from the span of the ones before it,
+    after Jacobi scaling) is at most ``tol`` is dropped instead (canonical
+    orthogonalisation, :func:`small_eig`, drops the same kind of direction).
+
+    Parameters
+    ----------
+    Kv, Mv : ndarray, shape (d, d)
+        Projected stiffness and mass, symmetric (units of ``K`` and ``M``).
+    tol : float
+
+    Returns
+    -------
+    NestedRitz
+
+    Examples
+    --------
+    >>> V = np.array([[1.0, 0.0, 1.0], [0.0, 1.0, 1.0], [0.0, 0.0, 1e-9]])
+    >>> nr = nested_cholesky(V.T @ np.diag([1.0, 2.0, 3.0]) @ V, V.T @ V)
+    >>> nr.keep.tolist(), np.linalg.eigvalsh(nr.A).round(6).tolist()
+    ([True, True, False], [1.0, 2.0])
+    """
+    d = Kv.shape[0]
+    D = np.sqrt(np.abs(np.diag(Mv)))
+    D[D == 0] = 1.0
+    Ms = Mv / np.outer(D, D)
+    keep = np.ones(d, bool)
+    try:
+        L = np.linalg.cholesky(Ms)
+        ok = bool(np.all(np.diag(L) ** 2 > tol))
+    except np.linalg.LinAlgError:
+        ok = False
+    if not ok:
+        # Left-looking Cholesky, one column at a time, skipping dependent columns.
+        L = np.zeros((d, d))
+        nk = 0
+        for j in range(d):
+            lj = L[j, :nk]
+            r = Ms[j, j] - lj @ lj
+            if r <= tol:
+                keep[j] = False
+                continue
+            ljj = np.sqrt(r)
+            L[j, nk] = ljj
+            L[j + 1 :, nk] = (Ms[j + 1 :, j] - L[j + 1 :, :nk] @ lj) / ljj
+            nk += 1
+        L = L[keep][:, :nk]
+    Dk = D[keep]
+    Ks = Kv[np.ix_(keep, keep)] / np.outer(Dk, Dk)
+    B = scipy.linalg.solve_triangular(L, Ks, lower=True, check_finite=False)
+    A = scipy.linalg.solve_triangular(L, B.T, lower=True, check_finite=False)
+    n_kept = np.concatenate([[0], np.cumsum(keep)])
+    return NestedRitz(keep=keep, n_kept=n_kept, L=L, scale=Dk, A=0.5 * (A + A.T))
+
+
+def lowest_eigh(A: np.ndarray, p: int):
+    """The ``p`` lowest eigenpairs of a dense symmetric matrix.
+
+    .. math::
+
+        A z_i = \\theta_i z_i, \\quad i = 1 \\dots p
+
+    Parameters
+    ----------
+    A : ndarray, shape (d, d)
+    p : int
+        ``1 <= p <= d``.
+
+    Returns
+    -------
+    theta : ndarray, shape (p,)
+        Ascending (units of ``A``).
+    Z : ndarray, shape (d, p)
+        Orthonormal eigenvectors.
+
+    Notes
+    -----
+    A subset costs the tridiagonal reduction and ``p`` eigenvectors (LAPACK ``?syevx``:
+    on a d = 448, p = 66 state, 26 ms against 37 ms for the full ``?syevd`` and 72 ms
+    for ``?syevr``).
+
+    Examples
+    --------
+    >>> lowest_eigh(np.diag([3.0, 1.0, 2.0]), 2)[0].tolist()
+    [1.0, 2.0]
+    """
+    d = A.shape[0]
+    if p >= d or d < 64:
+        theta, Z = np.linalg.eigh(A)
+        return theta[:p], Z[:, :p]
+    return scipy.linalg.eigh(
+        A, subset_by_index=[0, p - 1], driver="evx", check_finite=False, overwrite_a=False
+    )
 
 
 @dataclass(frozen=True)
