@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -43,6 +44,13 @@ def _figure(figsize=(8.0, 4.5)):
 
     fig, ax = plt.subplots(figsize=figsize, constrained_layout=True)
     return plt, fig, ax
+
+
+def _save(plt: Any, fig: Any, path: str | os.PathLike[str]) -> Path:
+    """Write ``fig`` atomically (130 dpi) and close it."""
+    out = save_figure(fig, path, dpi=130)
+    plt.close(fig)
+    return out
 
 
 def _scale(peak_max: float) -> tuple[float, str]:
@@ -132,17 +140,19 @@ def plot_envelope(path: str | os.PathLike[str], res: ModeResult) -> Path:
                 ls=":",
                 label=f"smallest eps_ref ({fin.min() * s:.3g} {unit}): last joint opens",
             )
-    ax.set_xlabel("time t (s)")
+    # after the last joint opens the mode only floats; the same window as the frequency
+    # plot keeps the decay itself readable
+    t_show = _t_show(res)
+    ax.set_xlim(0.0, t_show)
+    ax.set_xlabel("time t (s)" + _cut_note(res, t_show))
     ax.set_ylabel(f"reference displacement ({unit})")
     ax.set_title(
         f"mode {d.mode}: free decay from a {d.peak0 * s:.3g} {unit} peak "
-        f"({d.n_cycles} cycles, {d.stop_reason})"
+        f"({d.n_cycles} cycles, stopped by: {d.stop_reason})"
     )
     ax.legend(loc="upper right", fontsize=8)
     ax.grid(alpha=0.3)
-    out = save_figure(fig, path, dpi=130)
-    plt.close(fig)
-    return out
+    return _save(plt, fig, path)
 
 
 def plot_log_decrement(path: str | os.PathLike[str], res: ModeResult) -> Path:
@@ -171,9 +181,7 @@ def plot_log_decrement(path: str | os.PathLike[str], res: ModeResult) -> Path:
             ax.set_yscale("log")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
-    out = save_figure(fig, path, dpi=130)
-    plt.close(fig)
-    return out
+    return _save(plt, fig, path)
 
 
 def plot_frequency(path: str | os.PathLike[str], res: ModeResult) -> Path:
@@ -215,9 +223,7 @@ def plot_frequency(path: str | os.PathLike[str], res: ModeResult) -> Path:
     ax.set_title(f"mode {d.mode}: frequency against time")
     ax.legend(fontsize=8, loc="best")
     ax.grid(alpha=0.3)
-    out = save_figure(fig, path, dpi=130)
-    plt.close(fig)
-    return out
+    return _save(plt, fig, path)
 
 
 def plot_contact_timeline(
@@ -280,9 +286,7 @@ def plot_contact_timeline(
         handles.append(ax.get_lines()[-1])
     ax.legend(handles=handles, fontsize=8, loc="lower right", framealpha=0.9)
     ax.set_title(f"mode {d.mode}: joint contact timeline (mode-switch history)")
-    out = save_figure(fig, path, dpi=130)
-    plt.close(fig)
-    return out
+    return _save(plt, fig, path)
 
 
 def plot_loss_share(path: str | os.PathLike[str], res: ModeResult, top: int = 20) -> Path:
@@ -320,9 +324,7 @@ def plot_loss_share(path: str | os.PathLike[str], res: ModeResult, top: int = 20
     if order.size:
         ax.legend(fontsize=8, loc="lower right")
     ax.grid(axis="x", alpha=0.3)
-    out = save_figure(fig, path, dpi=130)
-    plt.close(fig)
-    return out
+    return _save(plt, fig, path)
 
 
 def _cut_note(res: ModeResult, t_show: float) -> str:
