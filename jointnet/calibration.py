@@ -23,6 +23,7 @@ from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from scipy.optimize import least_squares
@@ -483,9 +484,9 @@ def plot_sweeps(result: CalibrationResult, directory: str | os.PathLike[str]) ->
         fig, ax = plt.subplots(figsize=(5.0, 3.6), dpi=90)
         series = sorted({float(a) for a in args[:, 2]}) if name == "frequency" else [None]
         for j, fa in enumerate(series):
-            sim_style = {"color": f"C{2 * j}", "marker": "o", "linestyle": "none"}
-            fit_style = {"color": f"C{2 * j}", "linestyle": "-"}
-            paper_style = {"color": f"C{2 * j + 1}", "linestyle": "--"}
+            sim_style: dict[str, Any] = {"color": f"C{2 * j}", "marker": "o", "linestyle": "none"}
+            fit_style: dict[str, Any] = {"color": f"C{2 * j}", "linestyle": "-"}
+            paper_style: dict[str, Any] = {"color": f"C{2 * j + 1}", "linestyle": "--"}
             sel = np.ones(len(pts), bool) if fa is None else args[:, 2] == fa
             a = args[sel]
             order = np.argsort(xfun(a))

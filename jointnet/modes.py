@@ -461,6 +461,8 @@ def _name_zero_mode(model: Model | None, u: np.ndarray, rel: np.ndarray, mode: i
         with np.errstate(divide="ignore", invalid="ignore"):
             shares = np.where(scale > 0, np.abs(rel) / scale, 0.0)
         j, k = np.unravel_index(int(np.argmax(shares)), shares.shape)
+        # joints' relative DOFs exist only for a model with joints
+        assert model is not None
         joint_name, rel_dof, share = model.joints[j].name, _JOINT_DOF_NAMES[k], float(shares[j, k])
     if body is None:
         body = np.zeros(u.shape[0], dtype=np.int64)
@@ -589,6 +591,7 @@ def solve_modes(
         if t is not None and not zero[i]:
             r_i = float(t @ V[:, i])
             u_i = np.asarray(system.T @ V[:, i]).reshape(-1, 6)
+            assert ref is not None  # t is set only from a reference
             largest = np.abs(u_i[:, :3] if ref.dof < 3 else u_i[:, 3:]).max()
             ok = abs(r_i) > ref_tol * largest
         if ok:

@@ -19,13 +19,16 @@ Node ``i`` of the mesh has Gmsh node tag ``i + 1``, so a model file can name it.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+import os
+from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 from jointnet._atomic import write_text
+from jointnet.errors import InputError
 
 __all__ = ["line_mesh", "msh41_text", "toml_text", "write_structure", "spread", "subdivide"]
 
@@ -56,6 +59,87 @@ def spread(n: int, width: float) -> np.ndarray:
     frac = (np.arange(n) * golden) % 1.0
     # Start at the centre of the interval: frac 0 -> factor 1.
     return 1.0 + width * (2.0 * ((frac + 0.5) % 1.0) - 1.0)
+
+
+def check_positive(spec: Any, names: Iterable[str]) -> None:
+    """Raise :class:`InputError` (``item`` = the name) at the first of ``names`` not > 0.
+
+    Examples
+    --------
+    >>> from types import SimpleNamespace
+    >>> check_positive(SimpleNamespace(E=71e9, rho=0.0), ("E", "rho"))
+    Traceback (most recent call last):
+    ...
+    jointnet.errors.InputError: rho: must be positive
+    """
+    for name in names:
+        if not float(getattr(spec, name)) > 0:
+            raise InputError("must be positive", item=name)
+
+
+def check_tubes(spec: Any, names: Iterable[str]) -> None:
+    """Raise :class:`InputError` at the first tube section of ``names`` whose wall is not
+    in ``(0, outer_diameter / 2)``.
+
+    Examples
+    --------
+    >>> from types import SimpleNamespace
+    >>> from jointnet.builders.mast import Tube
+    >>> check_tubes(SimpleNamespace(rib=Tube(0.020, 0.001)), ("rib",))  # 1 mm wall: fine
+    """
+    for name in names:
+        tube = getattr(spec, name)
+        if not 0 < tube.wall < tube.outer_diameter / 2:
+            raise InputError("need 0 < wall < outer_diameter / 2", item=name)
+
+
+def check_decay_options(spec: Any) -> None:
+    """Check a builder's ``amplitude`` (> 0), ``delta_sl`` and ``clearance_spread``
+    (both in ``[0, 1)``), in that order; raise :class:`InputError` at the first bad one.
+
+    Examples
+    --------
+    >>> from types import SimpleNamespace
+    >>> check_decay_options(SimpleNamespace(amplitude=5e-3, delta_sl=0.01, clearance_spread=0.5))
+    """
+    if not float(spec.amplitude) > 0:
+        raise InputError("must be positive", item="amplitude")
+    if not 0 <= spec.delta_sl < 1:
+        raise InputError("must be in [0, 1)", item="delta_sl")
+    if not 0 <= spec.clearance_spread < 1:
+        raise InputError("must be in [0, 1)", item="clearance_spread")
+
+
+def clearance_pin(
+    eps: float, axis: np.ndarray, free: list[str], restitution: float, mu: float
+) -> dict[str, Any]:
+    """Model-file table of a ``type = "clearance"`` pin joint with clearance in u1, u2.
+
+    Parameters
+    ----------
+    eps : float
+        Half clearance, m.
+    axis : ndarray, shape (3,)
+        Pin axis (the joint's e3), unit vector; written rounded to 12 decimals.
+    free : list of str
+        ``free_dofs`` of the joint (e.g. ``["r3"]`` for a pin free to rotate).
+    restitution, mu : float
+        Coefficient of restitution ``e`` (-) and friction coefficient (-).
+
+    Examples
+    --------
+    >>> clearance_pin(25e-6, np.array([0.0, 0.0, 1.0]), [], 0.2, 0.3)["clearance"]
+    2.5e-05
+    """
+    return {
+        "type": "clearance",
+        "axis": [round(float(v), 12) for v in axis],
+        "free_dofs": free,
+        "clearance_dofs": ["u1", "u2"],
+        "clearance": float(eps),
+        "e": float(restitution),
+        "mu": float(mu),
+    }
 
 
 def subdivide(
@@ -105,7 +189,7 @@ def subdivide(
 def line_mesh(
     points: np.ndarray,
     line_groups: Mapping[str, np.ndarray],
-    node_groups: Mapping[str, np.ndarray] | None = None,
+    node_groups: Mapping[str, npt.ArrayLike] | None = None,
 ) -> Any:
     """A meshio mesh with one ``line`` block per group and one ``vertex`` block per node set.
 
@@ -115,7 +199,7 @@ def line_mesh(
         Coordinates, m.
     line_groups : mapping of str to ndarray of int, shape (k, 2)
         Physical group name -> two-node cells (point indices), in the order written.
-    node_groups : mapping of str to ndarray of int, shape (k,), optional
+    node_groups : mapping of str to array_like of int, shape (k,), optional
         Physical group name -> point indices.
 
     Returns
@@ -320,7 +404,9 @@ def _is_table(key: str, value: Any) -> bool:
     return isinstance(value, Mapping) and key not in INLINE
 
 
-def write_structure(mesh: Any, toml: str, directory: str | Path, name: str) -> tuple[Path, Path]:
+def write_structure(
+    mesh: Any, toml: str, directory: str | os.PathLike[str], name: str
+) -> tuple[Path, Path]:
     """Write ``<name>.msh`` (Gmsh 4.1 ASCII) and ``<name>.toml`` into ``directory``.
 
     Both go through :func:`jointnet._atomic.write_text`; the mesh first, so that a model

@@ -41,7 +41,17 @@ from typing import Any
 
 import numpy as np
 
-from jointnet.builders._write import line_mesh, spread, subdivide, toml_text, write_structure
+from jointnet.builders._write import (
+    check_decay_options,
+    check_positive,
+    check_tubes,
+    clearance_pin,
+    line_mesh,
+    spread,
+    subdivide,
+    toml_text,
+    write_structure,
+)
 from jointnet.builders.mast import Tube
 from jointnet.errors import InputError
 
@@ -121,26 +131,14 @@ def _check(spec: AntennaSpec) -> None:
         raise InputError("must be >= 0", item="rings")
     if int(spec.elements_per_member) < 1:
         raise InputError("must be at least 1", item="elements_per_member")
-    for name in ("module_diameter", "depth", "scale", "E", "rho"):
-        if not float(getattr(spec, name)) > 0:
-            raise InputError("must be positive", item=name)
-    for name in ("connection_clearance", "rib_clearance"):
-        if not float(getattr(spec, name)) > 0:
-            raise InputError("must be positive", item=name)
-    if not float(spec.amplitude) > 0:
-        raise InputError("must be positive", item="amplitude")
-    if not 0 <= spec.delta_sl < 1:
-        raise InputError("must be in [0, 1)", item="delta_sl")
-    if not 0 <= spec.clearance_spread < 1:
-        raise InputError("must be in [0, 1)", item="clearance_spread")
+    check_positive(spec, ("module_diameter", "depth", "scale", "E", "rho"))
+    check_positive(spec, ("connection_clearance", "rib_clearance"))
+    check_decay_options(spec)
     if spec.fitting_mass < 0 or spec.mu < 0:
         raise InputError("must be >= 0", item="fitting_mass" if spec.fitting_mass < 0 else "mu")
     if not 0 <= spec.restitution <= 1:
         raise InputError("must be in [0, 1]", item="restitution")
-    for name in MEMBER_TAGS:
-        tube: Tube = getattr(spec, name)
-        if not 0 < tube.wall < tube.outer_diameter / 2:
-            raise InputError("need 0 < wall < outer_diameter / 2", item=name)
+    check_tubes(spec, MEMBER_TAGS)
 
 
 def module_centres(rings: int, radius: float) -> np.ndarray:
@@ -283,15 +281,7 @@ def antenna(spec: AntennaSpec | None = None, name: str = "antenna") -> tuple[Any
     joints: dict[str, dict[str, Any]] = {}
 
     def pin(eps: float, axis: np.ndarray, free: list[str]) -> dict[str, Any]:
-        return {
-            "type": "clearance",
-            "axis": [round(float(v), 12) for v in axis],
-            "free_dofs": free,
-            "clearance_dofs": ["u1", "u2"],
-            "clearance": float(eps),
-            "e": float(spec.restitution),
-            "mu": float(spec.mu),
-        }
+        return clearance_pin(eps, axis, free, spec.restitution, spec.mu)
 
     for j, (tag, a, b, axis) in enumerate(conn):
         groups[tag] = np.array([[a, b]])

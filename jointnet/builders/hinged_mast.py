@@ -41,7 +41,17 @@ from typing import Any
 
 import numpy as np
 
-from jointnet.builders._write import line_mesh, spread, subdivide, toml_text, write_structure
+from jointnet.builders._write import (
+    check_decay_options,
+    check_positive,
+    check_tubes,
+    clearance_pin,
+    line_mesh,
+    spread,
+    subdivide,
+    toml_text,
+    write_structure,
+)
 from jointnet.builders.mast import Tube
 from jointnet.errors import InputError
 
@@ -128,24 +138,14 @@ def _check(spec: HingedMastSpec) -> None:
         raise InputError(f"must be 3 or 4, got {spec.sides}", item="sides")
     if int(spec.elements_per_member) < 1:
         raise InputError("must be at least 1", item="elements_per_member")
-    for name in ("bay_length", "width", "E", "rho", "knee_clearance", "batten_clearance"):
-        if not float(getattr(spec, name)) > 0:
-            raise InputError("must be positive", item=name)
-    if not float(spec.amplitude) > 0:
-        raise InputError("must be positive", item="amplitude")
-    if not 0 <= spec.delta_sl < 1:
-        raise InputError("must be in [0, 1)", item="delta_sl")
-    if not 0 <= spec.clearance_spread < 1:
-        raise InputError("must be in [0, 1)", item="clearance_spread")
+    check_positive(spec, ("bay_length", "width", "E", "rho", "knee_clearance", "batten_clearance"))
+    check_decay_options(spec)
     if not 0 <= spec.restitution <= 1:
         raise InputError("must be in [0, 1]", item="restitution")
     for name in ("mu", "tip_mass", "instrument_mass"):
         if float(getattr(spec, name)) < 0:
             raise InputError("must be >= 0", item=name)
-    for name in ("longeron", "batten", "diagonal"):
-        tube: Tube = getattr(spec, name)
-        if not 0 < tube.wall < tube.outer_diameter / 2:
-            raise InputError("need 0 < wall < outer_diameter / 2", item=name)
+    check_tubes(spec, ("longeron", "batten", "diagonal"))
 
 
 def _tube_area(t: Tube) -> float:
@@ -260,15 +260,7 @@ def hinged_mast(spec: HingedMastSpec | None = None, name: str = "mast") -> tuple
     factor = spread(n_hinge, spec.clearance_spread)
 
     def hinge(eps: float, axis: np.ndarray, free: list[str]) -> dict[str, Any]:
-        return {
-            "type": "clearance",
-            "axis": [round(float(v), 12) for v in axis],
-            "free_dofs": free,
-            "clearance_dofs": ["u1", "u2"],
-            "clearance": float(eps),
-            "e": float(spec.restitution),
-            "mu": float(spec.mu),
-        }
+        return clearance_pin(eps, axis, free, spec.restitution, spec.mu)
 
     # Knee: node_a = lower half's end, so e1 points up the longeron, e2 outwards.
     for j in range(n_knee):

@@ -25,6 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from jointnet._atomic import write_text
+from jointnet.builders._write import check_positive, check_tubes
 from jointnet.errors import InputError
 
 __all__ = ["Tube", "MastSpec", "MastGeometry", "mast_geometry", "write_mast", "MEMBER_TAGS"]
@@ -133,13 +134,8 @@ def _check_spec(spec: MastSpec) -> None:
         raise InputError("must be at least 1", item="bays")
     if int(spec.elements_per_member) < 1:
         raise InputError("must be at least 1", item="elements_per_member")
-    for name in ("bay_length", "width", "E", "rho"):
-        if not float(getattr(spec, name)) > 0:
-            raise InputError("must be positive", item=name)
-    for name in MEMBER_TAGS:
-        tube: Tube = getattr(spec, name)
-        if not 0 < tube.wall < tube.outer_diameter / 2:
-            raise InputError("need 0 < wall < outer_diameter / 2", item=name)
+    check_positive(spec, ("bay_length", "width", "E", "rho"))
+    check_tubes(spec, MEMBER_TAGS)
 
 
 def mast_geometry(spec: MastSpec) -> MastGeometry:
@@ -269,7 +265,7 @@ def _msh41_text(g: MastGeometry) -> str:
         tags = np.arange(next_tag, next_tag + lines.shape[0])
         out += [f"{e} {a} {b}" for e, a, b in zip(tags, lines[:, 0], lines[:, 1], strict=True)]
         next_tag += lines.shape[0]
-    for p in vertex_points:
+    for p in vertex_points.tolist():
         out += [f"0 {p + 1} 15 1", f"{next_tag} {p + 1}"]
         next_tag += 1
     out += ["$EndElements", ""]

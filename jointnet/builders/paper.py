@@ -33,7 +33,7 @@ from typing import Any
 
 import numpy as np
 
-from jointnet.builders._write import line_mesh, toml_text, write_structure
+from jointnet.builders._write import check_positive, line_mesh, toml_text, write_structure
 from jointnet.errors import InputError
 
 __all__ = [
@@ -244,12 +244,6 @@ def from_single_joint(cfg: Any, elements: int | None = None) -> Config1Spec | Co
     raise InputError("must be a Config1 or Config2 of jointnet.examples.paper", item="cfg")
 
 
-def _positive(spec: Any, names: tuple[str, ...]) -> None:
-    for name in names:
-        if not float(getattr(spec, name)) > 0:
-            raise InputError("must be positive", item=name)
-
-
 def _beam_doc(spec: Any, name: str, orientation: list[float]) -> dict[str, Any]:
     return {
         "mesh": {"file": f"{name}.msh", "length_unit": "m"},
@@ -292,8 +286,8 @@ def configuration_1(spec: Config1Spec | None = None, name: str = "config1") -> t
     spec = Config1Spec() if spec is None else spec
     if spec.root not in ("small_clearance", "constricted"):
         raise InputError(f"must be small_clearance or constricted, got {spec.root!r}", item="root")
-    _positive(spec, ("length", "width", "thickness", "E", "rho", "b", "h", "l", "joint_E"))
-    _positive(spec, ("theta0",) if spec.root == "small_clearance" else ("n",))
+    check_positive(spec, ("length", "width", "thickness", "E", "rho", "b", "h", "l", "joint_E"))
+    check_positive(spec, ("theta0",) if spec.root == "small_clearance" else ("n",))
     if int(spec.elements) < 1:
         raise InputError("must be at least 1", item="elements")
     k = int(spec.elements)
@@ -360,7 +354,7 @@ def configuration_2(spec: Config2Spec | None = None, name: str = "config2") -> t
     True
     """
     spec = Config2Spec() if spec is None else spec
-    _positive(spec, ("length", "width", "thickness", "E", "rho", "hole_diameter", "eps"))
+    check_positive(spec, ("length", "width", "thickness", "E", "rho", "hole_diameter", "eps"))
     if not 0 < spec.pin_position < 1:
         raise InputError("must be between 0 and 1", item="pin_position")
     if not 2 * spec.eps < spec.hole_diameter:

@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+from typing import Any, cast
 
 from jointnet.errors import InputError
 
@@ -62,7 +63,8 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         emit_json(summary)
         return 0
-    cal, paper = summary["fitted"], summary["paper"]
+    cal = cast(dict[str, Any], summary["fitted"])
+    paper = cast(dict[str, Any], summary["paper"])
     out = sys.stdout
     out.write(f"impact calibration from {len(result.points)} simulations ({elapsed:.1f} s)\n")
     out.write(f"{'':12s}{'fitted':>10s}{'paper':>10s}\n")

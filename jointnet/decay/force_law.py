@@ -540,7 +540,7 @@ def period(law: ForceLaw, peak: object) -> np.ndarray | float:
             # sorted by segment, the peaks that cross segment s entirely are a suffix
             v_prev = np.sqrt(2.0 * (phi_lo + kin_lo))
             for s in range(width.size):
-                start = np.searchsorted(ts, s, side="right")
+                start = int(np.searchsorted(ts, s, side="right"))
                 if start == ts.size:
                     break
                 sl = slice(start, None)

@@ -1065,13 +1065,13 @@ def reference_curves(
 
     t_end = _pos(t_end, "t_end")
     sys_ = case.reference_system
-    h = simulate_impact_events(
+    ev = simulate_impact_events(
         sys_, case.peak0, t_end, dt_out=1.0 / (samples_per_cycle * max(sys_.f1, sys_.f2))
     )
-    t = np.asarray(h.t)
+    t = np.asarray(ev.t)
     mt = sys_.m1 + sys_.m2
-    x = (sys_.m1 * np.asarray(h.x1) + sys_.m2 * np.asarray(h.x2)) / mt
-    v = (sys_.m1 * np.asarray(h.v1) + sys_.m2 * np.asarray(h.v2)) / mt
+    x = (sys_.m1 * np.asarray(ev.x1) + sys_.m2 * np.asarray(ev.x2)) / mt
+    v = (sys_.m1 * np.asarray(ev.v1) + sys_.m2 * np.asarray(ev.v2)) / mt
     pk = find_peaks(t, x)
     t_peak = np.concatenate(([0.0], pk.t))
     peak = np.concatenate(([case.peak0], pk.value))

@@ -226,7 +226,8 @@ def element_data(model: Model) -> ElementData:
             f"{exc} (section {', '.join(names)})", file=_file(model), item="elements"
         ) from None
     L = np.linalg.norm(x2 - x1, axis=1)
-    return ElementData(*table[:, :9].T, L, axes)
+    E, G, rho, A, Iy, Iz, J, shear_y, shear_z = table[:, :9].T
+    return ElementData(E, G, rho, A, Iy, Iz, J, shear_y, shear_z, L, axes)
 
 
 def element_matrices(data: ElementData, *, shear: bool, lumped: bool, sel=slice(None)):

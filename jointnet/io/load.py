@@ -333,6 +333,8 @@ def build_model(settings: ModelSettings, mesh: MeshData) -> Model:
     reference = None
     if ref_index is not None:
         r = remap(np.array([ref_index]), "analysis.reference.node")
+        # the parser sets the reference direction whenever it sets the node
+        assert an.reference_dof is not None
         reference = Reference(node=int(r[0]), dof=int(an.reference_dof))
 
     nodes_si = points[used]
@@ -468,7 +470,7 @@ def _joint_frame(
                 d = sign * (nodes[node] - nodes[other])
                 break
     e1 = d - np.dot(d, e3) * e3
-    if np.linalg.norm(e1) <= 1e-6 * max(np.linalg.norm(d), 1e-300):
+    if np.linalg.norm(e1) <= 1e-6 * max(float(np.linalg.norm(d)), 1e-300):
         g = np.eye(3)[int(np.argmin(np.abs(e3)))]
         e1 = g - np.dot(g, e3) * e3
     e1 /= np.linalg.norm(e1)

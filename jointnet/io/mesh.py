@@ -94,7 +94,7 @@ class MeshData:
 
 
 def _name_tags(
-    values: np.ndarray, dim: int, tag_map: dict[int, str], field_data: dict, used_field: str
+    values: np.ndarray, dim: int, tag_map: dict[int, str], field_data: dict, used_field: str | None
 ) -> list[str]:
     """Names of integer tags ``values`` of cells of dimension ``dim``."""
     by_dim: dict[tuple[int, int], str] = {}
@@ -207,7 +207,7 @@ def read_mesh(
                 file=model_file,
                 item="mesh.tag_field",
             )
-        used_field = tag_field
+        used_field: str | None = tag_field
     else:
         used_field = next((f for f in TAG_FIELDS if f in mesh.cell_data), None)
     tag_map = {v: k for k, v in (tag_names or {}).items()}

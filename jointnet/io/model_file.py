@@ -251,6 +251,17 @@ class _Ctx:
             raise self.error(item, f"must be a table, got {_typename(value)}")
         return value
 
+    def _lookup(
+        self, table: Mapping[str, Any], key: str, item: str, default: Any
+    ) -> tuple[str, bool, Any]:
+        """``(where, found, value)``: ``table[key]``, else ``default`` (``...``: required)."""
+        where = f"{item}.{key}" if item else key
+        if key not in table:
+            if default is ...:
+                raise self.error(where, "missing (required)")
+            return where, False, default
+        return where, True, table[key]
+
     def number(
         self,
         table: Mapping[str, Any],
@@ -264,12 +275,9 @@ class _Ctx:
         max_inclusive: bool = True,
         scale: float = 1.0,
     ) -> Any:
-        where = f"{item}.{key}" if item else key
-        if key not in table:
-            if default is ...:
-                raise self.error(where, "missing (required)")
-            return default
-        value = table[key]
+        where, found, value = self._lookup(table, key, item, default)
+        if not found:
+            return value
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise self.error(where, f"must be a number, got {_typename(value)} {value!r}")
         value = float(value)
@@ -288,12 +296,9 @@ class _Ctx:
     def integer(
         self, table: Mapping[str, Any], key: str, item: str, *, default: Any = ..., min_value=None
     ) -> Any:
-        where = f"{item}.{key}" if item else key
-        if key not in table:
-            if default is ...:
-                raise self.error(where, "missing (required)")
-            return default
-        value = table[key]
+        where, found, value = self._lookup(table, key, item, default)
+        if not found:
+            return value
         if isinstance(value, bool) or not isinstance(value, int):
             raise self.error(where, f"must be an integer, got {_typename(value)} {value!r}")
         if min_value is not None and value < min_value:
@@ -311,12 +316,9 @@ class _Ctx:
     def string(
         self, table: Mapping[str, Any], key: str, item: str, *, default: Any = ..., choices=None
     ) -> Any:
-        where = f"{item}.{key}" if item else key
-        if key not in table:
-            if default is ...:
-                raise self.error(where, "missing (required)")
-            return default
-        value = table[key]
+        where, found, value = self._lookup(table, key, item, default)
+        if not found:
+            return value
         if not isinstance(value, str):
             raise self.error(where, f"must be a string, got {_typename(value)} {value!r}")
         if choices is not None and value not in choices:
@@ -565,7 +567,7 @@ def _section_properties(
     ctx: _Ctx, s: dict[str, Any], shape: str, item: str, scale: float, nu: float
 ) -> tuple[float, float, float, float, float | None]:
     """Area, Iy, Iz, J (SI) and Cowper's shear coefficient (None for general)."""
-    pos = {"min_value": 0.0, "min_inclusive": False}
+    pos: dict[str, Any] = {"min_value": 0.0, "min_inclusive": False}
     if shape == "tube":
         D = ctx.number(s, "outer_diameter", item, scale=scale, **pos)
         if ("wall" in s) == ("inner_diameter" in s):
@@ -785,7 +787,7 @@ def _parse_clearance(
         raise ctx.error(
             item, "give either clearance or hole_diameter and pin_diameter (not both, not none)"
         )
-    default_dofs = ("u1", "u2")
+    default_dofs: tuple[str, ...] = ("u1", "u2")
     dofs = default_dofs
     if "clearance_dofs" in s:
         dofs = ctx.dof_list(s["clearance_dofs"], JOINT_DOF_NAMES, f"{item}.clearance_dofs")

@@ -134,6 +134,20 @@ def contact_forces_tip_load(
     return _out(q), _out(np.array(q, copy=True))
 
 
+def _constricted_args(
+    mu: object, b: object, h: object, n: object, E: object, I: object, l: object
+) -> tuple[np.ndarray, ...]:
+    """The checked ``mu, b, h, n, E, I, l`` of Eqs. (22)-(23), in that order."""
+    mu_ = _check_nonneg(mu, "mu")
+    b_ = _check_pos(b, "b")
+    h_ = _check_pos(h, "h")
+    n_ = _check_nonneg(n, "n")
+    E_ = _check_pos(E, "E")
+    I_ = _check_pos(I, "I")
+    l_ = _check_nonneg(l, "l")
+    return mu_, b_, h_, n_, E_, I_, l_
+
+
 def joint_deflection(
     Q: object, mu: object, b: object, h: object, n: object, E: object, I: object, l: object
 ) -> np.ndarray | float:
@@ -172,13 +186,7 @@ def joint_deflection(
     0.0001
     """
     q = _check_finite(Q, "Q")
-    mu_ = _check_nonneg(mu, "mu")
-    b_ = _check_pos(b, "b")
-    h_ = _check_pos(h, "h")
-    n_ = _check_nonneg(n, "n")
-    E_ = _check_pos(E, "E")
-    I_ = _check_pos(I, "I")
-    l_ = _check_nonneg(l, "l")
+    mu_, b_, h_, n_, E_, I_, l_ = _constricted_args(mu, b, h, n, E, I, l)
     return _out((q + mu_ * b_ * h_ * n_) / (E_ * I_) * l_**3 / 6.0 - mu_ * n_ / (h_ * E_) * l_**2)
 
 
@@ -237,13 +245,7 @@ def friction_loss_constricted(
     >>> round(friction_loss_constricted(0.2, 0.01, 0.01, 0.0, 1e9, 1e-9, 0.01, 100.0, 100.0), 12)
     0.0005
     """
-    mu_ = _check_nonneg(mu, "mu")
-    b_ = _check_pos(b, "b")
-    h_ = _check_pos(h, "h")
-    n_ = _check_nonneg(n, "n")
-    E_ = _check_pos(E, "E")
-    I_ = _check_pos(I, "I")
-    l_ = _check_nonneg(l, "l")
+    mu_, b_, h_, n_, E_, I_, l_ = _constricted_args(mu, b, h, n, E, I, l)
     q = _check_finite(Q, "Q")
     r = _check_finite(R, "R")
     g = (q + mu_ * b_ * h_ * n_) / (E_ * I_)

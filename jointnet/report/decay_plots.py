@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from jointnet._atomic import save_figure
+from jointnet.report._figure import save_and_close
 
 __all__ = ["plot_log_decrement", "plot_frequency", "plot_envelope", "plot_decay"]
 
@@ -45,13 +45,7 @@ def _figure(title: str) -> tuple[Any, Any]:
 
 
 def _save(fig: Any, path: str | os.PathLike[str]) -> Path:
-    import matplotlib.pyplot as plt
-
-    fig.tight_layout()
-    try:
-        return save_figure(fig, path, dpi=100)
-    finally:
-        plt.close(fig)
+    return save_and_close(fig, path, dpi=100)
 
 
 def plot_log_decrement(

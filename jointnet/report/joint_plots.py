@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from jointnet._atomic import save_figure
+from jointnet.report._figure import save_and_close
 
 __all__ = ["frequency_drop_percent", "plot_frequency_drop", "plot_floating_frequency"]
 
@@ -119,11 +119,7 @@ def plot_frequency_drop(
             fontsize=8,
             loc="upper right",
         )
-    fig.tight_layout()
-    try:
-        return save_figure(fig, path, dpi=110)
-    finally:
-        plt.close(fig)
+    return save_and_close(fig, path, dpi=110)
 
 
 def plot_floating_frequency(
@@ -173,8 +169,4 @@ def plot_floating_frequency(
         ax.set_xlabel("reference amplitude (m), decaying to the right")
         ax.set_ylabel("frequency of the state below it (Hz)")
         ax.grid(alpha=0.3)
-    fig.tight_layout()
-    try:
-        return save_figure(fig, path, dpi=110)
-    finally:
-        plt.close(fig)
+    return save_and_close(fig, path, dpi=110)

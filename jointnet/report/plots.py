@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from jointnet._atomic import save_figure
+from jointnet.report._figure import save_and_close
 
 __all__ = ["plot_mode_shapes"]
 
@@ -88,8 +88,4 @@ def plot_mode_shapes(
         ax.set_xlabel("x (m)")
         ax.set_ylabel("y (m)")
         ax.set_zlabel("z (m)")
-    fig.tight_layout()
-    try:
-        return save_figure(fig, path, dpi=110)
-    finally:
-        plt.close(fig)
+    return save_and_close(fig, path, dpi=110)

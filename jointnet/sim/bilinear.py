@@ -25,10 +25,10 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from jointnet.errors import InputError
 from jointnet.model import frozen_array
+from jointnet.sim._ivp import dop853_piece
 
 __all__ = [
     "BilinearHistory",
@@ -277,19 +277,9 @@ def simulate_bilinear(
             fun, events = rhs_inside, [*leave, ev_zero]
         else:
             fun, events = make_rhs_outside(side), [make_ev_boundary(side, -1.0), ev_zero]
-        sol = solve_ivp(
-            fun,
-            (t, t_end),
-            y,
-            method="DOP853",
-            rtol=rtol,
-            atol=atol,
-            events=events,
-            dense_output=True,
-            first_step=min(first_step, t_end - t),
+        sol = dop853_piece(
+            fun, t, t_end, y, rtol=rtol, atol=atol, events=events, first_step=first_step
         )
-        if sol.status < 0:  # pragma: no cover - DOP853 on a linear ODE does not fail
-            raise RuntimeError(sol.message)
         t_stop = float(sol.t[-1])
         sel = (t_out >= t) & (t_out <= t_stop)
         if np.any(sel):

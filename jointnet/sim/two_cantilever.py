@@ -47,12 +47,12 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
-from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 from scipy.optimize import brentq
 
 from jointnet.errors import InputError
 from jointnet.model import frozen_array
+from jointnet.sim._ivp import dop853_piece
 
 __all__ = [
     "TwoCantilever",
@@ -330,19 +330,9 @@ def simulate_impact_events(
         else:
             fun = rhs_free
             events = after_contact[last_side] if last_side else contact_events
-        sol = solve_ivp(
-            fun,
-            (t, t_end),
-            y,
-            method="DOP853",
-            rtol=rtol,
-            atol=atol,
-            events=events,
-            dense_output=True,
-            first_step=min(first_step, t_end - t),
+        sol = dop853_piece(
+            fun, t, t_end, y, rtol=rtol, atol=atol, events=events, first_step=first_step
         )
-        if sol.status < 0:  # pragma: no cover - DOP853 on a linear ODE does not fail
-            raise RuntimeError(sol.message)
         t_stop = float(sol.t[-1])
         hit = [k for k, te in enumerate(sol.t_events) if te.size]
         if not stuck:
@@ -381,8 +371,21 @@ def simulate_impact_events(
             if len(impacts) >= max_impacts:
                 raise RuntimeError(f"more than {max_impacts} impacts before t_end")
         t = t_stop
+    return _impact_history(t_out, out, impacts, vb, va, np.reshape(sticks, (-1, 2)), "event")
+
+
+def _impact_history(
+    t: np.ndarray,
+    out: np.ndarray,
+    impacts: list[float],
+    vb: list[tuple[float, float]],
+    va: list[tuple[float, float]],
+    sticks: np.ndarray,
+    method: str,
+) -> ImpactHistory:
+    """Freeze a run into an :class:`ImpactHistory`; ``out`` rows are x1, v1, x2, v2."""
     return ImpactHistory(
-        t=frozen_array(t_out),
+        t=frozen_array(t),
         x1=frozen_array(out[0]),
         v1=frozen_array(out[1]),
         x2=frozen_array(out[2]),
@@ -390,8 +393,8 @@ def simulate_impact_events(
         impact_times=frozen_array(impacts),
         v_before=frozen_array(np.reshape(vb, (-1, 2))),
         v_after=frozen_array(np.reshape(va, (-1, 2))),
-        stick_intervals=frozen_array(np.reshape(sticks, (-1, 2))),
-        method="event",
+        stick_intervals=frozen_array(sticks),
+        method=method,
     )
 
 
@@ -638,15 +641,4 @@ def simulate_impact_rk4(
             out[:, i // stride] = x1, v1, x2, v2
     if len(va) < len(vb):
         va.append((v1, v2))
-    return ImpactHistory(
-        t=frozen_array(t_s),
-        x1=frozen_array(out[0]),
-        v1=frozen_array(out[1]),
-        x2=frozen_array(out[2]),
-        v2=frozen_array(out[3]),
-        impact_times=frozen_array(impacts),
-        v_before=frozen_array(np.reshape(vb, (-1, 2))),
-        v_after=frozen_array(np.reshape(va, (-1, 2))),
-        stick_intervals=frozen_array(np.empty((0, 2))),
-        method="rk4-penalty",
-    )
+    return _impact_history(t_s, out, impacts, vb, va, np.empty((0, 2)), "rk4-penalty")
