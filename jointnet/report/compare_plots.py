@@ -1,0 +1,169 @@
+"""Plots of a simulated decay and of its comparison with the prediction (Agg backend).
+
+- :func:`plot_history` -- the reference displacement with its peak envelope, the
+  frequency per cycle, the log decrement against amplitude and each joint's contact
+  timeline, from a :class:`jointnet.sim.structure.TimeHistory`.
+- :func:`plot_compare` -- the same four panels with the prediction
+  (:class:`jointnet.decay.structure.Decay`) overlaid.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from jointnet._atomic import save_figure
+
+__all__ = ["plot_history", "plot_compare"]
+
+#: Joints drawn in a contact timeline (the rest are summarised in the title).
+_MAX_TIMELINE = 40
+
+
+def _figure():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(2, 2, figsize=(12, 8), constrained_layout=True)
+    return plt, fig, axes
+
+
+def _timeline(
+    ax: Any,
+    names: tuple[str, ...],
+    intervals,
+    color: str,
+    offset: float = 0.0,
+    label: str | None = None,
+) -> None:
+    shown = min(len(names), _MAX_TIMELINE)
+    for p in range(shown):
+        iv = np.asarray(intervals[p]).reshape(-1, 2)
+        if iv.size:
+            ax.broken_barh(
+                list(zip(iv[:, 0], iv[:, 1] - iv[:, 0], strict=True)),
+                (p + offset - 0.35, 0.35),
+                facecolors=color,
+                label=label if p == 0 else None,
+            )
+    ax.set_yticks(range(shown))
+    ax.set_yticklabels(names[:shown], fontsize=6)
+    ax.set_xlabel("t (s)")
+    more = f" (first {shown} of {len(names)})" if len(names) > shown else ""
+    ax.set_title("contact timeline" + more)
+
+
+def plot_history(path: str | os.PathLike[str], history: Any, *, title: str = "") -> Path:
+    """Four panels of a simulated decay, written atomically to ``path`` (PNG).
+
+    Parameters
+    ----------
+    path : str or PathLike
+    history : TimeHistory
+    title : str
+
+    Returns
+    -------
+    Path
+    """
+    plt, fig, ax = _figure()
+    h = history
+    ax[0, 0].plot(h.t, h.w, lw=0.5, color="0.4", label="reference DOF")
+    ax[0, 0].plot(h.peak_t, h.peak_w, "o-", ms=2, color="C0", label="peaks")
+    ax[0, 0].set_xlabel("t (s)")
+    ax[0, 0].set_ylabel("w (m)")
+    ax[0, 0].legend(fontsize=7)
+    ax[0, 0].set_title("displacement and peak envelope")
+    ax[0, 1].plot(h.freq_t, h.freq_hz, ".-", color="C0")
+    ax[0, 1].set_xlabel("t (s)")
+    ax[0, 1].set_ylabel("f (Hz)")
+    ax[0, 1].set_title("frequency per cycle")
+    ok = np.isfinite(h.delta_exact) & (h.amplitude[:-1] > 0)
+    ax[1, 0].plot(h.amplitude[:-1][ok], h.delta_exact[ok], ".", color="C0")
+    ax[1, 0].set_xlabel("amplitude about the centre (m)")
+    ax[1, 0].set_ylabel("log decrement ln(a0/a1)")
+    ax[1, 0].set_title("log decrement against amplitude")
+    _timeline(ax[1, 1], h.joint_names, h.contact_intervals, "C0")
+    fig.suptitle(title or "simulated free decay")
+    try:
+        return save_figure(fig, path, dpi=110)
+    finally:
+        plt.close(fig)
+
+
+def _decay_intervals(decay: Any) -> list[np.ndarray]:
+    """Per joint, the predicted cycles in contact as time intervals."""
+    t0 = decay.t_start
+    t1 = decay.t_s
+    out = []
+    for p in range(len(decay.joint_names)):
+        c = np.asarray(decay.contact)[:, p]
+        out.append(np.column_stack([t0[c], t1[c]]) if c.any() else np.zeros((0, 2)))
+    return out
+
+
+def plot_compare(
+    path: str | os.PathLike[str], history: Any, decay: Any, *, title: str = ""
+) -> Path:
+    """Simulation and prediction overlaid in four panels, written atomically (PNG).
+
+    Parameters
+    ----------
+    path : str or PathLike
+    history : TimeHistory
+    decay : Decay
+        From :func:`jointnet.decay.structure.predict_decay` (``t_s``, ``peak_m``,
+        ``freq_hz``, ``contact``, ``joint_names``, ``peak0``).
+    title : str
+
+    Returns
+    -------
+    Path
+    """
+    plt, fig, ax = _figure()
+    h = history
+    ax[0, 0].plot(h.peak_t, h.peak_w, "o-", ms=2, color="C0", label="simulation")
+    ax[0, 0].plot(
+        np.r_[0.0, decay.t_s],
+        np.r_[decay.peak0, decay.peak_m],
+        "-",
+        color="C3",
+        label="prediction",
+    )
+    ax[0, 0].set_xlabel("t (s)")
+    ax[0, 0].set_ylabel("peak (m)")
+    ax[0, 0].legend(fontsize=7)
+    ax[0, 0].set_title("peak envelope")
+    ax[0, 1].plot(h.freq_t, h.freq_hz, ".", color="C0", label="simulation")
+    ax[0, 1].plot(
+        0.5 * (decay.t_start + decay.t_s), decay.freq_hz, "-", color="C3", label="prediction"
+    )
+    ax[0, 1].set_xlabel("t (s)")
+    ax[0, 1].set_ylabel("f (Hz)")
+    ax[0, 1].legend(fontsize=7)
+    ax[0, 1].set_title("frequency per cycle")
+    ok = np.isfinite(h.delta_exact) & (h.amplitude[:-1] > 0)
+    ax[1, 0].plot(h.amplitude[:-1][ok], h.delta_exact[ok], ".", color="C0", label="simulation")
+    ax[1, 0].plot(decay.peak_start, decay.delta_exact, "-", color="C3", label="prediction")
+    ax[1, 0].set_xlabel("amplitude (m)")
+    ax[1, 0].set_ylabel("log decrement ln(a0/a1)")
+    ax[1, 0].legend(fontsize=7)
+    ax[1, 0].set_title("log decrement against amplitude")
+    names = tuple(h.joint_names)
+    pred = dict(zip(decay.joint_names, _decay_intervals(decay), strict=True))
+    _timeline(ax[1, 1], names, h.contact_intervals, "C0", 0.0, "simulation")
+    _timeline(
+        ax[1, 1], names, [pred.get(n, np.zeros((0, 2))) for n in names], "C3", 0.4, "prediction"
+    )
+    if ax[1, 1].get_legend_handles_labels()[0]:
+        ax[1, 1].legend(fontsize=7, loc="upper right")
+    fig.suptitle(title or "prediction against the time-domain reference")
+    try:
+        return save_figure(fig, path, dpi=110)
+    finally:
+        plt.close(fig)

@@ -1,0 +1,400 @@
+"""Run ``jointnet compare`` on every example and write docs/validation.md from the numbers.
+
+Usage::
+
+    python scripts/make_validation.py [--wall-time S] [--only NAME ...] [--reuse | --repredict]
+
+For each case: write the example's files (``jointnet example``), predict its decay
+(:func:`jointnet.decay.structure.predict_decay`) and simulate it
+(:func:`jointnet.sim.structure.simulate`) in the same process, and keep
+``docs/validation/<case>/compare.json``, ``compare.png`` and ``history.pkl`` (the
+simulation without its samples). ``--reuse`` keeps the cases whose compare.json exists
+(to regenerate the page, or to add a case); ``--repredict`` redoes only the predictions
+and the metrics against the saved simulations (after a change to the prediction). The page
+reports every measured number, whether the issue's targets are met, and for a miss,
+by how much and which of the prediction's loss mechanisms dominates it (from the
+prediction's own breakdown of the loss factor), i.e. which assumption to blame.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+OUT = ROOT / "docs" / "validation"
+PAGE = ROOT / "docs" / "validation.md"
+
+#: (case, example name, example options, note on the case)
+CASES = [
+    (
+        "paper-config1-small-clearance",
+        "paper-config1-small-clearance",
+        {},
+        "one rotational clearance (theta0) at the root of a vertical cantilever, gravity, "
+        "small-clearance friction",
+    ),
+    (
+        "paper-config1-constricted",
+        "paper-config1-constricted",
+        {},
+        "one constricted (prestressed, rigid) root joint, gravity",
+    ),
+    (
+        "paper-config2",
+        "paper-config2",
+        {},
+        "beam fixed at both ends, off-centre pin with eps = 1.0 mm: impacts",
+    ),
+    (
+        "paper-config2-eps0.5",
+        "paper-config2",
+        {"eps": 0.5e-3},
+        "the same with the 7 mm pin, eps = 0.5 mm",
+    ),
+    (
+        "mast-2bays",
+        "mast",
+        {"bays": 2},
+        "2-bay hinged truss mast: knee and batten-end hinges of different clearances (10-40 um)",
+    ),
+    ("mast", "mast", {}, "6-bay hinged truss mast (the example's default)"),
+    (
+        "antenna",
+        "antenna",
+        {},
+        "ETS-VIII-like 7-module hexagonal truss reflector, module-connection and rib hinges",
+    ),
+]
+
+
+def _ns(model_path: Path, wall_time: float) -> argparse.Namespace:
+    return argparse.Namespace(
+        model=model_path,
+        out=None,
+        mode=None,
+        amplitude=None,
+        cycles=None,
+        t_end=None,
+        n_modes=None,
+        wall_time=wall_time,
+        progress=False,
+        no_plot=False,
+        json=False,
+    )
+
+
+def run_case(case: str, example: str, options: dict, wall_time: float) -> dict:
+    from jointnet.cli.compare import run_compare
+    from jointnet.examples_data import write_example
+    from jointnet.io import load
+    from jointnet.report.compare_plots import plot_compare
+
+    with tempfile.TemporaryDirectory() as tmp:
+        files = write_example(example, tmp, force=True, options=options)
+        model = load(files["model"])
+        t0 = time.perf_counter()
+        decay, history, info = run_compare(model, _ns(files["model"], wall_time))
+        info["wall_s"] = time.perf_counter() - t0
+    info["model"] = example
+    info["options"] = options
+    info["n_joints"] = len(history.joint_names)
+    info["n_joint_dofs"] = int(history.settings["n_joint_dofs"])
+    info["prediction"]["loss_share"] = loss_share(decay)
+    info["prediction"]["loss_share_over"] = "cycles to 50 %"
+    info["prediction"]["peak0_m"] = float(decay.peak0)
+    info["simulation"]["amplitude_centre_m"] = float(history.amplitude[0])
+    info["simulation"]["contact_hardness"] = history.settings["contact_hardness"]
+    info["simulation"]["contact_freq_error"] = history.settings["contact_freq_error"]
+    out = OUT / case
+    from jointnet._atomic import write_json
+
+    write_json(out / "compare.json", info)
+    save_history(out / "history.pkl", history)
+    plot_compare(out / "compare.png", history, decay, title=f"{case}: {example} {options or ''}")
+    return info
+
+
+def save_history(path: Path, history) -> None:
+    """The simulation without its samples (peaks, frequencies, contacts), for --repredict."""
+    import dataclasses
+    import pickle
+
+    from jointnet._atomic import atomic_open
+
+    slim = dataclasses.replace(
+        history, t=np.zeros(0), w=np.zeros(0), settings=dict(history.settings)
+    )
+    with atomic_open(path, "wb") as fh:
+        pickle.dump(slim, fh)
+
+
+def repredict(case: str, example: str, options: dict) -> dict | None:
+    """Redo the prediction and the metrics of a saved case against its saved simulation."""
+    import pickle
+
+    from jointnet._atomic import write_json
+    from jointnet.cli.compare import compare_metrics
+    from jointnet.decay.structure import predict_decay
+    from jointnet.examples_data import write_example
+    from jointnet.io import load
+    from jointnet.report.compare_plots import plot_compare
+
+    path = OUT / case / "history.pkl"
+    if not path.exists():
+        return None
+    info = json.loads((OUT / case / "compare.json").read_text())
+    with path.open("rb") as fh:
+        history = pickle.load(fh)  # written by this script
+    with tempfile.TemporaryDirectory() as tmp:
+        model = load(write_example(example, tmp, force=True, options=options)["model"])
+        t0 = time.perf_counter()
+        decay = predict_decay(model, info["mode"], amplitude=info["amplitude"])
+        pred_s = time.perf_counter() - t0
+    info["metrics"] = compare_metrics(history, decay)
+    info["timing"]["prediction_s"] = pred_s
+    info["timing"]["ratio_sim_over_pred"] = info["timing"]["simulation_s"] / pred_s
+    info["prediction"].update(
+        n_cycles=decay.n_cycles,
+        stop_reason=decay.stop_reason,
+        f_contact_hz=decay.f_contact_hz,
+        f_floating_hz=decay.f_floating_hz,
+        loss_share=loss_share(decay),
+        loss_share_over="cycles to 50 %",
+    )
+    write_json(OUT / case / "compare.json", info)
+    plot_compare(
+        OUT / case / "compare.png", history, decay, title=f"{case}: {example} {options or ''}"
+    )
+    return info
+
+
+def loss_share(decay) -> dict:
+    """Share of each loss mechanism in the prediction's loss factor over the cycles that
+    take the peak down to 50 % (at least one): the mechanism that sets t50."""
+    a = np.r_[decay.peak0, decay.peak_m]
+    n = int(np.searchsorted(-a, -0.5 * a[0])) or 1
+    xi = {k: float(np.nansum(np.asarray(v)[:n])) for k, v in decay.xi_mechanism.items()}
+    total = sum(xi.values()) or 1.0
+    return {k: v / total for k, v in xi.items()}
+
+
+def refresh_share(case: str, example: str, options: dict, info: dict) -> dict:
+    """Recompute the loss shares of a saved case (the prediction only)."""
+    from jointnet.decay.structure import predict_decay
+    from jointnet.examples_data import write_example
+    from jointnet.io import load
+
+    with tempfile.TemporaryDirectory() as tmp:
+        model = load(write_example(example, tmp, force=True, options=options)["model"])
+        info["prediction"]["loss_share"] = loss_share(predict_decay(model, info["mode"]))
+    info["prediction"]["loss_share_over"] = "cycles to 50 %"
+    from jointnet._atomic import write_json
+
+    write_json(OUT / case / "compare.json", info)
+    return info
+
+
+def _pct(x) -> str:
+    return "n/a" if x is None or not math.isfinite(x) else f"{100 * x:+.1f} %"
+
+
+def _s(x) -> str:
+    return "n/a" if x is None else f"{x:.3g}"
+
+
+def _mark(ok) -> str:
+    return {True: "met", False: "missed", None: "n/a"}[ok]
+
+
+def diagnosis(info: dict) -> list[str]:
+    """Which assumption a miss points to, from the numbers (no judgement by hand)."""
+    m, p, s = info["metrics"], info["prediction"], info["simulation"]
+    lines = []
+    share = p.get("loss_share", {})
+    top = max(share, key=share.get) if share else None
+    ts, tp = m["t50"]["sim_s"], m["t50"]["pred_s"]
+    if ts and tp:
+        ratio = ts / tp
+        faster = "faster" if tp < ts else "slower"
+        lines.append(
+            f"The prediction decays {faster} than the reference: t50 {tp:.3g} s against "
+            f"{ts:.3g} s, i.e. its loss per cycle is about {ratio:.2f} x the reference's. "
+            f"Over the cycles down to 50 % its dominant loss mechanism is **{top}** "
+            f"({100 * share.get(top, 0):.0f} % of the summed loss factor), so that law's "
+            "assumption carries the miss."
+        )
+    elif ts is None:
+        lines.append(
+            "The reference did not reach 50 % within the run "
+            f"(stop: {s['stop_reason']}); t50 cannot be compared."
+        )
+    if s.get("friction_not_modelled"):
+        lines.append(
+            "The reference has no friction for the constricted joints "
+            f"({', '.join(s['friction_not_modelled'][:4])}): they are rigid in the FE "
+            "model, so the paper's micro-slip loss (Eq. 23) has nothing to act on in the "
+            "simulation; here the comparison measures that loss's whole size."
+        )
+    fr = m["freq"]
+    if fr["max_rel_err"] is not None and fr["max_rel_err"] > 0.02:
+        by_a = fr["max_rel_err_by_amplitude"]
+        text = (
+            f"Frequency: first cycle {fr['first_pred_hz']:.4g} Hz predicted, "
+            f"{fr['first_sim_hz']:.4g} Hz simulated; the largest cycle error "
+            f"{_pct(fr['max_rel_err'])} ({_pct(by_a)} at equal peak, rms "
+            f"{_pct(fr['rms_rel_err'])}). "
+        )
+        if by_a is not None and by_a <= 0.02:
+            text += (
+                "At equal peak the frequency law holds: the error at equal cycle comes "
+                "from the envelope drifting."
+            )
+        else:
+            text += (
+                "Even at equal peak the prediction's frequency misses: its force law "
+                "(one mode, joints switching at their eps_ref) does not follow the "
+                "reference, whose cycles also scatter from higher modes excited at each "
+                "contact."
+            )
+        lines.append(text)
+    lc = m["last_contact"]
+    if lc["max_abs_err_rel_decay_time"] is not None and lc["max_abs_err_rel_decay_time"] > 0.1:
+        worst = max(
+            (j for j in lc["joints"] if j["err_rel_decay_time"] is not None),
+            key=lambda j: abs(j["err_rel_decay_time"]),
+        )
+        lines.append(
+            f"Last contact: worst joint {worst['name']}, predicted "
+            f"{_s(worst['last_contact_pred_s'])} s, simulated "
+            f"{_s(worst['last_contact_sim_s'])} s. In the reference, joints "
+            "keep touching after the peak has fallen below their eps_ref: the higher "
+            "modes and the other joints' rattling move them, which the one-mode force law "
+            "does not."
+        )
+    if s["stopped_early"]:
+        lines.append(
+            f"The simulation hit its wall-time limit after {s['n_cycles']} cycles: "
+            "the times it did not reach are n/a."
+        )
+    return lines
+
+
+def page(results: list[tuple[str, str, dict, str, dict]], wall_time: float) -> str:
+    rows = []
+    for case, _ex, _opt, _note, info in results:
+        m, t = info["metrics"], info["timing"]
+        rows.append(
+            f"| {case} | {info['n_joints']} ({info['n_joint_dofs']}) | "
+            f"{info['simulation']['n_cycles']} ({info['simulation']['stop_reason']}) | "
+            f"{_s(m['t50']['sim_s'])} / {_s(m['t50']['pred_s'])} ({_pct(m['t50']['rel_err'])}) | "
+            f"{_s(m['t10']['sim_s'])} / {_s(m['t10']['pred_s'])} ({_pct(m['t10']['rel_err'])}) | "
+            f"{_pct(m['freq']['max_rel_err'])} ({_pct(m['freq']['max_rel_err_by_amplitude'])}) | "
+            f"{_pct(m['last_contact']['max_abs_err_rel_decay_time'])} | "
+            f"{_s(t['ratio_sim_over_pred'])} |"
+        )
+    lines = [
+        "# Validation: the prediction against the time-domain reference",
+        "",
+        "Generated by `python scripts/make_validation.py` (do not edit by hand); every number",
+        "below was measured in that run. For each example, `jointnet compare` ran",
+        "`predict_decay` (the cycle-by-cycle prediction from the paper's laws) and",
+        "`simulate` (a Craig-Bampton model on the joint DOFs with penalty contact,",
+        "restitution dashpots, Coulomb friction and modal structural damping, integrated in",
+        "time: docs/simulate.md) on the same model, mode and initial peak, in the same",
+        "process. The simulations ran under a wall-time limit (`--wall-time`: 240 s for the",
+        "single-joint cases and the 2-bay mast, 480 s for the mast and the antenna); a case",
+        "stopped by it says so.",
+        "",
+        "Targets (issue 6): time to 50 % within 10 %, frequency per cycle within 2 %, each",
+        "joint's last contact within 10 % of the decay time.",
+        "",
+        "| case | joints (DOFs) | sim cycles (stop) | t50 sim / pred, s (error) | "
+        "t10 sim / pred, s (error) | freq max error (at equal peak) | last contact max "
+        "error / decay time | run time sim / pred |",
+        "|---|---|---|---|---|---|---|---|",
+        *rows,
+        "",
+        'Errors are prediction minus simulation, relative to the simulation. "n/a": the',
+        "quantity was not reached in the run, or does not exist (no clearance joint).",
+        "",
+    ]
+    for case, ex, opt, note, info in results:
+        m = info["metrics"]
+        lines += [
+            f"## {case}",
+            "",
+            f"{note}. Example `{ex}` {json.dumps(opt) if opt else ''}; mode {info['mode']}, "
+            f"initial peak {info['amplitude']:.4g} m. Simulation: {info['simulation']['n_cycles']} "
+            f"cycles, {info['simulation']['integrator']} integrator, "
+            f"{info['simulation']['n_modes']} fixed-interface modes, stop: "
+            f"{info['simulation']['stop_reason']}; prediction: {info['prediction']['n_cycles']}"
+            f" cycles, stop: {info['prediction']['stop_reason']}. Run times: prediction "
+            f"{info['timing']['prediction_s']:.3g} s, simulation "
+            f"{info['timing']['simulation_s']:.3g} s.",
+            "",
+            f"- t50: {_mark(m['met']['t50'])} ({_pct(m['t50']['rel_err'])}); frequency: "
+            f"{_mark(m['met']['freq'])} ({_pct(m['freq']['max_rel_err'])}); last contact: "
+            f"{_mark(m['met']['last_contact'])} "
+            f"({_pct(m['last_contact']['max_abs_err_rel_decay_time'])}).",
+            "- Predicted loss shares (cycles down to 50 %): "
+            + ", ".join(
+                f"{k} {100 * v:.0f} %" for k, v in info["prediction"].get("loss_share", {}).items()
+            )
+            + ".",
+            "",
+        ]
+        lines += [f"{d}" for d in diagnosis(info)] + [""]
+        lines += [f"![{case}](validation/{case}/compare.png)", ""]
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--wall-time", type=float, default=240.0)
+    ap.add_argument("--only", nargs="*", default=None)
+    ap.add_argument("--reuse", action="store_true")
+    ap.add_argument(
+        "--repredict",
+        action="store_true",
+        help="redo only the predictions and metrics against the saved simulations",
+    )
+    args = ap.parse_args(argv)
+    from jointnet._atomic import write_text
+
+    results = []
+    for case, ex, opt, note in CASES:
+        path = OUT / case / "compare.json"
+        if args.repredict and (args.only is None or case in args.only):
+            info = repredict(case, ex, opt)
+            if info is not None:
+                results.append((case, ex, opt, note, info))
+            continue
+        if (args.only is not None and case not in args.only) or (args.reuse and path.exists()):
+            if path.exists():
+                info = json.loads(path.read_text())
+                if "loss_share_over" not in info["prediction"]:
+                    info = refresh_share(case, ex, opt, info)
+                results.append((case, ex, opt, note, info))
+            continue
+        sys.stderr.write(f"{case} ...\n")
+        try:
+            info = run_case(case, ex, opt, args.wall_time)
+        except Exception as exc:  # a failing case is reported, not fatal
+            sys.stderr.write(f"{case}: failed: {exc}\n")
+            continue
+        results.append((case, ex, opt, note, info))
+        write_text(PAGE, page(results, args.wall_time))
+    write_text(PAGE, page(results, args.wall_time))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
