@@ -15,6 +15,7 @@ import math
 import os
 from dataclasses import asdict, dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -440,8 +441,37 @@ def gap_closing_parameter(
     return _out(a / eps * spread)
 
 
+class _PairLawMethods:
+    """What the amplitude law and its table share: both give, through ``_scalar``, the
+    per-cycle drop and the frequency ratio of a pair ``(m1, f1, m2, f2)``."""
+
+    def _scalar(self, m1: float, f1: float, m2: float, f2: float) -> Any:
+        raise NotImplementedError
+
+    def decrement_per_cycle(
+        self, amplitude: object, clearance: float, m1: float, f1: float, m2: float, f2: float
+    ) -> np.ndarray | float:
+        raise NotImplementedError
+
+    def frequency_ratio(
+        self, amplitude: object, clearance: float, m1: float, f1: float, m2: float, f2: float
+    ) -> np.ndarray | float:
+        """``f / f_c = max(1 - q eps H(s) / a, f_low / f_c)`` (-) at the mass-centre peak
+        ``amplitude`` (m) > 0."""
+        a = _check_pos(amplitude, "amplitude")
+        _, ratio = self._scalar(*_check_pair(m1, f1, m2, f2))
+        eps = float(_check_pos(clearance, "clearance"))
+        return _out(np.vectorize(lambda x: ratio(float(x), eps), otypes=[float])(a))
+
+    def __call__(
+        self, amplitude: object, clearance: float, m1: float, f1: float, m2: float, f2: float
+    ) -> np.ndarray | float:
+        """The law evaluated: :meth:`decrement_per_cycle` (m)."""
+        return self.decrement_per_cycle(amplitude, clearance, m1, f1, m2, f2)
+
+
 @dataclass(frozen=True)
-class ImpactAmplitudeLaw:
+class ImpactAmplitudeLaw(_PairLawMethods):
     r"""Amplitude dependence of the impact decay of a two-tip pair (jointnet's extension).
 
     Per cycle, the mass-centre peak of the pair falls by, and the cycle's frequency is,
@@ -533,21 +563,6 @@ class ImpactAmplitudeLaw:
         q = pair_offset_ratio(m1, f1, m2, f2)
         s = gap_closing_parameter(amplitude, clearance, m1, f1, m2, f2)
         return _out(float(clearance) * q * np.asarray(self.shape(s)))
-
-    def frequency_ratio(
-        self, amplitude: object, clearance: float, m1: float, f1: float, m2: float, f2: float
-    ) -> np.ndarray | float:
-        """``f / f_c = max(1 - q eps H(s) / a, f_low / f_c)`` (-) at the peak ``amplitude`` (m)."""
-        a = _check_pos(amplitude, "amplitude")
-        _, ratio = self._scalar(*_check_pair(m1, f1, m2, f2))
-        eps = float(_check_pos(clearance, "clearance"))
-        return _out(np.vectorize(lambda x: ratio(float(x), eps), otypes=[float])(a))
-
-    def __call__(
-        self, amplitude: object, clearance: float, m1: float, f1: float, m2: float, f2: float
-    ) -> np.ndarray | float:
-        """The law evaluated: :meth:`decrement_per_cycle` (m)."""
-        return self.decrement_per_cycle(amplitude, clearance, m1, f1, m2, f2)
 
     def _scalar(self, m1: float, f1: float, m2: float, f2: float):
         """Plain-float ``(delta_a(a, eps), ratio(a, eps))`` for the cycle loop."""
@@ -659,7 +674,7 @@ def _cubic_along(grid: np.ndarray, values: np.ndarray, x: float, axis: int) -> n
 
 
 @dataclass(frozen=True)
-class ImpactAmplitudeTable:
+class ImpactAmplitudeTable(_PairLawMethods):
     r"""Tabulated ``G(s, phi, r_f)`` and ``H(s, phi, r_f)`` of the two-tip model (e = 0).
 
     The same decrement and frequency as :class:`ImpactAmplitudeLaw`,
@@ -781,21 +796,6 @@ class ImpactAmplitudeTable:
         da, _ = self._scalar(*_check_pair(m1, f1, m2, f2))
         eps = float(_check_pos(clearance, "clearance"))
         return _out(np.vectorize(lambda x: da(float(x), eps), otypes=[float])(a))
-
-    def frequency_ratio(
-        self, amplitude: object, clearance: float, m1: float, f1: float, m2: float, f2: float
-    ) -> np.ndarray | float:
-        """``f / f_c`` (-) at the mass-centre peak ``amplitude`` (m) > 0."""
-        a = _check_pos(amplitude, "amplitude")
-        _, ratio = self._scalar(*_check_pair(m1, f1, m2, f2))
-        eps = float(_check_pos(clearance, "clearance"))
-        return _out(np.vectorize(lambda x: ratio(float(x), eps), otypes=[float])(a))
-
-    def __call__(
-        self, amplitude: object, clearance: float, m1: float, f1: float, m2: float, f2: float
-    ) -> np.ndarray | float:
-        """The table evaluated: :meth:`decrement_per_cycle` (m)."""
-        return self.decrement_per_cycle(amplitude, clearance, m1, f1, m2, f2)
 
     def to_dict(self) -> dict[str, object]:
         """JSON-ready dict (nested lists)."""
