@@ -326,15 +326,12 @@ def bodies_of(model: Model) -> np.ndarray:
     >>> bodies_of(m).tolist()
     [0, 0, 1, 1]
     """
-    n = model.n_nodes
-    e = np.asarray(model.elements, dtype=np.int64)
-    g = sp.coo_matrix((np.ones(e.shape[0]), (e[:, 0], e[:, 1])), shape=(n, n))
-    _, labels = scipy.sparse.csgraph.connected_components(g, directed=False)
-    # Relabel by first appearance so labels do not depend on the graph library's order.
-    _, first = np.unique(labels, return_index=True)
-    remap = np.empty_like(first)
-    remap[np.argsort(first)] = np.arange(first.size)
-    return remap[labels]
+    from jointnet.graph import bodies
+
+    labels = np.empty(model.n_nodes, dtype=np.int64)
+    for k, nodes in enumerate(bodies(model)):  # ordered by their smallest node
+        labels[nodes] = k
+    return labels
 
 
 def _joint_relative(system, model: Model | None, q: np.ndarray, u: np.ndarray) -> np.ndarray:
