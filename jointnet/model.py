@@ -37,6 +37,7 @@ __all__ = [
     "Analysis",
     "Model",
     "frozen_array",
+    "read_only",
 ]
 
 DOF_NAMES: tuple[str, ...] = ("ux", "uy", "uz", "rx", "ry", "rz")
@@ -46,6 +47,17 @@ JointDofState = Literal["rigid", "free", "clearance"]
 def frozen_array(a: Any, dtype: Any = float) -> np.ndarray:
     """Return a read-only copy of ``a`` as an array of ``dtype``."""
     arr = np.array(a, dtype=dtype)
+    arr.setflags(write=False)
+    return arr
+
+
+def read_only(a: Any) -> np.ndarray:
+    """Return ``a`` as a C-contiguous read-only array, copying only if it is not one.
+
+    For results a stage has just computed and owns (no copy of large arrays); use
+    :func:`frozen_array` for data that came from a caller.
+    """
+    arr = np.ascontiguousarray(a)
     arr.setflags(write=False)
     return arr
 

@@ -36,7 +36,7 @@ import scipy.sparse.csgraph
 import scipy.sparse.linalg
 
 from jointnet.errors import InputError
-from jointnet.model import Model, Reference
+from jointnet.model import Model, Reference, read_only
 
 __all__ = [
     "Mechanism",
@@ -144,12 +144,6 @@ class Modes:
     @property
     def n_modes(self) -> int:
         return int(self.freq_hz.shape[0])
-
-
-def _frozen(a: np.ndarray) -> np.ndarray:
-    a = np.ascontiguousarray(a)
-    a.setflags(write=False)
-    return a
 
 
 def _stiffness_scale(K: sp.spmatrix, M: sp.spmatrix) -> float:
@@ -634,18 +628,18 @@ def solve_modes(
             kinds.append("elastic")
 
     return Modes(
-        freq_hz=_frozen(omega / (2 * np.pi)),
-        omega=_frozen(omega),
-        eigenvalue=_frozen(lam),
-        shapes=_frozen(V),
-        modal_mass=_frozen(modal_mass),
-        modal_stiffness=_frozen(omega2 * modal_mass),
+        freq_hz=read_only(omega / (2 * np.pi)),
+        omega=read_only(omega),
+        eigenvalue=read_only(lam),
+        shapes=read_only(V),
+        modal_mass=read_only(modal_mass),
+        modal_stiffness=read_only(omega2 * modal_mass),
         normalisation=tuple(norm),
         kind=tuple(kinds),
-        elastic=_frozen(~zero),
+        elastic=read_only(~zero),
         mechanisms=tuple(mechanisms),
         reference=ref,
-        residual=_frozen(residual),
+        residual=read_only(residual),
         sigma=shift,
         system=system,
     )

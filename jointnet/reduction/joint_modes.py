@@ -28,7 +28,7 @@ import scipy.sparse as sp
 from jointnet.errors import InputError
 from jointnet.fe import assemble, joint_forces, with_contact
 from jointnet.fe.joints import frame6, rigid_link
-from jointnet.model import Model, Reference
+from jointnet.model import Model, Reference, read_only
 from jointnet.reduction.basis import ReducedBasis, eig_lowest, reduced_basis, zero_modes
 from jointnet.reduction.ritz import Tracked, projected, small_eig, track
 
@@ -487,12 +487,6 @@ def _exact_contact_modes(system, m: int, sigma: float | None):
     return lam, X, zero, shift
 
 
-def _frozen(a):
-    a = np.ascontiguousarray(a)
-    a.setflags(write=False)
-    return a
-
-
 def joint_modes(
     model: Model | Any,
     mode: int = 1,
@@ -711,7 +705,7 @@ def joint_modes(
         if exact:
             shapes[:, p] = y
         else:
-            coords.append(_frozen(y))
+            coords.append(read_only(y))
         mstar[p] = 1.0 / s**2
         kstar[p] = tr.theta * mstar[p]
         f0[p] = np.sqrt(tr.theta) / (2 * np.pi)
@@ -749,37 +743,37 @@ def joint_modes(
     m_a, m_b, f_a, f_b = _ordered(m_side, f_side)
     return JointModes(
         mode=int(mode),
-        joints=_frozen(jset),
+        joints=read_only(jset),
         names=tuple(model.joints[j].name for j in jset),
-        not_switching=_frozen(not_sw),
-        entries=tuple(_frozen(e) for e in entries),
+        not_switching=read_only(not_sw),
+        entries=tuple(read_only(e) for e in entries),
         f_contact=float(omega_c / (2 * np.pi)),
         m_star_contact=m_star_c,
         k_star_contact=float(lam_c * m_star_c),
-        shape_contact=_frozen(q_c),
+        shape_contact=read_only(q_c),
         normalisation_contact=norm_c,
-        f_noncontact=_frozen(f0),
-        m_star=_frozen(mstar),
-        k_star=_frozen(kstar),
-        mac=_frozen(macs),
-        mechanism=_frozen(mech),
-        floating=_frozen(floating),
+        f_noncontact=read_only(f0),
+        m_star=read_only(mstar),
+        k_star=read_only(kstar),
+        mac=read_only(macs),
+        mechanism=read_only(mech),
+        floating=read_only(floating),
         normalisation=tuple(norms),
-        delta=_frozen(delta),
-        eps=_frozen(epsm),
-        eps_ref=_frozen(eps_ref),
-        joint_force=_frozen(forces),
-        M0=_frozen(m0),
-        P=_frozen(pp),
-        m_side=_frozen(m_side),
-        f_side=_frozen(f_side),
-        m_a=_frozen(m_a),
-        m_b=_frozen(m_b),
-        f_a=_frozen(f_a),
-        f_b=_frozen(f_b),
-        contact_coef=None if exact else _frozen(coef),
+        delta=read_only(delta),
+        eps=read_only(epsm),
+        eps_ref=read_only(eps_ref),
+        joint_force=read_only(forces),
+        M0=read_only(m0),
+        P=read_only(pp),
+        m_side=read_only(m_side),
+        f_side=read_only(f_side),
+        m_a=read_only(m_a),
+        m_b=read_only(m_b),
+        f_a=read_only(f_a),
+        f_b=read_only(f_b),
+        contact_coef=None if exact else read_only(coef),
         coords=tuple(coords) if not exact else None,
-        shapes=_frozen(shapes) if exact else None,
+        shapes=read_only(shapes) if exact else None,
         basis=None if exact else basis,
         system=system,
         reference=ref,

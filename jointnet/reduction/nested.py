@@ -47,7 +47,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from jointnet.fe import with_contact
-from jointnet.model import Model
+from jointnet.model import Model, read_only
 from jointnet.reduction.basis import eig_lowest, zero_modes
 from jointnet.reduction.joint_modes import (
     MECHANISM_RTOL,
@@ -100,12 +100,6 @@ class NestedStates:
     floating: np.ndarray
     n_zero: np.ndarray
     exact: bool
-
-
-def _frozen(a):
-    a = np.ascontiguousarray(a)
-    a.setflags(write=False)
-    return a
 
 
 def nested_states(
@@ -266,16 +260,16 @@ def nested_states(
             prev = np.zeros(nb.A.shape[0])
             prev[:dk_] = tr.y
     return NestedStates(
-        order=_frozen(jm.joints[order_p]),
+        order=read_only(jm.joints[order_p]),
         names=tuple(jm.names[p] for p in order_p),
-        eps_ref=_frozen(jm.eps_ref[order_p]),
-        freq_hz=_frozen(freq),
-        m_star=_frozen(mstar),
-        k_star=_frozen(kstar),
-        mac_previous=_frozen(mac_prev),
-        mac_contact=_frozen(mac_con),
-        mechanism=_frozen(mech),
-        floating=_frozen(floating),
-        n_zero=_frozen(zeros),
+        eps_ref=read_only(jm.eps_ref[order_p]),
+        freq_hz=read_only(freq),
+        m_star=read_only(mstar),
+        k_star=read_only(kstar),
+        mac_previous=read_only(mac_prev),
+        mac_contact=read_only(mac_con),
+        mechanism=read_only(mech),
+        floating=read_only(floating),
+        n_zero=read_only(zeros),
         exact=bool(exact),
     )
