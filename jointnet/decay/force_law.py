@@ -39,6 +39,7 @@ import numpy as np
 
 from jointnet.errors import InputError
 from jointnet.laws.energy import _check_finite
+from jointnet.model import frozen_array
 
 __all__ = [
     "ForceLaw",
@@ -60,12 +61,6 @@ _SCALAR_LOOP_MAX = 50
 # about 1,000 peaks at N = 500).
 _FEW_PEAKS = 768
 _BLOCK_ROWS = 256
-
-
-def _readonly(arr: np.ndarray) -> np.ndarray:
-    arr = np.array(arr, dtype=float)
-    arr.setflags(write=False)
-    return arr
 
 
 @dataclass(frozen=True, eq=False)
@@ -145,21 +140,21 @@ class ForceLaw:
         offset = f_lower - k * lower_all
 
         set_ = object.__setattr__
-        set_(self, "breakpoints", _readonly(b))
-        set_(self, "stiffness", _readonly(k))
+        set_(self, "breakpoints", frozen_array(b))
+        set_(self, "stiffness", frozen_array(k))
         set_(self, "modal_mass", m)
-        set_(self, "offset", _readonly(offset))
-        set_(self, "segment_frequency_hz", _readonly(np.sqrt(k / m) / (2.0 * np.pi)))
-        set_(self, "force_at_breakpoints", _readonly(f_bp))
-        set_(self, "energy_at_breakpoints", _readonly(v_bp))
-        set_(self, "_seg_lo", _readonly(seg_lo))
-        set_(self, "_seg_force", _readonly(seg_force))
-        set_(self, "_seg_energy", _readonly(seg_energy))
-        set_(self, "_seg_k", _readonly(seg_k))
-        set_(self, "_seg_acc", _readonly(seg_force / m))
-        set_(self, "_seg_omega", _readonly(np.sqrt(seg_k / m)))
-        set_(self, "_seg_width", _readonly(width))
-        set_(self, "_seg_phi", _readonly(seg_energy / m))
+        set_(self, "offset", frozen_array(offset))
+        set_(self, "segment_frequency_hz", frozen_array(np.sqrt(k / m) / (2.0 * np.pi)))
+        set_(self, "force_at_breakpoints", frozen_array(f_bp))
+        set_(self, "energy_at_breakpoints", frozen_array(v_bp))
+        set_(self, "_seg_lo", frozen_array(seg_lo))
+        set_(self, "_seg_force", frozen_array(seg_force))
+        set_(self, "_seg_energy", frozen_array(seg_energy))
+        set_(self, "_seg_k", frozen_array(seg_k))
+        set_(self, "_seg_acc", frozen_array(seg_force / m))
+        set_(self, "_seg_omega", frozen_array(np.sqrt(seg_k / m)))
+        set_(self, "_seg_width", frozen_array(width))
+        set_(self, "_seg_phi", frozen_array(seg_energy / m))
         set_(
             self,
             "_lists",
