@@ -36,8 +36,8 @@ from jointnet.reduction.basis import reduced_basis
 from jointnet.reduction.joint_modes import default_n_base
 
 
-def build(bays: int, n_el: int):
-    model = truss_mast(bays, n_el=n_el, hinges="one", width=1.0, bay=0.5)
+def build(bays: int, n_el: int, hinges: str = "one"):
+    model = truss_mast(bays, n_el=n_el, hinges=hinges, width=1.0, bay=0.5)
     t0 = time.perf_counter()
     system = assemble(model)
     return model, system, time.perf_counter() - t0
@@ -82,6 +82,12 @@ def main(argv=None) -> int:
     ap.add_argument("--bays", type=int, default=100)
     ap.add_argument("--n-el", type=int, default=8)
     ap.add_argument("--sample", type=int, default=8, help="joints re-solved in full")
+    ap.add_argument(
+        "--hinges",
+        choices=("one", "all"),
+        default="one",
+        help="longeron hinges: one per bay (200 joints at 100 bays) or all four (500)",
+    )
     ap.add_argument("--sizes", default="12:4,25:4,50:4,50:8,100:8", help="bays:n_el,...")
     ap.add_argument("--repeats", type=int, default=3, help="best of this many runs")
     ap.add_argument("--quick", action="store_true", help="small smoke run")
@@ -92,7 +98,7 @@ def main(argv=None) -> int:
     if args.quick:
         args.bays, args.n_el, args.sample, args.sizes = 12, 2, 3, "6:2,12:2"
 
-    model, system, t_asm = build(args.bays, args.n_el)
+    model, system, t_asm = build(args.bays, args.n_el, args.hinges)
     m = default_n_base(model, 1)
     # Warm-up (not timed): the first large allocations of a process pay for page
     # faults, which would otherwise land on whichever solver runs first.
@@ -102,13 +108,14 @@ def main(argv=None) -> int:
     t_b = time.perf_counter() - t0
     rng = np.random.default_rng(42)
     print(
-        f"mast {args.bays} bays, n_el {args.n_el}: {system.n} DOF, "
+        f"mast {args.bays} bays, n_el {args.n_el}, hinges {args.hinges}: {system.n} DOF, "
         f"{system.clearance.k} clearance entries (assembly {t_asm:.2f} s, "
         f"reduced basis {t_b:.2f} s)"
     )
     big = {
         "bays": args.bays,
         "n_el": args.n_el,
+        "hinges": args.hinges,
         "n_dof": int(system.n),
         "clearance_entries": int(system.clearance.k),
         "assemble_s": t_asm,

@@ -94,8 +94,13 @@ def zero_modes(K: sp.spmatrix, lam: np.ndarray, X: np.ndarray) -> np.ndarray:
     """Zero-frequency modes among eigenpairs: round-off strain energy (:func:`is_zero`)
     and an eigenvalue below 1e-6 of the largest one solved (a slender structure's lowest
     elastic mode can come near the strain-energy threshold; it is never that far below
-    the other modes of the band)."""
-    return is_zero(K, X) & (np.abs(lam) <= 1e-6 * np.abs(lam).max())
+    the other modes of the band). The strain energy is only evaluated for the modes that
+    pass the eigenvalue test (on a supported structure, usually none)."""
+    small = np.abs(lam) <= 1e-6 * np.abs(lam).max()
+    out = np.zeros(np.shape(lam), dtype=bool)
+    if small.any():
+        out[small] = is_zero(K, X[:, small])
+    return out
 
 
 def eig_lowest(K: sp.spmatrix, M: sp.spmatrix, m: int, sigma: float, lu: Any = None):
@@ -276,6 +281,12 @@ class _DenseLU:
 
 def _factor_any(A):
     return _DenseLU(A) if A.shape[0] <= DENSE_MAX else factor(A)
+
+
+def _pair_products(P, Q, d, lo, hi):
+    """``out[e - lo] = P[:, e] . Q[:, e + d]``, ``e`` in ``lo .. hi - 1``: the column
+    products of the entry pairs ``(e, e + d)`` a joint's Gram block reads."""
+    return np.einsum("ij,ij->j", P[:, lo:hi], Q[:, lo + d : hi + d])
 
 
 def krylov_blocks(R: np.ndarray, lam_ref: float) -> int:
@@ -478,11 +489,17 @@ def reduced_basis(
                 PKS0 = shift * PMS0
                 if fc.size:
                     PKS0[:, fc] += Phi[q_fc].T
+                for d in offsets:
+                    lo, hi = max(0, -d), min(k, k - d)
+                    pm = _pair_products(blk, Mblk, d, lo, hi)
+                    pk = shift * pm + _pair_products(blk[bnd], Kb_r, d, lo, hi)
+                    # The attachment entries' unit loads: psi_e^T e_{q(e+d)}.
+                    cf = np.flatnonzero(finite[lo + d : hi + d])
+                    if cf.size:
+                        pk[cf] += blk[cs.q_index[lo + d + cf], lo + cf]
+                    pair_K[0, 0, d], pair_M[0, 0, d] = pk, pm
                 if auto:
-                    mk = np.einsum("ij,ij->j", blk, Mblk)
-                    kk = shift * mk + np.einsum("ij,ij->j", blk[bnd], Kb_r)
-                    if fc.size:
-                        kk[fc] += blk[q_fc, fc]
+                    mk, kk = pair_M[0, 0, 0], pair_K[0, 0, 0]
                     nb = krylov_blocks(kk / np.maximum(mk, 1e-300), lam_ref)
                 Psi = blk if nb == 1 else np.zeros((n, k * nb))
                 if nb > 1:
@@ -490,17 +507,6 @@ def reduced_basis(
                 PKS = np.zeros((m, k * nb))
                 PMS = np.zeros((m, k * nb))
                 PKS[:, :k], PMS[:, :k] = PKS0, PMS0
-                for d in offsets:
-                    lo, hi = max(0, -d), min(k, k - d)
-                    pm = np.einsum("ij,ij->j", blk[:, lo:hi], Mblk[:, lo + d : hi + d])
-                    pk = shift * pm + np.einsum(
-                        "ij,ij->j", blk[bnd, lo:hi], Kb_r[:, lo + d : hi + d]
-                    )
-                    # The attachment entries' unit loads: psi_e^T e_{q(e+d)}.
-                    cf = np.flatnonzero(finite[lo + d : hi + d])
-                    if cf.size:
-                        pk[cf] += blk[cs.q_index[lo + d + cf], lo + cf]
-                    pair_K[0, 0, d], pair_M[0, 0, d] = pk, pm
                 continue
             Kblk = np.zeros((n, k))
             Kblk[interior] = shift * Mblk[interior] + g
@@ -526,8 +532,8 @@ def reduced_basis(
                 P1 = blk if b1 == b else Psi[:, b1 * k : (b1 + 1) * k]
                 for d in offsets:
                     lo, hi = max(0, -d), min(k, k - d)
-                    pair_K[b1, b, d] = np.einsum("ij,ij->j", P1[:, lo:hi], Kblk[:, lo + d : hi + d])
-                    pair_M[b1, b, d] = np.einsum("ij,ij->j", P1[:, lo:hi], Mblk[:, lo + d : hi + d])
+                    pair_K[b1, b, d] = _pair_products(P1, Kblk, d, lo, hi)
+                    pair_M[b1, b, d] = _pair_products(P1, Mblk, d, lo, hi)
     n_blocks = nb if k else (1 if auto else int(n_blocks))
     colmap = (np.arange(n_blocks)[None, :] * k + np.arange(k)[:, None]).astype(int)
     if not k:
