@@ -75,6 +75,12 @@ CASES = [
 ]
 
 
+#: Wall-time limits of the simulations, s, where they differ from ``--wall-time``: long
+#: enough for the reference to reach (or nearly reach) its 10 % time, so that the
+#: comparison and the run-time ratio cover the decay a user would simulate.
+WALL_TIME = {"paper-config1-small-clearance": 1200.0, "mast": 2700.0, "antenna": 2700.0}
+
+
 def _ns(model_path: Path, wall_time: float) -> argparse.Namespace:
     return argparse.Namespace(
         model=model_path,
@@ -141,8 +147,7 @@ def repredict(case: str, example: str, options: dict) -> dict | None:
     import pickle
 
     from jointnet._atomic import write_json
-    from jointnet.cli.compare import compare_metrics
-    from jointnet.decay.structure import predict_decay
+    from jointnet.cli.compare import compare_metrics, time_prediction
     from jointnet.examples_data import write_example
     from jointnet.io import load
     from jointnet.report.compare_plots import plot_compare
@@ -155,12 +160,16 @@ def repredict(case: str, example: str, options: dict) -> dict | None:
         history = pickle.load(fh)  # written by this script
     with tempfile.TemporaryDirectory() as tmp:
         model = load(write_example(example, tmp, force=True, options=options)["model"])
-        t0 = time.perf_counter()
-        decay = predict_decay(model, info["mode"], amplitude=info["amplitude"])
-        pred_s = time.perf_counter() - t0
+        decay, first_s, pred_s = time_prediction(model, info["mode"], amplitude=info["amplitude"])
     info["metrics"] = compare_metrics(history, decay)
-    info["timing"]["prediction_s"] = pred_s
-    info["timing"]["ratio_sim_over_pred"] = info["timing"]["simulation_s"] / pred_s
+    # The simulation was timed in an earlier run: the ratio is marked as not of one run.
+    info["timing"].update(
+        prediction_s=pred_s,
+        prediction_first_call_s=first_s,
+        ratio_sim_over_pred=info["timing"]["simulation_s"] / pred_s,
+        ratio_first_call=info["timing"]["simulation_s"] / first_s,
+        repredicted=True,
+    )
     info["prediction"].update(
         n_cycles=decay.n_cycles,
         stop_reason=decay.stop_reason,
@@ -309,9 +318,14 @@ def page(results: list[tuple[str, str, dict, str, dict]], wall_time: float) -> s
         "`simulate` (a Craig-Bampton model on the joint DOFs with penalty contact,",
         "restitution dashpots, Coulomb friction and modal structural damping, integrated in",
         "time: docs/simulate.md) on the same model, mode and initial peak, in the same",
-        "process. The simulations ran under a wall-time limit (`--wall-time`: 240 s for the",
-        "single-joint cases and the 2-bay mast, 480 s for the mast and the antenna); a case",
-        "stopped by it says so.",
+        "process. The simulations ran under a wall-time limit ("
+        + ", ".join(f"{c} {_s(w)} s" for c, w in WALL_TIME.items())
+        + f", {_s(wall_time)} s for the others); a case stopped by it says so.",
+        "The run-time ratio is the simulation's time over the prediction's, each from the",
+        "model to its result (assembly, reduction and modes included in both), in one",
+        "process: the prediction as the best of 3 warm calls, as `timeit` does (its first",
+        "call, which also pays ~0.25 s of scipy's lazy imports, is in compare.json as",
+        "`prediction_first_call_s`). The machine's other jobs load both alike.",
         "",
         "Targets (issue 6): time to 50 % within 10 %, frequency per cycle within 2 %, each",
         "joint's last contact within 10 % of the decay time.",
@@ -337,8 +351,15 @@ def page(results: list[tuple[str, str, dict, str, dict]], wall_time: float) -> s
             f"{info['simulation']['n_modes']} fixed-interface modes, stop: "
             f"{info['simulation']['stop_reason']}; prediction: {info['prediction']['n_cycles']}"
             f" cycles, stop: {info['prediction']['stop_reason']}. Run times: prediction "
-            f"{info['timing']['prediction_s']:.3g} s, simulation "
-            f"{info['timing']['simulation_s']:.3g} s.",
+            f"{info['timing']['prediction_s']:.3g} s (first call "
+            f"{info['timing'].get('prediction_first_call_s', float('nan')):.3g} s), simulation "
+            f"{info['timing']['simulation_s']:.3g} s"
+            + (
+                " (the prediction re-timed in a later run)"
+                if info["timing"].get("repredicted")
+                else ""
+            )
+            + ".",
             "",
             f"- t50: {_mark(m['met']['t50'])} ({_pct(m['t50']['rel_err'])}); frequency: "
             f"{_mark(m['met']['freq'])} ({_pct(m['freq']['max_rel_err'])}); last contact: "
@@ -386,7 +407,7 @@ def main(argv=None) -> int:
             continue
         sys.stderr.write(f"{case} ...\n")
         try:
-            info = run_case(case, ex, opt, args.wall_time)
+            info = run_case(case, ex, opt, WALL_TIME.get(case, args.wall_time))
         except Exception as exc:  # a failing case is reported, not fatal
             sys.stderr.write(f"{case}: failed: {exc}\n")
             continue

@@ -21,7 +21,14 @@ Metrics
   at the simulation's peak (``by_amplitude``: insensitive to a drift in time).
 - each joint's last contact time: prediction minus simulation, relative to the decay
   time (the simulation's ``t10``, else its last peak).
-- run-time ratio: simulation time (setup included) / prediction time.
+- run-time ratio: simulation time / prediction time, each from the model to its result
+  (the FE assembly, the reduction and the modes included in both). Both run in one
+  process after the package's modules are imported; the prediction is timed as the best
+  of :data:`PRED_REPEATS` warm calls (as ``timeit`` does: its first call in a process
+  also pays for scipy's lazy imports and first-touch allocations, ~0.25 s, which a
+  sweep pays once), and the first call is reported next to it
+  (``prediction_first_call_s``, ``ratio_first_call``). The simulation runs once: at
+  seconds to hours, its first-call overhead is negligible.
 """
 
 from __future__ import annotations
@@ -40,6 +47,8 @@ HELP = "compare the cycle-by-cycle prediction with the time-domain reference (JS
 
 #: Targets of the validation (issue 6): relative errors.
 TARGETS = {"t50": 0.10, "freq": 0.02, "last_contact": 0.10}
+#: Warm calls of the prediction after its first one; the fastest is its run time.
+PRED_REPEATS = 3
 
 
 def add_args(parser: argparse.ArgumentParser) -> None:
@@ -174,14 +183,29 @@ def _met(err: float | None, target: float) -> bool | None:
     return None if err is None else bool(abs(err) <= target)
 
 
-def run_compare(model: Any, args: argparse.Namespace) -> tuple[Any, Any, dict[str, Any]]:
-    """Predict and simulate ``model``; return (decay, history, compare.json data)."""
+def time_prediction(model: Any, mode: int, **kwargs: Any) -> tuple[Any, float, float]:
+    """Run :func:`predict_decay` ``1 + PRED_REPEATS`` times; (decay, first s, best warm s).
+
+    The prediction is deterministic: every call returns the same result.
+    """
     from jointnet.decay.structure import predict_decay
 
+    times = []
+    for _ in range(1 + PRED_REPEATS):
+        t0 = time.perf_counter()
+        decay = predict_decay(model, mode, **kwargs)
+        times.append(time.perf_counter() - t0)
+    return decay, times[0], min(times[1:])
+
+
+def run_compare(model: Any, args: argparse.Namespace) -> tuple[Any, Any, dict[str, Any]]:
+    """Predict and simulate ``model``; return (decay, history, compare.json data)."""
+    from jointnet.sim import structure as _sim  # noqa: F401  (imported before timing)
+
     mode = args.mode if args.mode is not None else int(model.analysis.decay_modes[0])
-    t0 = time.perf_counter()
-    decay = predict_decay(model, mode, amplitude=args.amplitude, cycles=args.cycles)
-    pred_s = time.perf_counter() - t0
+    decay, first_s, pred_s = time_prediction(
+        model, mode, amplitude=args.amplitude, cycles=args.cycles
+    )
     t0 = time.perf_counter()
     history = run_simulation(model, args)
     sim_s = time.perf_counter() - t0
@@ -192,9 +216,12 @@ def run_compare(model: Any, args: argparse.Namespace) -> tuple[Any, Any, dict[st
         "metrics": compare_metrics(history, decay),
         "timing": {
             "prediction_s": pred_s,
+            "prediction_first_call_s": first_s,
+            "prediction_repeats": PRED_REPEATS,
             "simulation_s": sim_s,
             "simulation_integration_s": history.run_time_s,
             "ratio_sim_over_pred": sim_s / pred_s if pred_s > 0 else None,
+            "ratio_first_call": sim_s / first_s if first_s > 0 else None,
         },
         "simulation": {
             "n_cycles": history.n_cycles,
