@@ -25,6 +25,7 @@ __all__ = [
     "bodies",
     "JointSides",
     "joint_sides",
+    "joint_bridges",
     "Connectivity",
     "check_connectivity",
     "node_ordering",
@@ -251,6 +252,52 @@ def joint_sides(model: Model, j: int) -> JointSides:
         is_bridge=bool(bridge),
         supported_a=bool(supported[side_a].any()),
         supported_b=bool(supported[side_b].any()),
+    )
+
+
+def joint_bridges(model: Model) -> np.ndarray:
+    """Whether each joint is a bridge (cutting it alone splits the structure), all at once.
+
+    Equal to ``joint_sides(model, j).is_bridge`` for every ``j``, from one pass: the
+    bodies (beam elements only) are contracted to single vertices, and joint ``j`` is a
+    bridge exactly when its edge is a bridge of that small multigraph (a joint inside one
+    body, or doubled by a parallel joint between the same two bodies, never is).
+
+    Parameters
+    ----------
+    model : Model
+
+    Returns
+    -------
+    ndarray of bool, shape (n_joints,)
+
+    Notes
+    -----
+    Cost: one connected-components pass over the elements and one bridge search
+    (:func:`networkx.bridges`) over the bodies, O(n_nodes + n_elements + n_joints).
+
+    Examples
+    --------
+    >>> joint_bridges(_example_model()).tolist()  # configuration 2: the pin is a bridge
+    [True]
+    """
+    ja, jb = _joint_arrays(model)
+    _, labels = _components(model.n_nodes, model.elements[:, 0], model.elements[:, 1])
+    la, lb = labels[ja], labels[jb]
+    pairs: dict[tuple[int, int], int] = {}
+    for a, b in zip(la.tolist(), lb.tolist(), strict=True):
+        if a != b:
+            key = (min(a, b), max(a, b))
+            pairs[key] = pairs.get(key, 0) + 1
+    g = nx.Graph()
+    g.add_edges_from(pairs)
+    found = {(min(a, b), max(a, b)) for a, b in nx.bridges(g)}
+    return np.array(
+        [
+            a != b and pairs[(min(a, b), max(a, b))] == 1 and (min(a, b), max(a, b)) in found
+            for a, b in zip(la.tolist(), lb.tolist(), strict=True)
+        ],
+        dtype=bool,
     )
 
 

@@ -13,6 +13,7 @@ from jointnet._atomic import _json_default
 from jointnet.graph import (
     bodies,
     check_connectivity,
+    joint_bridges,
     joint_sides,
     node_ordering,
     structure_graph,
@@ -191,3 +192,30 @@ def test_summary_invariant_under_rotation():
     np.testing.assert_allclose(b["total_mass_kg"], a["total_mass_kg"], rtol=1e-13)
     np.testing.assert_allclose(b["total_length_m"], a["total_length_m"], rtol=1e-13)
     assert b["bodies"] == a["bodies"]
+
+
+def test_joint_bridges_equal_joint_sides_one_by_one():
+    # random bodies (short chains) tied by random joints: loops, parallel joints between
+    # the same two bodies, joints inside one body and tree joints all occur
+    seen = []
+    for seed in range(8):
+        rng = np.random.default_rng(seed)
+        n = 40
+        el = np.column_stack([np.arange(n - 1), np.arange(1, n)])
+        el = el[rng.random(n - 1) < 0.8]  # cut the chain into bodies
+        joints = [(int(a), int(b), "h") for a, b in rng.integers(0, n, size=(8, 2)) if a != b]
+        joints.append(joints[0][:2] + ("h",))  # a parallel joint: never a bridge
+        m = make(rng.random((n, 3)), el, joints=joints)
+        ref = [joint_sides(m, j).is_bridge for j in range(len(m.joints))]
+        got = joint_bridges(m).tolist()
+        assert got == ref, seed
+        assert not got[0] and not got[-1]
+        seen += ref
+    assert any(seen) and not all(seen)  # both kinds were there to find
+
+
+def test_joint_bridges_of_config2_and_a_loop():
+    assert joint_bridges(config2()).tolist() == [True]
+    nodes = [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 0]]
+    m = make(nodes, [[0, 1], [1, 2], [2, 3], [3, 4]], joints=[(4, 0, "h")], supports=[[1]])
+    assert joint_bridges(m).tolist() == [False]

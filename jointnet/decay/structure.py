@@ -1271,6 +1271,7 @@ def decay_input(
     g = float(np.linalg.norm(gvec)) if gvec is not None else 0.0
     joints: list[JointDecayInput] = []
     m_total = None
+    bridges = None
     for p, j in enumerate(np.asarray(jm.joints, dtype=int)):
         joint = model.joints[int(j)]
         jt = model.joint_types[joint.type]
@@ -1307,10 +1308,11 @@ def decay_input(
             # the law's lumped side masses, capped at the structure's (impact_share)
             m_a, m_b = min(m_a, m_total), min(m_b, m_total)
             if psi > 0:
-                from jointnet.graph import joint_sides
+                if bridges is None:
+                    from jointnet.graph import joint_bridges
 
-                bridge = joint_sides(model, int(j)).is_bridge
-                share = float(impact_share(m_a, m_b, psi, m_c, bridge))
+                    bridges = joint_bridges(model)
+                share = float(impact_share(m_a, m_b, psi, m_c, bool(bridges[int(j)])))
             if psi > 0 and share > 0:
                 imp = Impact(
                     min(m_a, m_b) / max(m_a, m_b), f_a, f_b, float(jt.params.get("e") or 0.0),
