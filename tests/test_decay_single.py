@@ -367,3 +367,61 @@ def test_structural_at_mean_amplitude() -> None:
     d_m = 2 * 0.01 / (2 - 0.01)
     np.testing.assert_allclose(-np.diff(a), c / 10.0 + d_m * 0.5 * (a[1:] + a[:-1]), rtol=1e-10)
     np.testing.assert_allclose(d.xi_by_mechanism["structural"] + d.xi_by_mechanism["impact"], d.xi)
+
+
+# --- energy="bilinear": E_I as the potential of Eq. (1)'s spring (physics.md §2.5) ------
+
+
+def _bilinear_v(a, eps, k0, k1):
+    w = eps + a
+    return 0.5 * k0 * w**2 + 0.5 * (k1 - k0) * a**2
+
+
+def test_bilinear_energy_equals_the_paper_when_f0_is_zero() -> None:
+    # k0 = 0: V = k a^2 / 2, the same stepping to rounding (friction, impact, structural)
+    mechs = [
+        SmallClearanceFriction(0.3, 0.01, 70e9, 1e-9, 0.02, 50.0, 20.0),
+        Impact(0.5, 4.0, 9.0, 0.2),
+    ]
+    kw = dict(a0=2e-3, mechanisms=mechs, delta_sl=0.01, n_cycles=200)
+    p = predict_single_joint(1e-3, 0.0, 10.0, 4e3, **kw)
+    b = predict_single_joint(1e-3, 0.0, 10.0, 4e3, energy="bilinear", **kw)
+    assert p.n_cycles == b.n_cycles
+    np.testing.assert_allclose(b.a, p.a, rtol=1e-12, atol=1e-18)  # rounding only
+    np.testing.assert_allclose(b.xi, p.xi, rtol=1e-10)
+
+
+def test_bilinear_structural_loss_is_a_fraction_of_the_spring_energy() -> None:
+    # structural damping only, f0 > 0: each cycle keeps (1 - xi_SL) of V exactly
+    eps, f0, f1, k, dsl = 1e-3, 6.0, 10.0, 4e3, 0.02
+    d = predict_single_joint(eps, f0, f1, k, a0=5e-3, delta_sl=dsl, n_cycles=50,
+                             energy="bilinear")  # fmt: skip
+    k0 = k * (f0 / f1) ** 2
+    v = _bilinear_v(np.r_[d.a0, d.a], eps, k0, k)
+    np.testing.assert_allclose(v[1:] / v[:-1], (1 - dsl) ** 2, rtol=1e-12)
+    np.testing.assert_allclose(d.xi, 1 - (1 - dsl) ** 2, rtol=1e-12)
+    # the paper's reading loses the same fraction of k a^2 / 2 only: a slower decay of V
+    p = predict_single_joint(eps, f0, f1, k, a0=5e-3, delta_sl=dsl, n_cycles=50)
+    assert np.all(p.a > d.a)
+
+
+def test_bilinear_impact_drop_is_eq29() -> None:
+    # impact only: V(a) - V(a2) = (a - a2) F(eps + a_mean) exactly, so the energy balance
+    # gives a - a2 = C/f (Eq. 29) in both readings
+    imp = Impact(0.7, 5.0, 12.0, 0.1)
+    kw = dict(a0=8e-3, mechanisms=[imp], n_cycles=400)
+    p = predict_single_joint(1e-3, 6.0, 10.0, 4e3, **kw)
+    b = predict_single_joint(1e-3, 6.0, 10.0, 4e3, energy="bilinear", **kw)
+    assert p.n_cycles == b.n_cycles and p.ended and b.ended
+    np.testing.assert_allclose(b.a, p.a, rtol=1e-9, atol=1e-15)  # rounding of the quadratic
+    np.testing.assert_allclose(b.freq_hz, p.freq_hz, rtol=1e-14)
+
+
+def test_bilinear_energy_bad_input_is_named() -> None:
+    with pytest.raises(InputError) as e:
+        predict_single_joint(1e-3, 6.0, 10.0, 4e3, a0=1e-3, n_cycles=2, energy="kinetic")
+    assert e.value.item == "energy"
+    with pytest.raises(InputError) as e:
+        predict_single_joint(1e-3, 6.0, 10.0, 4e3, a0=1e-3, n_cycles=2, energy="bilinear",
+                             structural_at_mean=True)  # fmt: skip
+    assert e.value.item == "energy"

@@ -438,14 +438,17 @@ def test_paper_configuration_1_fe_equals_the_single_joint_laws(tmp_path, root) -
     np.testing.assert_allclose(d.xi, s.xi, rtol=1e-2)
 
 
-def test_paper_configuration_2_fe_equals_the_single_joint_laws(tmp_path) -> None:
+@pytest.mark.parametrize("delta_sl", [0.0, 0.01])
+def test_paper_configuration_2_fe_equals_the_single_joint_laws(tmp_path, delta_sl) -> None:
     from jointnet.builders.paper import Config2Spec, cantilever_frequency
     from jointnet.decay.structure import decay_input, predict_decay
     from jointnet.reduction import joint_modes
 
-    # delta_sl = 0: with structural damping the two differ by design (docs/decay.md:
-    # V(W) counts the energy of the whole peak, the paper's k a^2/2 only the overshoot)
-    model = _paper_model(tmp_path, "paper-config2", delta_sl=0.0)
+    # with the paper's delta_sl = 0.01 the single-joint stepper takes E_I as the energy
+    # of Eq. (1)'s bilinear spring (energy="bilinear", physics.md §2.5): in the pin-node
+    # coordinate f0 > 0, and the paper's k a^2/2 of the overshoot leaves out what the
+    # floating half stores (checked below: it is off by several %)
+    model = _paper_model(tmp_path, "paper-config2", delta_sl=delta_sl)
     sp = Config2Spec()
     d = predict_decay(model, 1)
     A, I = sp.width * sp.thickness, sp.width * sp.thickness**3 / 12  # noqa: E741
@@ -457,13 +460,19 @@ def test_paper_configuration_2_fe_equals_the_single_joint_laws(tmp_path) -> None
     f1 = jm.f_contact
     k = (sp.rho * A * L_ref / 4) * (2 * np.pi * f1) ** 2  # does not enter: impact only
     imp = Impact((sp.length - L_ref) / L_ref, f_ref, f_other, sp.restitution)
-    s = predict_single_joint(
-        sp.eps, f_ref, f1, k, peak=model.analysis.amplitude, mechanisms=[imp], n_cycles=1000
-    )
+    kw = dict(peak=model.analysis.amplitude, mechanisms=[imp], n_cycles=1000, delta_sl=delta_sl)
+    s = predict_single_joint(sp.eps, f_ref, f1, k, energy="bilinear", **kw)
     assert s.ended
-    # the single joint ends at contact; the structure goes on floating without loss
-    assert d.stop_reason == "no_loss" and d.n_cycles == s.n_cycles + 1
+    # the single joint ends at contact; the structure goes on floating (without loss, or
+    # decaying by structural damping alone)
+    if delta_sl == 0.0:
+        assert d.stop_reason == "no_loss" and d.n_cycles == s.n_cycles + 1
+    assert d.n_cycles > s.n_cycles
     n = s.n_cycles
+    if delta_sl > 0:
+        paper = predict_single_joint(sp.eps, f_ref, f1, k, **kw)
+        m = min(n, paper.n_cycles)
+        assert np.max(np.abs(paper.peak[:m] / d.peak_m[:m] - 1)) > 0.02  # measured 8 %
     # the pin is a bridge: its two sides are the whole beam and carry the whole mode
     # (share 1); the side-mass estimate (m_a + m_b)/m* would give 0.989, the shape of the
     # pinned pair against the two free cantilevers' (docs/decay.md)
@@ -471,9 +480,36 @@ def test_paper_configuration_2_fe_equals_the_single_joint_laws(tmp_path) -> None
     assert inp.impact_share.tolist() == [1.0] and inp.joints[0].impact_psi == 1.0
     np.testing.assert_allclose((jm.m_a + jm.m_b) / jm.m_star_contact, 1.0, rtol=2e-2)  # 1.1 %
     # brief's 1 %; measured 1.4e-5 with 20 elements (FE sides vs Euler beams)
-    np.testing.assert_allclose(d.peak_m[:n], s.peak, rtol=1e-2)
+    np.testing.assert_allclose(d.peak_m[: n - 1], s.peak[: n - 1], rtol=1e-2)
     np.testing.assert_allclose(d.freq_hz[:n], s.freq_hz, rtol=1e-2)
     np.testing.assert_allclose(d.switch_t_s[0], s.t[-1], rtol=1e-2)
+    # the last contact cycle: the single stepper ends it at the clearance (a = 0: its
+    # overshoot coordinate cannot go inside); the structure lets that cycle's structural
+    # loss take the peak on below eps, by about xi_SL V / F(eps) (measured 1.6 % of eps)
+    assert s.peak[-1] == sp.eps
+    xi_sl = 1 - (1 - delta_sl) ** 2
+    assert 0.0 <= sp.eps - d.peak_m[n - 1] <= 1e-12 + 1.5 * xi_sl * sp.eps
+
+
+def test_a_peak_an_ulp_above_the_contact_point_is_not_contact(tmp_path) -> None:
+    # configuration 2 with 40 elements: the last impact drop ends on eps and the energy
+    # balance returns eps + 1 ulp; without the snap the pin counted as in contact for one
+    # more cycle (its opening time 5.5 % late against the single-joint stepper)
+    import dataclasses
+
+    import jointnet
+    from jointnet.decay.structure import predict_decay
+    from jointnet.examples_data import write_example
+
+    files = write_example("paper-config2", tmp_path / "c2", options={"elements": 40})
+    m = jointnet.load(files["model"])
+    an = dataclasses.replace(m.analysis, amplitude_floor=None, delta_sl=0.0)
+    d = predict_decay(dataclasses.replace(m, analysis=an), 1)
+    last = int(np.flatnonzero(d.contact[:, 0])[-1])
+    # the cycle that ends on eps_ref (eps = 1 mm to rounding) is the last in contact
+    np.testing.assert_allclose(d.peak_m[last], 1e-3, rtol=1e-12)
+    assert not d.contact[last + 1 :, 0].any() and np.all(d.peak_m[last + 1 :] == d.peak_m[last])
+    np.testing.assert_allclose(d.switch_t_s[0], d.t_s[last], rtol=1e-15)
 
 
 def test_impact_drop_stops_at_each_contact_point_within_a_cycle() -> None:

@@ -436,6 +436,33 @@ def _next_ratio(x: float, s: float, xi_m: float) -> float:
     return 2.0 * c / (B + math.sqrt(B * B + 4.0 * A * c))
 
 
+def _bilinear_energy(a: float, eps: float, k0: float, k1: float) -> float:
+    """Potential of Eq. (1)'s bilinear spring at the peak ``eps + a`` (J per unit k)."""
+    w = eps + a
+    return 0.5 * k0 * w * w + 0.5 * (k1 - k0) * a * a
+
+
+def _next_ratio_bilinear(x: float, s: float, a: float, eps: float, k0: float, k1: float) -> float:
+    """``u = a^i / a^{i-1}`` from the energy balance of the bilinear spring.
+
+    ``V(a^i) + d F(eps + (a^{i-1} + a^i)/2) = (1 - x) V(a^{i-1})``, ``d = s a^{i-1}`` the
+    impact drop (Eq. 29) and ``F(eps + a) = k0 eps + k1 a``: a quadratic in ``a^i``,
+    solved in its stable form; 0 when no overshoot is left (the motion in contact ends).
+    With ``k0 = 0`` it is :func:`_next_ratio`'s ``1 - u^2 = x + s (1 + u)``.
+    """
+    d = s * a
+    A = 0.5 * k1
+    B = k0 * eps + 0.5 * d * k1
+    C = (
+        0.5 * k0 * eps * eps
+        + d * (k0 * eps + 0.5 * k1 * a)
+        - (1.0 - x) * _bilinear_energy(a, eps, k0, k1)
+    )
+    if C >= 0.0:
+        return 0.0
+    return -2.0 * C / (B + math.sqrt(B * B - 4.0 * A * C)) / a
+
+
 def predict_single_joint(
     clearance: float,
     f0: float,
@@ -450,6 +477,7 @@ def predict_single_joint(
     t_end: float | None = None,
     a_floor: float | None = None,
     structural_at_mean: bool = False,
+    energy: str = "paper",
 ) -> SingleJointDecay:
     r"""Free decay of one joint, cycle by cycle (Sec. II.E, steps 1-4).
 
@@ -502,6 +530,16 @@ def predict_single_joint(
         ``d_m = 2 delta_SL / (2 - delta_SL)``: the two losses additive at the mean
         amplitude, as the two-tip simulation with viscous damping shows. Matters when
         the impact removes a large part of the amplitude per cycle.
+    energy : {"paper", "bilinear"}
+        The energy ``E_I`` the loss factors are fractions of. ``"paper"`` (default,
+        Eqs. 33-35): ``k a^2 / 2`` of the overshoot. ``"bilinear"``: the potential of
+        Eq. (1)'s bilinear spring at the peak ``w = eps + a``,
+        ``k0 w^2 / 2 + (k - k0) a^2 / 2`` with ``k0 = k (f0/f1)^2`` (physics.md §2.5, the
+        reading of :mod:`jointnet.decay.structure`), and the next peak from the energy
+        balance ``V(a^i) + (C/f) F(eps + a_mean) = (1 - x) V(a^{i-1})``. The two are the
+        same when ``f0 = 0``; when ``f0 > 0`` the paper's ``k a^2 / 2`` leaves out the
+        energy the floating state stores (``k0 w^2 / 2``), which structural damping acts on
+        too. Not with ``structural_at_mean``.
 
     Returns
     -------
@@ -553,6 +591,13 @@ def predict_single_joint(
     # at the mean amplitude: xi_m (1 + u)^2 / 4 in place of xi_sl (see the docstring)
     xi_m = 4.0 * xi_sl_d / (2.0 - xi_sl_d) if structural_at_mean else 0.0
     x_sl = 0.0 if structural_at_mean else xi_sl
+    if energy not in ("paper", "bilinear"):
+        raise InputError(f"must be 'paper' or 'bilinear', got {energy!r}", item="energy")
+    bilinear = energy == "bilinear"
+    if bilinear and structural_at_mean:
+        raise InputError("'bilinear' energy does not combine with structural_at_mean",
+                         item="energy")  # fmt: skip
+    k0 = k * (f0_ / f1_) ** 2
     if n_cycles is None and t_end is None and a_floor is None:
         raise InputError("give a stopping rule: n_cycles, t_end or a_floor", item="n_cycles")
     if n_cycles is not None:
@@ -607,9 +652,13 @@ def predict_single_joint(
     for i in range(max_cycles):
         f = f_eq2 = _transition_frequency_scalar(f0_, f1_, eps, a)
         parts = [fn(a) for fn in loss_fns]
+        if bilinear:
+            # the laws' fractions of k a^2 / 2, re-expressed as fractions of V
+            v_ratio = 0.5 * k * a * a / _bilinear_energy(a, eps, k0, k)
+            parts = [p * v_ratio for p in parts]
         x = math.fsum(parts) + x_sl
         s = c_total / (f * a)
-        u = _next_ratio(x, s, xi_m)
+        u = _next_ratio_bilinear(x, s, a, eps, k0, k) if bilinear else _next_ratio(x, s, xi_m)
         if amp_fns:
             # The amplitude law is evaluated at the cycle's mean peak (as Eq. 32 takes
             # the mean amplitude); the mean depends on the cycle's end, so iterate. The
@@ -622,15 +671,25 @@ def predict_single_joint(
                 for j, da, _r in amp_fns:
                     grad_i[j] = f * da(a_mean, eps)
                 s = math.fsum(grad_i) / (f * a)
-                u = _next_ratio(x, s, xi_m)
+                if bilinear:
+                    u = _next_ratio_bilinear(x, s, a, eps, k0, k)
+                else:
+                    u = _next_ratio(x, s, xi_m)
                 if u == 0.0:
                     break
         t += 1.0 / f
         for j in range(n_other):
             other_l[j].append(parts[j])
-        for j in range(n_imp):
-            imp_l[j].append(grad_i[j] / (f * a) * (1.0 + u))
-        xi_l.append(x + s * (1.0 + u) + xi_m * (1.0 + u) ** 2 / 4.0)
+        if bilinear:
+            # the impact's share of V: (C_j / f) F(eps + a_mean) / V(a)
+            imp_scale = (k0 * eps + 0.5 * k * a * (1.0 + u)) / _bilinear_energy(a, eps, k0, k)
+            for j in range(n_imp):
+                imp_l[j].append(grad_i[j] / f * imp_scale)
+            xi_l.append(x + s * a * imp_scale)
+        else:
+            for j in range(n_imp):
+                imp_l[j].append(grad_i[j] / (f * a) * (1.0 + u))
+            xi_l.append(x + s * (1.0 + u) + xi_m * (1.0 + u) ** 2 / 4.0)
         a = u * a
         t_l.append(t)
         a_l.append(a)

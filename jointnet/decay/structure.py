@@ -877,6 +877,7 @@ def step_decay(
         e_g = grav_cum[bisect_left(sorted_eps_l, w)]
         x = 4.0 * (e_fr + e_g) / v + xi_sl
         dsum = 0.0
+        stop_at = -1.0
         if has_imp:
             n = bisect_left(imp_eps_l, w)
             if n:
@@ -893,13 +894,18 @@ def step_decay(
                         break
                     # the elapsed fraction itself, not 1 - remainder: it may be tiny
                     used += need
-                    w_cur = e
+                    w_cur = stop_at = e
                     k -= 1
                     crossings.append((i, k, used))
                 dsum = w - w_cur
         w2, f_bar = _next_peak(law, w, v, f_w, x, dsum)
         # the inverse of V may return w itself plus an ulp when nothing is lost
         w2 = min(w2, w)
+        if 0.0 < w2 - stop_at <= 8.0 * math.ulp(stop_at):
+            # the drop ended on a joint's contact point and nothing else was lost: a peak
+            # an ulp above it is that point (else the joint would count as in contact for
+            # one more cycle on rounding alone)
+            w2 = stop_at
         w_start.append(w)
         w_end.append(w2)
         f_l.append(f)
