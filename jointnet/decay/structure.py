@@ -1098,7 +1098,7 @@ def _contact_psi(jm, p: int) -> float:
     side masses; the motion is that of node b (in contact, side a's rigid extension at
     node b moves the same along the clearance entries). Per unit reference amplitude.
     """
-    from jointnet.reduction.joint_modes import joint_rows
+    from jointnet.reduction.joint_modes import joint_rows_compact
 
     S = jm.entries[p]
     rel = jm.system.clearance.rel_dof[S]
@@ -1106,8 +1106,8 @@ def _contact_psi(jm, p: int) -> float:
     nd = float(np.linalg.norm(d))
     if not np.isfinite(nd) or nd == 0.0:
         return 0.0
-    _, gb = joint_rows(jm.system, int(jm.joints[p]))
-    u = np.asarray(gb[rel] @ np.asarray(jm.shape_contact, dtype=float)).ravel()
+    cols, _, gb = joint_rows_compact(jm.system, int(jm.joints[p]))
+    u = gb[rel] @ np.asarray(jm.shape_contact, dtype=float)[cols]
     return abs(float(d @ u)) / nd
 
 

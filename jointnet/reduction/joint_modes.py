@@ -236,14 +236,56 @@ def joint_rows(system, j: int) -> tuple[sp.csr_matrix, sp.csr_matrix]:
     >>> bool(np.isclose((Gb[1] - Ga[1]) @ q, q[s.clearance.q_index[0]]))
     True
     """
+    n = system.T.shape[1]
+    cols, Ga, Gb = joint_rows_compact(system, j)
+    c = cols.size
+    indptr = np.arange(0, 6 * c + 1, max(c, 1)) if c else np.zeros(7, dtype=int)
+    ind = np.tile(cols, 6)
+    return (
+        sp.csr_matrix((Ga.ravel(), ind, indptr), shape=(6, n)),
+        sp.csr_matrix((Gb.ravel(), ind, indptr), shape=(6, n)),
+    )
+
+
+def joint_rows_compact(system, j: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`joint_rows` on the columns that either row set touches, as dense blocks.
+
+    Returns
+    -------
+    cols : ndarray of int, shape (c,)
+        Reduced DOFs, ascending.
+    G_a, G_b : ndarray, shape (6, c)
+        ``G_a[:, cols]`` and ``G_b[:, cols]`` of :func:`joint_rows` (the rest is zero).
+
+    Notes
+    -----
+    Reads the twelve rows of the CSR ``T`` directly: no sparse product, so a joint costs
+    a few microseconds whatever the model's size.
+    """
     joint = system.model.joints[j]
     a, b = int(joint.node_a), int(joint.node_b)
     x = np.asarray(system.model.nodes, float)
     R6 = frame6(np.asarray(joint.axes, float)[None])[0]
     L = rigid_link((x[b] - x[a])[None])[0]
-    Ta = system.T[6 * a : 6 * a + 6]
-    Tb = system.T[6 * b : 6 * b + 6]
-    return sp.csr_matrix(R6 @ L) @ Ta, sp.csr_matrix(R6) @ Tb
+    T = system.T
+    ptr = T.indptr
+    spans = [(int(ptr[6 * nd]), int(ptr[6 * nd + 6])) for nd in (a, b)]
+    cols = np.unique(np.concatenate([T.indices[lo:hi] for lo, hi in spans]))
+    blocks = []
+    for nd, (lo, hi) in zip((a, b), spans, strict=True):
+        D = np.zeros((6, cols.size))
+        rows = np.repeat(np.arange(6), np.diff(ptr[6 * nd : 6 * nd + 7]))
+        np.add.at(D, (rows, np.searchsorted(cols, T.indices[lo:hi])), T.data[lo:hi])
+        blocks.append(D)
+    return cols, (R6 @ L) @ blocks[0], R6 @ blocks[1]
+
+
+def _sparse_row(vals: np.ndarray, cols: np.ndarray, n: int) -> sp.csr_matrix:
+    """A (1, n) CSR row with ``vals`` at ``cols``, exact zeros dropped."""
+    keep = vals != 0
+    return sp.csr_matrix(
+        (vals[keep], cols[keep], np.array([0, int(np.count_nonzero(keep))])), shape=(1, n)
+    )
 
 
 def _eps_ref(eps: np.ndarray, rel: np.ndarray, delta: np.ndarray, ref_value: float) -> float:
@@ -718,13 +760,11 @@ def joint_modes(
         # in the reference coordinate: NaN.
         eps_ref[p] = _eps_ref(cs.eps[S], rel, d, 1.0) if ok else np.nan
         if sides:
-            Ga, Gb = joint_rows(system, int(j))
+            jcols, Ga, Gb = joint_rows_compact(system, int(j))
             nd = np.linalg.norm(d)
             dirn = d / nd if nd > 0 else np.eye(rel.size)[0]
-            ga = sp.csr_matrix(dirn[None, :] @ Ga[rel])
-            gb = sp.csr_matrix(dirn[None, :] @ Gb[rel])
-            ga.eliminate_zeros()
-            gb.eliminate_zeros()
+            ga = _sparse_row(dirn @ Ga[rel], jcols, system.n)
+            gb = _sparse_row(dirn @ Gb[rel], jcols, system.n)
             if exact:
                 ga, gb = ga.toarray().ravel(), gb.toarray().ravel()
                 res = _sides_exact(
