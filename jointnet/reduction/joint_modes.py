@@ -373,17 +373,57 @@ def _null_space(h: np.ndarray) -> np.ndarray | None:
     return vt[1:].T
 
 
-def _sides_reduced(basis, S, ga, gb, lam_c, mech_rtol, lam_band, side_krylov=1):
-    """Side masses and frequencies from the released Ritz problem (Notes of joint_modes)."""
-    M = basis.system.M
-    Z = basis.solve_interior(np.column_stack([ga.toarray().ravel(), gb.toarray().ravel()]))
-    # Krylov steps on the two static responses: the side's own mode is dynamic.
-    blocks = [Z]
-    for _ in range(side_krylov):
-        blocks.append(basis.solve_interior(np.asarray(M @ blocks[-1])))
-    Z = np.column_stack(blocks)
-    Z /= np.maximum(np.linalg.norm(Z, axis=0), 1e-300)
-    Kz, Mz = projected(basis, S, extra=Z)
+#: Bytes of the (n, 2 (1 + side_krylov)) blocks of side vectors solved at once.
+_SIDE_CHUNK_BYTES = 64e6
+
+
+def _side_vectors(basis, rows, side_krylov=1):
+    """Each joint's side Ritz vectors and their products, solved many joints at a time.
+
+    For joint ``i`` with rows ``(g_a, g_b)``: ``Z_i = [A^{-1} G, (A^{-1} M)^l A^{-1} G]``,
+    ``G = [g_a^T, g_b^T]``, ``l = 1 .. side_krylov`` (the side's own mode is dynamic),
+    columns scaled to unit norm, with ``K0 Z_i`` and ``M Z_i``. The joints are taken in
+    chunks of :data:`_SIDE_CHUNK_BYTES`, so each back-substitution and sparse product
+    serves many right-hand sides.
+
+    Yields
+    ------
+    (Z, KZ, MZ) per joint, in the order of ``rows``: ndarray, shape (n, 2 (1 + side_krylov))
+    """
+    system = basis.system
+    n, M = system.n, system.M
+    w = 2 * (1 + side_krylov)
+    per_joint = max(1, int(_SIDE_CHUNK_BYTES // (8 * n * w * 3)))
+    for start in range(0, len(rows), per_joint):
+        chunk = rows[start : start + per_joint]
+        G = np.zeros((n, 2 * len(chunk)))
+        for i, (ga, gb) in enumerate(chunk):
+            G[ga.indices, 2 * i] = ga.data
+            G[gb.indices, 2 * i + 1] = gb.data
+        blocks = [basis.solve_interior(G)]
+        for _ in range(side_krylov):
+            blocks.append(basis.solve_interior(np.asarray(M @ blocks[-1])))
+        # joint i's columns, block by block: [b0_a, b0_b, b1_a, b1_b, ...]
+        order = np.array([[2 * i + c + 2 * len(chunk) * lvl for lvl in range(1 + side_krylov)
+                           for c in (0, 1)] for i in range(len(chunk))]).ravel()  # fmt: skip
+        Z = np.hstack(blocks)[:, order]
+        Z /= np.maximum(np.linalg.norm(Z, axis=0), 1e-300)
+        KZ, MZ = np.asarray(basis.K0 @ Z), np.asarray(M @ Z)
+        for i in range(len(chunk)):
+            sl = slice(w * i, w * (i + 1))
+            yield Z[:, sl], KZ[:, sl], MZ[:, sl]
+
+
+def _sides_reduced(basis, S, ga, gb, lam_c, mech_rtol, lam_band, side_krylov=1, vectors=None):
+    """Side masses and frequencies from the released Ritz problem (Notes of joint_modes).
+
+    ``vectors``: this joint's ``(Z, KZ, MZ)`` from :func:`_side_vectors` (made here if
+    omitted).
+    """
+    if vectors is None:
+        vectors = next(_side_vectors(basis, [(ga, gb)], side_krylov))
+    Z, KZ, MZ = vectors
+    Kz, Mz = projected(basis, S, extra=Z, extra_products=(KZ, MZ))
     cols = basis.columns(S)
 
     def row(g):
@@ -714,6 +754,7 @@ def joint_modes(
     if not exact:
         tPhi, tPsi = t @ basis.Phi, t @ basis.Psi
     nq_c = np.sqrt(m_star_c)
+    side_rows: list[tuple[sp.csr_matrix, sp.csr_matrix]] = []
     for p, (j, S) in enumerate(zip(jset, entries, strict=True)):
         rel = cs.rel_dof[S]
         if exact:
@@ -770,8 +811,17 @@ def joint_modes(
                 res = _sides_exact(
                     system, K_rel, ga, gb, n_modes, sig_e, lam_c, mech_rtol, lam_band
                 )
+                m_side[p] = [res[0][0], res[1][0]]
+                f_side[p] = [res[0][1], res[1][1]]
             else:
-                res = _sides_reduced(basis, S, ga, gb, lam_c, mech_rtol, lam_band, side_krylov)
+                side_rows.append((ga, gb))
+    if side_rows:
+        # the reduced sides, after the loop: their back-substitutions many joints at once
+        vecs = _side_vectors(basis, side_rows, side_krylov)
+        for p, (S, (ga, gb), v) in enumerate(zip(entries, side_rows, vecs, strict=True)):
+            res = _sides_reduced(
+                basis, S, ga, gb, lam_c, mech_rtol, lam_band, side_krylov, vectors=v
+            )
             m_side[p] = [res[0][0], res[1][0]]
             f_side[p] = [res[0][1], res[1][1]]
 

@@ -45,7 +45,12 @@ CLUSTER_RTOL = 1e-5
 ORTH_TOL = 1e-10
 
 
-def projected(basis, S: np.ndarray, extra: np.ndarray | None = None):
+def projected(
+    basis,
+    S: np.ndarray,
+    extra: np.ndarray | None = None,
+    extra_products: tuple[np.ndarray, np.ndarray] | None = None,
+):
     """Projected stiffness and mass of the release state ``S`` (module notes).
 
     Parameters
@@ -55,6 +60,8 @@ def projected(basis, S: np.ndarray, extra: np.ndarray | None = None):
         Clearance entries that float.
     extra : ndarray, shape (n, p), optional
         Further Ritz vectors appended after ``Psi_S``.
+    extra_products : (ndarray, ndarray), optional
+        ``K0 @ extra`` and ``M @ extra`` when the caller has them (made here otherwise).
 
     Returns
     -------
@@ -83,7 +90,10 @@ def projected(basis, S: np.ndarray, extra: np.ndarray | None = None):
     rows = np.hstack([b.row_Phi[S], b.row_Psi[S][:, cols]])
     if extra is not None and extra.shape[1]:
         Z = extra
-        KZ, MZ = np.asarray(b.K0 @ Z), np.asarray(b.system.M @ Z)
+        if extra_products is None:
+            KZ, MZ = np.asarray(b.K0 @ Z), np.asarray(b.system.M @ Z)
+        else:
+            KZ, MZ = extra_products
         V = (b.Phi, b.Psi[:, cols])
         kz = np.vstack([V[0].T @ KZ, V[1].T @ KZ])
         mz = np.vstack([V[0].T @ MZ, V[1].T @ MZ])
