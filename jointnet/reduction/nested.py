@@ -42,9 +42,6 @@ thread, and from 19 s to 0.6-4 s wall with the default threads on a loaded machi
 
 from __future__ import annotations
 
-import os
-from collections import deque
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -62,10 +59,7 @@ from jointnet.reduction.joint_modes import (
 )
 from jointnet.reduction.ritz import lowest_eigh, nested_cholesky, track
 
-__all__ = ["NestedStates", "nested_states", "NESTED_THREADS"]
-
-#: Release states whose eigensolves run at once (threads; LAPACK releases the GIL).
-NESTED_THREADS = max(1, min(2, os.cpu_count() or 1))
+__all__ = ["NestedStates", "nested_states"]
 
 
 @dataclass(frozen=True)
@@ -236,17 +230,25 @@ def nested_states(
         tz = nb.transform(tv_all)
         cz = nb.coords(np.concatenate([coef, np.zeros(Kv.shape[0] - m)]))
         A = nb.A.copy()
-        state = {"prev": cz, "done": 0}
-        released = np.zeros(J + 1, int)  # entries released up to each state
-
-        def finish(s, As, p, theta, Z):
-            """Track state s's mode from state s - 1's (in order: prev is sequential)."""
-            dk_ = As.shape[0]
+        prev = cz
+        ns = 0
+        d_full = m
+        for s in range(1, J + 1):
+            new = np.arange(ns, ns + jm.entries[order_p[s - 1]].size)
+            ns += new.size
+            d_full += new.size * b.n_blocks
+            Wn = W[:, new]
+            A += (Wn * b.dk[S_all[new]]) @ Wn.T
+            dk_ = int(nb.n_kept[d_full])
+            # The lowest m + (zero modes) eigenpairs, as the exact re-solve asks for: a
+            # state has at most one zero mode more per newly released entry.
+            p = min(dk_, m + int(zeros[s - 1]) + new.size)
+            theta, Z = lowest_eigh(A[:dk_, :dk_], p)
             while p < dk_ and np.count_nonzero(theta <= mech_rtol * lam_c) > p - m:
                 # More near-zero modes than released entries (soft springs): widen.
                 p = min(dk_, 2 * p)
-                theta, Z = lowest_eigh(As, p)
-            c = Z.T @ state["prev"][:dk_]
+                theta, Z = lowest_eigh(A[:dk_, :dk_], p)
+            c = Z.T @ prev[:dk_]
             tr = track(theta, Z, c, lam_c, n_zero, mech_rtol)
             zeros[s] = int(np.count_nonzero(theta <= mech_rtol * lam_c))
             mac_con[s] = float(tr.y @ cz[:dk_]) ** 2
@@ -257,33 +259,6 @@ def nested_states(
             mech[s], floating[s] = tr.mechanism, tr.floating
             prev = np.zeros(nb.A.shape[0])
             prev[:dk_] = tr.y
-            state["prev"], state["done"] = prev, s
-
-        # The states' eigensolves are independent (LAPACK releases the GIL): they run
-        # NESTED_THREADS at a time while the tracking, which needs the previous state's
-        # mode, follows in order. Each asks for the lowest m + (zero modes) eigenpairs,
-        # as the exact re-solve does; a state has at most one zero mode more per newly
-        # released entry, so the last tracked state's zero count plus the entries
-        # released since bounds it.
-        pending: deque = deque()
-        with ThreadPoolExecutor(max_workers=NESTED_THREADS) as pool:
-            ns = 0
-            d_full = m
-            for s in range(1, J + 1):
-                new = np.arange(ns, ns + jm.entries[order_p[s - 1]].size)
-                ns += new.size
-                released[s] = ns
-                d_full += new.size * b.n_blocks
-                Wn = W[:, new]
-                A += (Wn * b.dk[S_all[new]]) @ Wn.T
-                dk_ = int(nb.n_kept[d_full])
-                done = state["done"]
-                p = min(dk_, m + int(zeros[done]) + ns - int(released[done]))
-                As = A[:dk_, :dk_].copy()
-                pending.append((s, As, p, pool.submit(lowest_eigh, As, p)))
-                while pending and (len(pending) >= NESTED_THREADS or s == J):
-                    s_, As_, p_, fut = pending.popleft()
-                    finish(s_, As_, p_, *fut.result())
     return NestedStates(
         order=read_only(jm.joints[order_p]),
         names=tuple(jm.names[p] for p in order_p),
