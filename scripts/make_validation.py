@@ -215,6 +215,18 @@ def _pct(x) -> str:
     return "n/a" if x is None or not math.isfinite(x) else f"{100 * x:+.1f} %"
 
 
+#: Issue 6: the prediction at least this many times faster than the simulation.
+RATIO_TARGET = 1000.0
+
+
+def _ratio_met(x) -> bool | None:
+    return None if x is None else bool(x >= RATIO_TARGET)
+
+
+def _ratio(x) -> str:
+    return "n/a" if x is None else f"{x:,.0f}"
+
+
 def _s(x) -> str:
     return "n/a" if x is None else f"{x:.3g}"
 
@@ -307,7 +319,7 @@ def page(results: list[tuple[str, str, dict, str, dict]], wall_time: float) -> s
             f"{_s(m['t10']['sim_s'])} / {_s(m['t10']['pred_s'])} ({_pct(m['t10']['rel_err'])}) | "
             f"{_pct(m['freq']['max_rel_err'])} ({_pct(m['freq']['max_rel_err_by_amplitude'])}) | "
             f"{_pct(m['last_contact']['max_abs_err_rel_decay_time'])} | "
-            f"{_s(t['ratio_sim_over_pred'])} |"
+            f"{_ratio(t['ratio_sim_over_pred'])} |"
         )
     lines = [
         "# Validation: the prediction against the time-domain reference",
@@ -319,8 +331,8 @@ def page(results: list[tuple[str, str, dict, str, dict]], wall_time: float) -> s
         "restitution dashpots, Coulomb friction and modal structural damping, integrated in",
         "time: docs/simulate.md) on the same model, mode and initial peak, in the same",
         "process. The simulations ran under a wall-time limit ("
-        + ", ".join(f"{c} {_s(w)} s" for c, w in WALL_TIME.items())
-        + f", {_s(wall_time)} s for the others); a case stopped by it says so.",
+        + ", ".join(f"{c} {w:.0f} s" for c, w in WALL_TIME.items())
+        + f", {wall_time:.0f} s for the others); a case stopped by it says so.",
         "The run-time ratio is the simulation's time over the prediction's, each from the",
         "model to its result (assembly, reduction and modes included in both), in one",
         "process: the prediction as the best of 3 warm calls, as `timeit` does (its first",
@@ -328,7 +340,8 @@ def page(results: list[tuple[str, str, dict, str, dict]], wall_time: float) -> s
         "`prediction_first_call_s`). The machine's other jobs load both alike.",
         "",
         "Targets (issue 6): time to 50 % within 10 %, frequency per cycle within 2 %, each",
-        "joint's last contact within 10 % of the decay time.",
+        "joint's last contact within 10 % of the decay time; the prediction at least",
+        "1,000 x faster than the simulation.",
         "",
         "| case | joints (DOFs) | sim cycles (stop) | t50 sim / pred, s (error) | "
         "t10 sim / pred, s (error) | freq max error (at equal peak) | last contact max "
@@ -364,7 +377,11 @@ def page(results: list[tuple[str, str, dict, str, dict]], wall_time: float) -> s
             f"- t50: {_mark(m['met']['t50'])} ({_pct(m['t50']['rel_err'])}); frequency: "
             f"{_mark(m['met']['freq'])} ({_pct(m['freq']['max_rel_err'])}); last contact: "
             f"{_mark(m['met']['last_contact'])} "
-            f"({_pct(m['last_contact']['max_abs_err_rel_decay_time'])}).",
+            f"({_pct(m['last_contact']['max_abs_err_rel_decay_time'])}); run-time ratio: "
+            f"{_mark(_ratio_met(info['timing']['ratio_sim_over_pred']))} "
+            f"({_ratio(info['timing']['ratio_sim_over_pred'])} x, target >= "
+            f"{RATIO_TARGET:,.0f} x; first call "
+            f"{_ratio(info['timing'].get('ratio_first_call'))} x).",
             "- Predicted loss shares (cycles down to 50 %): "
             + ", ".join(
                 f"{k} {100 * v:.0f} %" for k, v in info["prediction"].get("loss_share", {}).items()
