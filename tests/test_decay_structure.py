@@ -506,8 +506,9 @@ def test_a_peak_an_ulp_above_the_contact_point_is_not_contact(tmp_path) -> None:
     an = dataclasses.replace(m.analysis, amplitude_floor=None, delta_sl=0.0)
     d = predict_decay(dataclasses.replace(m, analysis=an), 1)
     last = int(np.flatnonzero(d.contact[:, 0])[-1])
-    # the cycle that ends on eps_ref (eps = 1 mm to rounding) is the last in contact
-    np.testing.assert_allclose(d.peak_m[last], 1e-3, rtol=1e-12)
+    # the cycle that ends on eps_ref is the last in contact (eps_ref is eps = 1 mm to the
+    # FE eigenvectors' rounding, measured 2e-12)
+    np.testing.assert_allclose(d.peak_m[last], 1e-3, rtol=1e-9)
     assert not d.contact[last + 1 :, 0].any() and np.all(d.peak_m[last + 1 :] == d.peak_m[last])
     np.testing.assert_allclose(d.switch_t_s[0], d.t_s[last], rtol=1e-15)
 
@@ -765,3 +766,29 @@ def test_looped_mast_decay_against_the_time_domain_reference(tmp_path) -> None:
     # for the simulation's settings, not for the old reading
     assert abs(math.log(t50 / t50_sim)) < 0.6
     assert abs(math.log(t50_old / t50_sim)) > 2 * abs(math.log(t50 / t50_sim))
+
+
+def test_constricted_loss_scalar_equals_the_vectorised_one() -> None:
+    # the stepper sums the first few constricted joints in plain floats: same numbers
+    from jointnet.decay.structure import (
+        _constricted_loss,
+        _constricted_loss_scalar,
+        _ConstrictedGroup,
+    )
+
+    rng = np.random.default_rng(3)
+    k = 200
+    g = _ConstrictedGroup(
+        index=np.arange(k), eps_ref=np.zeros(k), mu=rng.uniform(0.1, 0.5, k),
+        b=rng.uniform(5e-3, 3e-2, k), h=rng.uniform(1e-3, 1e-2, k),
+        n=rng.uniform(1e5, 5e7, k), E=rng.uniform(5e10, 2e11, k),
+        I=rng.uniform(1e-11, 1e-9, k), l=rng.uniform(1e-3, 3e-2, k),
+        mpa=rng.uniform(10, 5e3, k), fpa=rng.uniform(10, 5e4, k),
+    )  # fmt: skip
+    a = rng.uniform(-1e-3, 5e-2, k)  # some negative: no contact, no loss
+    vec = _constricted_loss(a, g)
+    fields = ("mu", "b", "h", "n", "E", "I", "l", "mpa", "fpa")
+    rows = [tuple(getattr(g, f)[i] for f in fields) for i in range(k)]
+    sca = [_constricted_loss_scalar(a[i], rows[i]) for i in range(k)]
+    assert np.count_nonzero(vec) > 20 and np.count_nonzero(vec == 0) > 20  # both branches
+    np.testing.assert_allclose(sca, vec, rtol=1e-13, atol=0)  # the same arithmetic

@@ -347,6 +347,33 @@ def _constricted_loss(a: np.ndarray, g: _ConstrictedGroup) -> np.ndarray:
     return np.where((a > 0) & (slip0 > 0), np.maximum(e_fl, 0.0), 0.0)
 
 
+def _constricted_loss_scalar(a: float, row: tuple[float, ...]) -> float:
+    """:func:`_constricted_loss` of one joint at one overshoot, in plain floats.
+
+    ``row = (mu, b, h, n, E, I, l, mpa, fpa)``; the same formulas line by line (the
+    stepper uses it for the first few joints, where numpy's per-call cost dominates).
+    """
+    mu, b, h, n, E, I, l, mpa, fpa = row
+    if not a > 0.0:
+        return 0.0
+    M0 = mpa * a
+    P = fpa * a
+    c = mu * b * h * n
+    den = l + mu * h / 2.0
+    q = (M0 - mu * h * P / 2.0 - c * l) / den
+    r = (M0 + l * P - c * l) / den
+    gg = (q + c) / (E * I)
+    slip0 = gg * h * l * l / 4.0 - mu * n * l / E
+    if not slip0 > 0.0:
+        return 0.0
+    e_fl = mu * r * slip0 + 2.0 * mu * b * n * (gg * h * l**3 / 12.0 - mu * n * l * l / (2.0 * E))
+    return max(e_fl, 0.0)
+
+
+#: Constricted joints in contact up to which the stepper sums Eq. (23) in plain floats.
+_SCALAR_MAX = 8
+
+
 @dataclass(frozen=True, eq=False)
 class ModeDecayInput:
     r"""Everything :func:`step_decay` needs for one mode, as plain data.
@@ -839,6 +866,12 @@ def step_decay(
     sorted_eps_l = sorted_eps.tolist()
     xi_sl = inp.xi_sl
     plaw = inp.law
+    cs_slices: dict[int, _ConstrictedGroup] = {}  # the first n constricted joints, by n
+    fields = ("mu", "b", "h", "n", "E", "I", "l", "mpa", "fpa")
+    cs_rows = [
+        tuple(float(getattr(cs, f)[i]) for f in fields)
+        for i in range(min(_SCALAR_MAX, cs.eps_ref.size))
+    ]
 
     w_start: list[float] = []
     w_end: list[float] = []
@@ -866,7 +899,14 @@ def step_decay(
             e_fr += float(np.dot(sc.c2[:n], a * a))
         n = bisect_left(cs_eps_l, w)
         if n:
-            e_fr += float(_constricted_loss(w - cs.eps_ref[:n], _slice(cs, n)).sum())
+            if n <= _SCALAR_MAX:
+                e_fr += math.fsum(
+                    _constricted_loss_scalar(w - cs_eps_l[i], cs_rows[i]) for i in range(n)
+                )
+            else:
+                if n not in cs_slices:
+                    cs_slices[n] = _slice(cs, n)
+                e_fr += float(_constricted_loss(w - cs.eps_ref[:n], cs_slices[n]).sum())
         if n_sv:
             row = [
                 fn(w - e) * (w - e) ** 2 if w > e else 0.0

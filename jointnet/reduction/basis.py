@@ -138,7 +138,11 @@ def eig_lowest(K: sp.spmatrix, M: sp.spmatrix, m: int, sigma: float, lu: Any = N
     n = K.shape[0]
     m = min(m, n)
     if n <= DENSE_MAX:
-        mu, X = scipy.linalg.eigh(M.toarray(), (K - sigma * M).toarray())
+        # The m largest mu of M x = mu (K - sigma M) x only (LAPACK ?sygvx): the inverted
+        # form keeps the lowest modes accurate next to stiff axial ones.
+        mu, X = scipy.linalg.eigh(
+            M.toarray(), (K - sigma * M).toarray(), subset_by_index=[n - m, n - 1]
+        )
         order = np.argsort(-mu)[:m]
         lam, X = sigma + 1.0 / mu[order], X[:, order]
     else:
