@@ -344,3 +344,33 @@ def test_frequency_and_decay_converge_in_the_modes_kept():
     # Decay: impacts excite higher modes whose phases change each impact's loss; t50
     # scatters by about 7 % from 8 modes on (docs/simulate.md): 15 % bound.
     np.testing.assert_allclose(out[16][1], out[8][1], rtol=0.15)
+
+
+def test_motion_settled_off_the_centre_stops_as_no_crossing(tmp_path) -> None:
+    # configuration 1 with a very rough root (mu = 3): friction holds the cantilever off
+    # its gravity centre after a few cycles; without the stop the run went on to its wall
+    # time integrating a motion that has no more cycles (1,000 s in docs/validation.md)
+    import jointnet
+    from jointnet.examples_data import write_example
+    from jointnet.sim import structure as S
+
+    files = write_example("paper-config1-small-clearance", tmp_path, options={"elements": 10})
+    m = jointnet.load(files["model"])
+    jt = {k: dataclasses.replace(v, params={**dict(v.params), "mu": 3.0})
+          for k, v in m.joint_types.items()}  # fmt: skip
+    h = simulate(dataclasses.replace(m, joint_types=jt), n_modes=4, wall_time=120)
+    assert h.stop_reason == "no_crossing" and not h.stopped_early
+    assert 2 <= h.n_cycles < 20
+    # the last up-crossing in the samples; after it the structure ends held still off its
+    # centre (here above it, by friction), and the run stopped one stall span later
+    x = h.w - h.w_centre
+    up = np.flatnonzero((x[:-1] < 0) & (x[1:] >= 0))
+    t_up = float(h.t[up[-1] + 1]) if up.size else 0.0
+    assert abs(x[-1]) > 0.1 * h.amplitude[-1] and np.ptp(x[-50:]) < 1e-3 * abs(x[-1])
+    span = h.settings["t_final_s"] - t_up
+    # the stall span is 20 times the last cycle's period between up-crossings (at least
+    # the contact period); the samples place each crossing within one sample interval
+    # (1/32 of a contact cycle): the period to 2/32 of one, the span to 20 x that + 1/32
+    period = max(float(np.diff(h.t[up[-2:] + 1])[0]), 1.0 / h.f_contact_hz)
+    tol = (2 * S._STALL_PERIODS + 1) / (32 * h.f_contact_hz)
+    np.testing.assert_allclose(span, S._STALL_PERIODS * period, atol=tol)

@@ -67,7 +67,7 @@ from jointnet.sim.reduced import ReducedModel, craig_bampton
 __all__ = ["TimeHistory", "simulate", "initial_state", "STOP_REASONS", "DEFAULT_FLOOR"]
 
 #: Values of :attr:`TimeHistory.stop_reason`.
-STOP_REASONS = ("cycles", "t_end", "peak_floor", "no_loss", "wall_time")
+STOP_REASONS = ("cycles", "t_end", "peak_floor", "no_loss", "no_crossing", "wall_time")
 #: "auto" integrates implicitly only up to this many joint DOFs: every change of
 #: the contact set refactorises the dense (nz, nz) Newton matrix, which on the many-joint
 #: examples costs more than the explicit method's short steps (docs/simulate.md).
@@ -76,6 +76,10 @@ _IMPLICIT_MAX_JOINT_DOFS = 8
 DEFAULT_FLOOR = 0.01
 #: Cycles without any contact (and no structural damping) after which nothing changes.
 _NO_LOSS_CYCLES = 3
+#: Stop when no up-crossing of the centre has come for this many times the longest of
+#: the last cycle's period and the contact period: the motion no longer oscillates about
+#: the centre (it settled on a stop, or friction holds it off the centre).
+_STALL_PERIODS = 20.0
 
 
 @dataclass(frozen=True)
@@ -949,6 +953,8 @@ def simulate(
     reason = "t_end"
     stopped_early = False
     no_contact_cycles = 0
+    t_cross = 0.0  # the last up-crossing (the release for the first cycle)
+    period = 1.0 / f_c_hz
     v_old = 0.0
     x_old = amp - st.w_centre
     d_old = jf.penetration(y0[:nr])
@@ -994,6 +1000,12 @@ def simulate(
         finished_cycle = False
         if x_old < 0.0 <= x_new:
             finished_cycle = rec.up_crossing()
+            if finished_cycle:
+                period = max(t_new - t_cross, 1.0 / f_c_hz)
+            t_cross = t_new
+        if t_new - t_cross > _STALL_PERIODS * period:
+            reason = "no_crossing"
+            break
         if finished_cycle:
             n_done = len(rec.peak_t) - 1
             if bar is not None:
