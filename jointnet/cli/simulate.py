@@ -155,6 +155,7 @@ def cycles_csv(h: Any) -> str:
         ]
     )
     for k in range(h.peak_t.size):
+        extra: list[str | int]
         if k == 0:
             extra = ["", "", "", ""]
         else:
