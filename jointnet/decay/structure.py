@@ -326,36 +326,9 @@ def _small_clearance_c2(fr: SmallClearanceFriction) -> float:
     return float(fr._xi_fn(8.0)(1.0))
 
 
-def _constricted_loss(a: np.ndarray, g: _ConstrictedGroup) -> np.ndarray:
-    """Quarter-cycle friction loss of Eq. (23) (J) at overshoots ``a`` (m), any shape
-    broadcasting with the group's joints along the last axis; 0 for ``a <= 0``.
-
-    The same formulas and the same stuck rule (``lambda(0) <= 0`` or a negative Eq. 23
-    gives 0) as :class:`jointnet.decay.single.ConstrictedFriction`, vectorised (tested
-    equal to it).
-    """
-    mu, b, h, n, E, I, l = g.mu, g.b, g.h, g.n, g.E, g.I, g.l
-    M0 = g.mpa * a
-    P = g.fpa * a
-    c = mu * b * h * n
-    den = l + mu * h / 2.0
-    q = (M0 - mu * h * P / 2.0 - c * l) / den
-    r = (M0 + l * P - c * l) / den
-    gg = (q + c) / (E * I)
-    slip0 = gg * h * l * l / 4.0 - mu * n * l / E
-    e_fl = mu * r * slip0 + 2.0 * mu * b * n * (gg * h * l**3 / 12.0 - mu * n * l * l / (2.0 * E))
-    return np.where((a > 0) & (slip0 > 0), np.maximum(e_fl, 0.0), 0.0)
-
-
-def _constricted_loss_scalar(a: float, row: tuple[float, ...]) -> float:
-    """:func:`_constricted_loss` of one joint at one overshoot, in plain floats.
-
-    ``row = (mu, b, h, n, E, I, l, mpa, fpa)``; the same formulas line by line (the
-    stepper uses it for the first few joints, where numpy's per-call cost dominates).
-    """
-    mu, b, h, n, E, I, l, mpa, fpa = row
-    if not a > 0.0:
-        return 0.0
+def _constricted_terms(a, mu, b, h, n, E, I, l, mpa, fpa):  # noqa: E741
+    """Eq. (23)'s ``E_FL`` and Eq. (22)'s slip at the joint end ``lambda(0)`` at overshoot
+    ``a`` (m): plain arithmetic, for floats or broadcasting arrays alike."""
     M0 = mpa * a
     P = fpa * a
     c = mu * b * h * n
@@ -364,10 +337,32 @@ def _constricted_loss_scalar(a: float, row: tuple[float, ...]) -> float:
     r = (M0 + l * P - c * l) / den
     gg = (q + c) / (E * I)
     slip0 = gg * h * l * l / 4.0 - mu * n * l / E
-    if not slip0 > 0.0:
-        return 0.0
     e_fl = mu * r * slip0 + 2.0 * mu * b * n * (gg * h * l**3 / 12.0 - mu * n * l * l / (2.0 * E))
-    return max(e_fl, 0.0)
+    return e_fl, slip0
+
+
+def _constricted_loss(a: np.ndarray, g: _ConstrictedGroup) -> np.ndarray:
+    """Quarter-cycle friction loss of Eq. (23) (J) at overshoots ``a`` (m), any shape
+    broadcasting with the group's joints along the last axis; 0 for ``a <= 0``.
+
+    The same formulas and the same stuck rule (``lambda(0) <= 0`` or a negative Eq. 23
+    gives 0) as :class:`jointnet.decay.single.ConstrictedFriction`, vectorised (tested
+    equal to it).
+    """
+    e_fl, slip0 = _constricted_terms(a, g.mu, g.b, g.h, g.n, g.E, g.I, g.l, g.mpa, g.fpa)
+    return np.where((a > 0) & (slip0 > 0), np.maximum(e_fl, 0.0), 0.0)
+
+
+def _constricted_loss_scalar(a: float, row: tuple[float, ...]) -> float:
+    """:func:`_constricted_loss` of one joint at one overshoot, in plain floats.
+
+    ``row = (mu, b, h, n, E, I, l, mpa, fpa)`` (the stepper uses it for the first few
+    joints, where numpy's per-call cost dominates).
+    """
+    if not a > 0.0:
+        return 0.0
+    e_fl, slip0 = _constricted_terms(a, *row)
+    return max(e_fl, 0.0) if slip0 > 0.0 else 0.0
 
 
 #: Constricted joints in contact up to which the stepper sums Eq. (23) in plain floats.
