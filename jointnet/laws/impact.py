@@ -295,25 +295,46 @@ def load_impact_calibration(path: str | os.PathLike[str]) -> ImpactCalibration:
     >>> load_impact_calibration(p).gamma_power
     2.0
     """
+    name, data = _read_json(path)
+    if not isinstance(data, dict):
+        raise InputError("must hold a JSON object", file=name)
+    return _from_json_object(ImpactCalibration, data, _NUMERIC_KEYS, name)
+
+
+def _read_json(path: str | os.PathLike[str]) -> tuple[str, object]:
+    """``(file name, parsed JSON)``; an unreadable file or bad JSON is an InputError."""
     name = os.fspath(path)
     try:
-        data = json.loads(Path(path).read_text(encoding="utf-8"))
+        return name, json.loads(Path(path).read_text(encoding="utf-8"))
     except OSError as exc:
         raise InputError(f"cannot read the file ({exc.strerror})", file=name) from exc
     except json.JSONDecodeError as exc:
         raise InputError(f"not valid JSON ({exc.msg}, line {exc.lineno})", file=name) from exc
-    if not isinstance(data, dict):
-        raise InputError("must hold a JSON object", file=name)
+
+
+def _json_section(path: str | os.PathLike[str], key: str) -> tuple[str, dict | None]:
+    """``(file name, the object under key)`` of a calibration file; None if absent."""
+    name, data = _read_json(path)
+    sec = data.get(key) if isinstance(data, dict) else None
+    if sec is not None and not isinstance(sec, dict):
+        raise InputError("must be a JSON object", file=name, item=key)
+    return name, sec
+
+
+def _from_json_object(cls, obj: dict, keys, name: str, prefix: str = "", catch=(InputError,)):
+    """``cls(**obj[keys], source=...)``; errors name the file and ``prefix + item``."""
     values: dict[str, object] = {}
-    for key in _NUMERIC_KEYS:
-        if key not in data:
-            raise InputError("missing key", file=name, item=key)
-        values[key] = data[key]
-    values["source"] = data.get("source", name)
+    for key in keys:
+        if key not in obj:
+            raise InputError("missing key", file=name, item=f"{prefix}{key}")
+        values[key] = obj[key]
+    values["source"] = obj.get("source", name)
     try:
-        return ImpactCalibration(**values)  # type: ignore[arg-type]
-    except InputError as exc:
-        raise InputError(exc.reason, file=name, item=exc.item) from exc
+        return cls(**values)
+    except catch as exc:
+        reason = exc.reason if isinstance(exc, InputError) else str(exc)
+        item = exc.item if isinstance(exc, InputError) else None
+        raise InputError(reason, file=name, item=f"{prefix}{item}" if prefix else item) from exc
 
 
 # -- Amplitude-dependent impact decay (jointnet's extension of Eqs. 27-29) -------------
@@ -620,28 +641,10 @@ def load_amplitude_law(path: str | os.PathLike[str]) -> ImpactAmplitudeLaw | Non
     >>> load_amplitude_law(p) is None
     True
     """
-    name = os.fspath(path)
-    try:
-        data = json.loads(Path(path).read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise InputError(f"cannot read the file ({exc.strerror})", file=name) from exc
-    except json.JSONDecodeError as exc:
-        raise InputError(f"not valid JSON ({exc.msg}, line {exc.lineno})", file=name) from exc
-    law = data.get(AMPLITUDE_LAW_KEY) if isinstance(data, dict) else None
+    name, law = _json_section(path, AMPLITUDE_LAW_KEY)
     if law is None:
         return None
-    if not isinstance(law, dict):
-        raise InputError("must be a JSON object", file=name, item=AMPLITUDE_LAW_KEY)
-    values: dict[str, object] = {}
-    for key in _LAW_KEYS:
-        if key not in law:
-            raise InputError("missing key", file=name, item=f"{AMPLITUDE_LAW_KEY}.{key}")
-        values[key] = law[key]
-    values["source"] = law.get("source", name)
-    try:
-        return ImpactAmplitudeLaw(**values)  # type: ignore[arg-type]
-    except InputError as exc:
-        raise InputError(exc.reason, file=name, item=f"{AMPLITUDE_LAW_KEY}.{exc.item}") from exc
+    return _from_json_object(ImpactAmplitudeLaw, law, _LAW_KEYS, name, f"{AMPLITUDE_LAW_KEY}.")
 
 
 def pair_shape_variables(m1: float, f1: float, m2: float, f2: float) -> tuple[float, float]:
@@ -821,27 +824,10 @@ def load_amplitude_table(path: str | os.PathLike[str]) -> ImpactAmplitudeTable |
     InputError
         Naming the file and key, for an unreadable file or an invalid table.
     """
-    name = os.fspath(path)
-    try:
-        data = json.loads(Path(path).read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise InputError(f"cannot read the file ({exc.strerror})", file=name) from exc
-    except json.JSONDecodeError as exc:
-        raise InputError(f"not valid JSON ({exc.msg}, line {exc.lineno})", file=name) from exc
-    tab = data.get(AMPLITUDE_TABLE_KEY) if isinstance(data, dict) else None
+    name, tab = _json_section(path, AMPLITUDE_TABLE_KEY)
     if tab is None:
         return None
-    if not isinstance(tab, dict):
-        raise InputError("must be a JSON object", file=name, item=AMPLITUDE_TABLE_KEY)
-    values: dict[str, object] = {}
-    for key in ("phi", "ratio", "s", "G", "H"):
-        if key not in tab:
-            raise InputError("missing key", file=name, item=f"{AMPLITUDE_TABLE_KEY}.{key}")
-        values[key] = tab[key]
-    values["source"] = tab.get("source", name)
-    try:
-        return ImpactAmplitudeTable(**values)  # type: ignore[arg-type]
-    except (InputError, ValueError) as exc:
-        reason = exc.reason if isinstance(exc, InputError) else str(exc)
-        item = exc.item if isinstance(exc, InputError) else None
-        raise InputError(reason, file=name, item=f"{AMPLITUDE_TABLE_KEY}.{item}") from exc
+    return _from_json_object(
+        ImpactAmplitudeTable, tab, ("phi", "ratio", "s", "G", "H"), name,
+        f"{AMPLITUDE_TABLE_KEY}.", catch=(InputError, ValueError),
+    )  # fmt: skip
