@@ -20,7 +20,14 @@ from jointnet.reduction._examples import (
     tube,
 )
 from jointnet.reduction.joint_modes import contact_vector, joint_rows
-from jointnet.reduction.ritz import lowest_eigh, nested_cholesky, small_eig, track
+from jointnet.reduction.ritz import (
+    lowest_eigh,
+    nested_cholesky,
+    shift_invert,
+    small_eig,
+    track,
+    warm_lowest,
+)
 
 BETA1 = 1.8751040687119611  # first root of cos(x) cosh(x) = -1
 
@@ -285,6 +292,105 @@ def test_lowest_eigh_matches_the_full_decomposition():
     # Two LAPACK routines on a well-separated spectrum: round-off relative to |A|.
     np.testing.assert_allclose(theta, w[:7], atol=1e-10 * w[-1])
     np.testing.assert_allclose(A @ Z, Z * theta, atol=1e-9 * w[-1])  # residual, round-off
+
+
+def _psd_with_zero_modes(rng, d, n_zero):
+    """A symmetric PSD matrix with ``n_zero`` zero eigenvalues and a wide spectrum
+    (1 to 1e6, like a Ritz problem's soft modes under its stiff static vectors)."""
+    Q, _ = np.linalg.qr(rng.standard_normal((d, d)))
+    w = np.r_[np.zeros(n_zero), np.geomspace(1.0, 1e6, d - n_zero)]
+    return (Q * w) @ Q.T
+
+
+def test_warm_lowest_matches_the_dense_solve_with_springs():
+    rng = np.random.default_rng(7)
+    d, p = 150, 12
+    W = rng.standard_normal((d, 4))
+    # A finite contact spring (0.8) in the base, partly removed on release (-0.5),
+    # and three stiffening springs: the state stays positive semidefinite.
+    A0 = _psd_with_zero_modes(rng, d, 3) + 0.8 * np.outer(W[:, 2], W[:, 2])
+    dk = np.array([2.0, 30.0, -0.5, 5.0])
+    A = A0 + (W * dk) @ W.T
+    A = 0.5 * (A + A.T)
+    assert np.linalg.eigvalsh(A)[0] > -1e-8  # PSD up to round-off (|A| = 1e6)
+    op = shift_invert(A0, -1.0, W, dk)
+    theta_d, Z_d = lowest_eigh(A, p)
+    prev = Z_d[:, 5] + 0.05 * Z_d[:, 6]
+    prev /= np.linalg.norm(prev)
+    # A poor start (random): the iteration must still find the lowest pairs.
+    out = warm_lowest(A, op, np.arange(4), np.zeros((d, 0)), p, prev, 10.0, 0, 1e-6, rng)
+    assert out is not None
+    theta, Z, tr, it = out
+    ref = track(theta_d, Z_d, Z_d.T @ prev, 10.0, 0, 1e-6)
+    # Converged to WARM_RTOL on the residual: the eigenvalues to the round-off of
+    # either solve, eps |A| = 2e-10 (1e-9 bounds it); the followed shape to
+    # residual / gap (~1e-9 here).
+    np.testing.assert_allclose(theta[:6], theta_d[:6], atol=1e-9)
+    np.testing.assert_allclose(tr.theta, ref.theta, atol=1e-9)
+    np.testing.assert_allclose(abs(tr.y @ ref.y), 1.0, atol=1e-9)
+    # A start of the exact pairs settles in one iteration.
+    out1 = warm_lowest(A, op, np.arange(4), Z_d, p, prev, 10.0, 0, 1e-6, rng)
+    assert out1 is not None and out1[3] == 1
+    # The Woodbury operator is the inverse of the state's shifted matrix, also on a
+    # leading block (cond(A + I) = 1e6: 1e-9 relative is round-off).
+    X = rng.standard_normal((d, 3))
+    np.testing.assert_allclose(
+        op.apply(d, X, np.arange(4)), np.linalg.solve(A + np.eye(d), X), rtol=1e-9, atol=1e-12
+    )
+    dl = 100
+    Al = (A0 + (W[:, :2] * dk[:2]) @ W[:, :2].T)[:dl, :dl]
+    np.testing.assert_allclose(
+        op.apply(dl, X[:dl], np.arange(2)),
+        np.linalg.solve(Al + np.eye(dl), X[:dl]),
+        rtol=1e-9,
+        atol=1e-12,
+    )
+    # Not settled within maxiter: None, and the caller solves densely.
+    assert (
+        warm_lowest(A, op, np.arange(4), np.zeros((d, 0)), p, prev, 10.0, 0, 1e-6, rng, maxiter=1)
+        is None
+    )
+
+
+def test_shift_invert_refuses_a_shift_inside_the_spectrum():
+    A = np.diag([1.0, 2.0, 3.0])
+    assert shift_invert(A, 1.5) is None  # A - 1.5 I is indefinite: the caller goes dense
+
+
+def _nested_cases():
+    return {
+        "mast": truss_mast(3, n_el=2),
+        "hex": hex_truss(n_el=2),
+        "finite springs": truss_mast(2, n_el=2, k0=50.0, contact_stiffness=5e5),
+        "floating stiffness": truss_mast(2, n_el=2, k0=50.0),
+        "mechanism": _arm_model(),
+    }
+
+
+@pytest.mark.parametrize("case", list(_nested_cases()))
+def test_nested_warm_solver_matches_the_dense_one(case, monkeypatch):
+    import jointnet.reduction.nested as nested
+
+    # Every state through the warm solver, however small (the default solves states
+    # under WARM_MIN_SIZE coordinates densely).
+    monkeypatch.setattr(nested, "WARM_MIN_SIZE", 0)
+    jr = joint_modes(assemble(_nested_cases()[case]))
+    w, d = nested_states(jr), nested_states(jr, eigensolver="dense")
+    np.testing.assert_array_equal(w.n_zero, d.n_zero)
+    np.testing.assert_array_equal(w.floating, d.floating)
+    np.testing.assert_array_equal(w.mechanism, d.mechanism)
+    # Residuals within WARM_RTOL of the eigenvalue, or eps |A| where |A| (the stiff
+    # static vectors, ~1e10 here) makes that the floor: shapes then agree to about
+    # eps |A| / gap. 1e-6 bounds both (1e-7 seen on the 6-bay example mast).
+    np.testing.assert_allclose(w.freq_hz, d.freq_hz, rtol=1e-6)
+    np.testing.assert_allclose(w.k_star, d.k_star, rtol=1e-6)
+    np.testing.assert_allclose(w.mac_previous, d.mac_previous, atol=1e-6)
+    np.testing.assert_allclose(w.mac_contact, d.mac_contact, atol=1e-6)
+
+
+def test_nested_eigensolver_name_is_checked(mast_pair):
+    with pytest.raises(ValueError, match="eigensolver"):
+        nested_states(mast_pair[1], eigensolver="lanczos")
 
 
 def test_track_follows_the_shape_across_a_crossing():

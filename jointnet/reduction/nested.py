@@ -57,9 +57,25 @@ from jointnet.reduction.joint_modes import (
     contact_vector,
     joint_modes,
 )
-from jointnet.reduction.ritz import lowest_eigh, nested_cholesky, track
+from jointnet.reduction.ritz import (
+    lowest_eigh,
+    nested_cholesky,
+    shift_invert,
+    track,
+    warm_lowest,
+)
 
-__all__ = ["NestedStates", "nested_states"]
+__all__ = ["NestedStates", "nested_states", "EIGENSOLVERS", "WARM_SHIFT", "WARM_MIN_SIZE"]
+
+#: ``eigensolver`` choices of :func:`nested_states`.
+EIGENSOLVERS = ("warm", "dense")
+#: Shift of the warm solver, ``sigma = -WARM_SHIFT * lambda_contact``: below the zero
+#: modes by far more than rounding (``~eps |A|``), and small enough that the zero modes
+#: still dominate the shift-inverted spectrum.
+WARM_SHIFT = 1e-3
+#: States with fewer Ritz coordinates are solved densely: below ~100 the dense solve
+#: costs about what one iteration's Python overhead does.
+WARM_MIN_SIZE = 96
 
 
 @dataclass(frozen=True)
@@ -109,6 +125,7 @@ def nested_states(
     exact: bool = False,
     n_base: int | None = None,
     mech_rtol: float = MECHANISM_RTOL,
+    eigensolver: str = "warm",
 ) -> NestedStates:
     """Each nested release state's tracked frequency and modal stiffness (module notes).
 
@@ -128,6 +145,11 @@ def nested_states(
     n_base : int, optional
         Passed to :func:`joint_modes` when ``jm`` is a model.
     mech_rtol : float
+    eigensolver : {"warm", "dense"}
+        Reduced states' eigensolver: ``"warm"`` (default) iterates from the previous
+        state (:func:`jointnet.reduction.ritz.warm_lowest`, dense where it does not
+        settle); ``"dense"`` solves every state from scratch
+        (:func:`jointnet.reduction.ritz.lowest_eigh`), for verification.
 
     Returns
     -------
@@ -149,6 +171,8 @@ def nested_states(
     >>> ns.freq_hz.shape, bool(ns.floating[1])
     ((2,), True)
     """
+    if eigensolver not in EIGENSOLVERS:
+        raise ValueError(f"eigensolver must be one of {EIGENSOLVERS}, not {eigensolver!r}")
     if not isinstance(jm, JointModes) or jm.basis is None:
         model = jm if isinstance(jm, Model) else jm.system.model
         jm = joint_modes(model, mode, n_base=n_base, sides=False, mech_rtol=mech_rtol)
@@ -230,26 +254,63 @@ def nested_states(
         tz = nb.transform(tv_all)
         cz = nb.coords(np.concatenate([coef, np.zeros(Kv.shape[0] - m)]))
         A = nb.A.copy()
+        dk_all = b.dk[S_all]
+        spr = np.flatnonzero(dk_all != 0)  # entries whose release changes a spring
+        op = (
+            shift_invert(nb.A, -WARM_SHIFT * lam_c, W[:, spr], dk_all[spr])
+            if eigensolver == "warm"
+            else None
+        )
+        rng = np.random.default_rng(0)
         prev = cz
+        Zp = np.zeros((m, 0))
         ns = 0
         d_full = m
         for s in range(1, J + 1):
             new = np.arange(ns, ns + jm.entries[order_p[s - 1]].size)
             ns += new.size
             d_full += new.size * b.n_blocks
-            Wn = W[:, new]
-            A += (Wn * b.dk[S_all[new]]) @ Wn.T
+            if np.any(dk_all[new]):
+                Wn = W[:, new]
+                A += (Wn * dk_all[new]) @ Wn.T
             dk_ = int(nb.n_kept[d_full])
             # The lowest m + (zero modes) eigenpairs, as the exact re-solve asks for: a
             # state has at most one zero mode more per newly released entry.
             p = min(dk_, m + int(zeros[s - 1]) + new.size)
-            theta, Z = lowest_eigh(A[:dk_, :dk_], p)
-            while p < dk_ and np.count_nonzero(theta <= mech_rtol * lam_c) > p - m:
-                # More near-zero modes than released entries (soft springs): widen.
-                p = min(dk_, 2 * p)
+            out = None
+            if op is not None and dk_ >= WARM_MIN_SIZE:
+                # Start from the previous state's pairs and the state's new coordinates
+                # (and its new springs' vectors): they span nearly all of its modes.
+                d0 = Zp.shape[0]
+                X0 = np.zeros((dk_, Zp.shape[1] + dk_ - d0))
+                X0[:d0, : Zp.shape[1]] = Zp
+                X0[np.arange(d0, dk_), Zp.shape[1] + np.arange(dk_ - d0)] = 1.0
+                with_spring = new[dk_all[new] != 0]
+                if with_spring.size:
+                    X0 = np.hstack([X0, W[:dk_, with_spring]])
+                out = warm_lowest(
+                    A[:dk_, :dk_],
+                    op,
+                    np.arange(int(np.count_nonzero(spr < ns))),
+                    X0,
+                    p,
+                    prev[:dk_],
+                    lam_c,
+                    n_zero,
+                    mech_rtol,
+                    rng,
+                )
+            if out is not None and np.count_nonzero(out[0] <= mech_rtol * lam_c) <= p - m:
+                theta, Z, tr = out[0], out[1], out[2]
+            else:
                 theta, Z = lowest_eigh(A[:dk_, :dk_], p)
-            c = Z.T @ prev[:dk_]
-            tr = track(theta, Z, c, lam_c, n_zero, mech_rtol)
+                while p < dk_ and np.count_nonzero(theta <= mech_rtol * lam_c) > p - m:
+                    # More near-zero modes than released entries (soft springs): widen.
+                    p = min(dk_, 2 * p)
+                    theta, Z = lowest_eigh(A[:dk_, :dk_], p)
+                c = Z.T @ prev[:dk_]
+                tr = track(theta, Z, c, lam_c, n_zero, mech_rtol)
+            Zp = Z
             zeros[s] = int(np.count_nonzero(theta <= mech_rtol * lam_c))
             mac_con[s] = float(tr.y @ cz[:dk_]) ** 2
             mac_prev[s] = tr.mac

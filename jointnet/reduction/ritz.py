@@ -23,6 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg
+import scipy.linalg.lapack
 
 __all__ = [
     "projected",
@@ -30,6 +31,9 @@ __all__ = [
     "NestedRitz",
     "nested_cholesky",
     "lowest_eigh",
+    "ShiftInvert",
+    "shift_invert",
+    "warm_lowest",
     "Tracked",
     "track",
     "CLUSTER_RTOL",
@@ -43,6 +47,18 @@ CLUSTER_RTOL = 1e-5
 #: Directions of the projected mass below this fraction of its largest eigenvalue (after
 #: Jacobi scaling) are dropped: the basis vectors are nearly dependent there.
 ORTH_TOL = 1e-10
+#: Residual tolerance of :func:`warm_lowest`, relative to the larger of the wanted
+#: eigenvalues and the followed one. The eigenvalue error is about the residual squared
+#: over the gap and the shape error the residual over the gap, so 1e-9 keeps both far
+#: below the dense solve's own differences that matter (measured: tracked eigenvalues
+#: within 1.3e-12 of ``?syevx`` on all 120 antenna states).
+WARM_RTOL = 1e-9
+#: Vectors beyond the wanted ones in :func:`warm_lowest`'s block: the subspace iteration
+#: converges like ``theta_wanted / theta_(q+1)``, and a few more vectors widen that gap.
+#: 8 was the fastest of 4, 8, 16, 24 on the antenna (the count hardly matters there).
+WARM_GUARD = 8
+#: Iterations before :func:`warm_lowest` gives up (its caller then solves densely).
+WARM_MAXITER = 40
 
 
 def projected(
@@ -292,6 +308,208 @@ def lowest_eigh(A: np.ndarray, p: int):
     return scipy.linalg.eigh(
         A, subset_by_index=[0, p - 1], driver="evx", check_finite=False, overwrite_a=False
     )
+
+
+@dataclass(frozen=True)
+class ShiftInvert:
+    """The inverse Cholesky factor of ``A - sigma I``, valid for every leading block.
+
+    The factor of a leading block is the leading block of the factor, and so is its
+    inverse (lower triangular), so one factorisation of the largest state serves every
+    nested state (:func:`shift_invert`). The inverse is kept rather than the factor:
+    applying a leading block of it is a matrix product on a view, where a triangular
+    solve would copy the block each time. Springs of the states
+    (``Delta k_c w_c w_c^T``, nonzero only for entries with a floating stiffness or a
+    finite contact spring) enter by the Woodbury identity through ``G = L^-1 W``, whose
+    leading rows are those of every leading block too.
+
+    Attributes
+    ----------
+    Linv : ndarray, shape (d, d)
+        ``L^-1`` (lower), ``L L^T = A - sigma I``.
+    sigma : float
+        The shift (units of ``A``), below the spectrum.
+    norm : float
+        An upper bound of ``|A|_2`` (its largest absolute row sum): the scale of
+        rounding in residuals.
+    G : ndarray, shape (d, r)
+        ``L^-1 W`` for the ``r`` springs (empty when there are none).
+    dk : ndarray, shape (r,)
+        Their stiffness changes, in the units of ``A``.
+    """
+
+    Linv: np.ndarray
+    sigma: float
+    norm: float
+    G: np.ndarray
+    dk: np.ndarray
+
+    def apply(self, d: int, X: np.ndarray, springs: np.ndarray) -> np.ndarray:
+        """``(A_s - sigma I)^-1 X`` for the leading ``d`` block with ``springs`` on.
+
+        .. math::
+
+            (L L^T + W C W^T)^{-1} = L^{-T} \\left[I - G (C^{-1} + G^T G)^{-1} G^T\\right] L^{-1}
+
+        ``springs`` indexes the columns of ``G`` (and ``dk``) released in the state.
+        """
+        Li = self.Linv[:d, :d]
+        Y = Li @ X
+        if springs.size:
+            G = self.G[:d, springs]
+            cap = np.diag(1.0 / self.dk[springs]) + G.T @ G
+            Y = Y - G @ np.linalg.solve(cap, G.T @ Y)
+        return Li.T @ Y
+
+
+def shift_invert(A: np.ndarray, sigma: float, W: np.ndarray | None = None, dk=None):
+    """Factor ``A - sigma I`` once for all its leading blocks (:class:`ShiftInvert`).
+
+    Parameters
+    ----------
+    A : ndarray, shape (d, d)
+        Symmetric, without the springs.
+    sigma : float
+        Below the lowest eigenvalue of every state (units of ``A``).
+    W : ndarray, shape (d, r), optional
+        Spring vectors (columns) in the coordinates of ``A``.
+    dk : ndarray, shape (r,), optional
+        Their nonzero stiffness changes.
+
+    Returns
+    -------
+    ShiftInvert or None
+        None when ``A - sigma I`` is not positive definite (the caller then solves each
+        state densely).
+
+    Notes
+    -----
+    Cost: one Cholesky factorisation and one triangular inverse, ``2 d^3 / 3``, and
+    ``d^2 r`` for ``G``. The explicit inverse costs accuracy only in the iteration's
+    operator, about ``cond(L) eps``: the Ritz values and residuals use ``A`` itself.
+    """
+    d = A.shape[0]
+    try:
+        L = np.linalg.cholesky(A - sigma * np.eye(d))
+    except np.linalg.LinAlgError:
+        return None
+    Linv, info = scipy.linalg.lapack.dtrtri(L, lower=1)
+    if info != 0 or not np.all(np.isfinite(Linv)):
+        return None
+    Linv = np.ascontiguousarray(np.tril(Linv))
+    if W is None or not W.shape[1]:
+        G, dks = np.zeros((d, 0)), np.zeros(0)
+    else:
+        G = Linv @ W
+        dks = np.asarray(dk, float)
+    return ShiftInvert(
+        Linv=Linv, sigma=float(sigma), norm=float(np.abs(A).sum(axis=1).max()), G=G, dk=dks
+    )
+
+
+def warm_lowest(
+    A: np.ndarray,
+    op: ShiftInvert,
+    springs: np.ndarray,
+    X0: np.ndarray,
+    p: int,
+    prev: np.ndarray,
+    lam_ref: float,
+    n_zero_contact: int,
+    mech_rtol: float,
+    rng: np.random.Generator,
+    *,
+    rtol: float = WARM_RTOL,
+    guard: int = WARM_GUARD,
+    maxiter: int = WARM_MAXITER,
+):
+    """The lowest eigenpairs of a state by shift-invert subspace iteration from a start.
+
+    .. math::
+
+        Y = (A - \\sigma I)^{-1} X, \\quad Q = \\mathrm{orth}(Y), \\quad
+        (Q^T A Q) S = S \\Theta, \\quad X \\leftarrow Q S
+
+    until the mode that follows ``prev`` (:func:`track`) is settled: every Ritz pair up
+    to and one past its cluster (or past the zero-frequency modes when it floats) has
+    a residual ``|A x - theta x|`` within ``rtol`` of the wanted eigenvalues' scale,
+    and its cluster's MAC exceeds 1/2, so that no other cluster can outweigh it. A
+    tracked MAC at or below 1/2 needs all ``p`` pairs converged. Used on nested states
+    (:mod:`jointnet.reduction.nested`), whose previous eigenvectors and new coordinates
+    span nearly all of the new ones: most states settle in one to a few iterations,
+    against a full tridiagonal reduction for the dense solve (:func:`lowest_eigh`).
+
+    Parameters
+    ----------
+    A : ndarray, shape (d, d)
+        The state's symmetric matrix (units of rad^2/s^2 here).
+    op : ShiftInvert
+        Factor of the largest state's ``A - sigma I``.
+    springs : ndarray of int
+        Columns of ``op.G`` released in this state.
+    X0 : ndarray, shape (d, q0)
+        Start vectors (previous eigenvectors, new coordinates); filled up to
+        ``p + guard`` with seeded random vectors.
+    p : int
+        Pairs returned.
+    prev : ndarray, shape (d,)
+        The followed mode, unit norm.
+    lam_ref, n_zero_contact, mech_rtol
+        As in :func:`track`.
+    rng : numpy.random.Generator
+        Source of the guard vectors (seeded by the caller: the result is reproducible).
+    rtol, guard, maxiter
+        Module constants by default.
+
+    Returns
+    -------
+    (theta, Z, tracked, iterations) or None
+        ``theta`` (p,) ascending and ``Z`` (d, p) orthonormal Ritz pairs, the
+        :class:`Tracked` mode; None when not settled within ``maxiter`` iterations.
+
+    Notes
+    -----
+    Cost per iteration for a block of ``q`` vectors: two triangular solves and one
+    product with ``A``, ``3 d^2 q``, and a QR and a ``q``-sized eigenproblem. Rounding
+    bounds the residuals at about ``eps |A|``, so the tolerance is at least
+    ``64 eps |A|``.
+
+    Examples
+    --------
+    >>> A = np.diag(np.arange(1.0, 101.0))
+    >>> op = shift_invert(A, -0.1)
+    >>> e = np.eye(100)
+    >>> out = warm_lowest(A, op, np.zeros(0, int), e[:, :3], 3, e[:, 1], 1.0, 0, 1e-6,
+    ...                   np.random.default_rng(0))
+    >>> out[0].round(9).tolist(), out[2].theta
+    ([1.0, 2.0, 3.0], 2.0)
+    """
+    d = A.shape[0]
+    q = min(d, max(p + guard, X0.shape[1]))
+    X = X0[:, :q]
+    if X.shape[1] < q:
+        X = np.hstack([X, rng.standard_normal((d, q - X.shape[1]))])
+    for it in range(1, maxiter + 1):
+        Q, _ = np.linalg.qr(op.apply(d, X, springs))
+        AQ = A @ Q
+        H = Q.T @ AQ
+        theta, S = np.linalg.eigh(0.5 * (H + H.T))
+        X = Q @ S
+        tr = track(theta[:p], X[:, :p], X[:, :p].T @ prev, lam_ref, n_zero_contact, mech_rtol)
+        top = mech_rtol * lam_ref if tr.floating else tr.theta * (1.0 + 1e-3)
+        k = p if tr.mac <= 0.5 else int(np.count_nonzero(theta[:p] <= top))
+        kk = min(k + 1, p)
+        r = np.linalg.norm(AQ @ S[:, :kk] - X[:, :kk] * theta[:kk], axis=0)
+        scale = max(abs(float(theta[max(k, 1) - 1])), lam_ref)
+        tol = max(rtol * scale, np.finfo(float).eps * op.norm)
+        # The pair past the window need not converge, only stay out of it: an
+        # eigenvalue lies within its residual of its Ritz value (Krylov-Weinstein).
+        settled = bool(np.all(r[:k] <= tol)) and (
+            kk == k or float(theta[k] - r[k]) > top * (1.0 + CLUSTER_RTOL)
+        )
+        if settled:
+            return theta[:p], X[:, :p], tr, it
+    return None
 
 
 @dataclass(frozen=True)
