@@ -38,6 +38,18 @@ Per state: one partial symmetric eigensolve of size ``p_s``, no factorisation of
 mass and no generalised problem. On the 72-joint hinged-mast example (1,008 DOF, up to
 448 Ritz vectors) this took the states from 1.37 s to 0.37 s of CPU with one BLAS
 thread, and from 19 s to 0.6-4 s wall with the default threads on a loaded machine.
+
+Even a partial dense solve pays a full tridiagonal reduction per state. By default each
+state is instead iterated from the previous one
+(:func:`jointnet.reduction.ritz.warm_lowest`): shift-invert subspace iteration whose
+operator is a leading block of one inverse Cholesky factor of the largest state's
+``A - sigma I`` (:func:`jointnet.reduction.ritz.shift_invert`, with the released springs
+by Woodbury), started from the previous state's eigenvectors and the new coordinates.
+Most states settle in one iteration. On the antenna example (120 states, up to 736
+coordinates) the states went from 1.27 s to 0.46 s. They agree with the dense solve to
+2.5e-10 in k*, and to 6e-7 on the mast, where the residuals reach their rounding floor
+``eps |A|``. Small states (under :data:`WARM_MIN_SIZE` coordinates) and any state that
+does not settle are solved densely.
 """
 
 from __future__ import annotations
