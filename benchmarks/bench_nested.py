@@ -87,9 +87,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--examples", nargs="*", default=["mast", "antenna"])
     ap.add_argument("--repeat", type=int, default=3)
-    ap.add_argument(
-        "--out", default=str(Path(__file__).parent / "results" / "bench_nested.json")
-    )
+    ap.add_argument("--out", default=str(Path(__file__).parent / "results" / "bench_nested.json"))
     args = ap.parse_args(argv)
     rows = []
     for ex in args.examples:

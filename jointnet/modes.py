@@ -48,12 +48,30 @@ __all__ = [
     "mac",
     "bodies_of",
     "can_move_freely",
+    "arpack_start",
 ]
 
 #: Names of a joint's relative DOFs in its own frame (e1, e2, e3), as in the model file.
 _JOINT_DOF_NAMES = ("u1", "u2", "u3", "r1", "r2", "r3")
 #: Below this many DOFs the eigenproblem is solved densely (LAPACK), all modes at once.
 _DENSE_MAX = 600
+
+
+def arpack_start(n: int) -> np.ndarray:
+    """A fixed starting vector for ARPACK (``eigsh(..., v0=)``), shape (n,).
+
+    Without one, ARPACK draws its start from a generator whose state persists between
+    calls in a process, so the same eigenproblem returns modes that differ at its
+    convergence tolerance (~1e-8) depending on what ran before. A contact simulation
+    amplifies such a difference (the 6-bay mast's reference moved its time to 10 % from
+    17.6 s to 3.4 s between two runs): every solve here starts from this vector instead.
+
+    Examples
+    --------
+    >>> bool(np.array_equal(arpack_start(4), arpack_start(4)))
+    True
+    """
+    return np.random.default_rng(0).standard_normal(n)
 
 
 @dataclass(frozen=True)
@@ -169,6 +187,7 @@ def _eig_sparse(K, M, n, sigma, v0=None, lu=None):
     lu = _factor(K - sigma * M) if lu is None else lu
     op = scipy.sparse.linalg.LinearOperator(K.shape, matvec=lu.solve, dtype=float)
     ncv = min(K.shape[0], max(2 * n + 1, 20))
+    v0 = arpack_start(K.shape[0]) if v0 is None else v0
     lam, V = scipy.sparse.linalg.eigsh(
         K, k=n, M=M, sigma=sigma, which="LM", OPinv=op, ncv=ncv, mode="normal", v0=v0
     )

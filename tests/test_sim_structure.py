@@ -16,6 +16,7 @@ import math
 import numpy as np
 import pytest
 import scipy.linalg
+import scipy.sparse.linalg
 
 from jointnet.errors import InputError
 from jointnet.fe import assemble, with_contact
@@ -173,6 +174,24 @@ def test_craig_bampton_static_condensation_is_exact():
     np.testing.assert_allclose(
         np.asarray(cb.V) @ z, q_full, rtol=0, atol=1e-6 * np.abs(q_full).max()
     )
+
+
+def test_reduced_models_do_not_depend_on_earlier_eigensolves():
+    # ARPACK's own random start persists between calls: without a fixed v0 the same
+    # model's modes differed at the solver tolerance from one call to the next, which
+    # the contact simulation then amplifies. 2,000 DOF: the sparse (ARPACK) path.
+    system = assemble(truss_mast(bays=8, n_el=3, width=0.8))
+    a = craig_bampton(system, n_modes=12)
+    scipy.sparse.linalg.eigsh(system.K, k=3, M=system.M, sigma=0.0)  # moves ARPACK's seed
+    b = craig_bampton(system, n_modes=12)
+    np.testing.assert_array_equal(np.asarray(a.V), np.asarray(b.V))  # the same, bit for bit
+    np.testing.assert_array_equal(np.asarray(a.K), np.asarray(b.K))
+    from jointnet.reduction import joint_modes
+
+    j1 = joint_modes(system, sides=False)
+    scipy.sparse.linalg.eigsh(system.K, k=3, M=system.M, sigma=0.0)
+    j2 = joint_modes(system, sides=False)
+    np.testing.assert_array_equal(j1.f_noncontact, j2.f_noncontact)
 
 
 @pytest.mark.parametrize("builder", [configuration_1, truss_mast])

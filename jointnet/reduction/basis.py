@@ -50,6 +50,7 @@ import scipy.sparse.linalg as sla
 
 from jointnet.errors import InputError
 from jointnet.fe.joints import clearance_entries
+from jointnet.modes import arpack_start
 
 __all__ = [
     "SHIFT_FRACTION",
@@ -151,7 +152,14 @@ def eig_lowest(K: sp.spmatrix, M: sp.spmatrix, m: int, sigma: float, lu: Any = N
         op = sla.LinearOperator(K.shape, matvec=lu.solve, dtype=float)
         try:
             lam, X = sla.eigsh(
-                K, k=m, M=M, sigma=sigma, which="LM", OPinv=op, ncv=min(n, max(2 * m + 1, 20))
+                K,
+                k=m,
+                M=M,
+                sigma=sigma,
+                which="LM",
+                OPinv=op,
+                ncv=min(n, max(2 * m + 1, 20)),
+                v0=arpack_start(n),
             )
         except sla.ArpackNoConvergence:
             # A cluster of many zero-frequency modes (a released state full of
@@ -165,6 +173,7 @@ def eig_lowest(K: sp.spmatrix, M: sp.spmatrix, m: int, sigma: float, lu: Any = N
                 OPinv=op,
                 ncv=min(n, 4 * m + 40),
                 maxiter=20 * n,
+                v0=arpack_start(n),
             )
     order = np.argsort(lam)
     lam, X = lam[order], X[:, order]

@@ -49,6 +49,7 @@ import scipy.sparse.linalg as sla
 from jointnet.errors import InputError
 from jointnet.fe import FESystem, assemble
 from jointnet.model import Model, frozen_array
+from jointnet.modes import arpack_start
 
 __all__ = ["ReducedModel", "craig_bampton", "gravity_load", "reference_row", "DEFAULT_N_MODES"]
 
@@ -172,7 +173,14 @@ def _fixed_interface_modes(K_ii, M_ii, m: int, lu) -> tuple[np.ndarray, np.ndarr
     else:
         op = sla.LinearOperator(K_ii.shape, matvec=lu.solve, dtype=float)
         lam, X = sla.eigsh(
-            K_ii, k=m, M=M_ii, sigma=0.0, which="LM", OPinv=op, ncv=min(n, max(2 * m + 1, 20))
+            K_ii,
+            k=m,
+            M=M_ii,
+            sigma=0.0,
+            which="LM",
+            OPinv=op,
+            ncv=min(n, max(2 * m + 1, 20)),
+            v0=arpack_start(n),
         )
     order = np.argsort(lam)
     lam, X = lam[order], X[:, order]
