@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
 import pytest
@@ -281,22 +280,18 @@ def test_mechanism_validation() -> None:
     assert info.value.item == "mu"
 
 
-def test_thousand_cycles_are_fast() -> None:
+def test_thousand_cycles_run_to_the_end() -> None:
+    # Speed is measured by benchmarks/bench_single_joint.py, not asserted here.
     mechs = [
         SmallClearanceFriction(0.2, h, E, I_AREA, 0.01, moment_per_amplitude=1.0),
         GravityFriction(0.2, 0.5, 9.81, 0.01, 1e-6),
         Impact(0.5, 5.0, 5.5, 0.0),
     ]
-    best = math.inf
-    for _ in range(5):
-        start = time.perf_counter()
-        d = predict_single_joint(
-            1e-3, 5.0, 20.0, K, a0=0.5, mechanisms=mechs, delta_sl=1e-4, n_cycles=1000
-        )
-        best = min(best, time.perf_counter() - start)
+    d = predict_single_joint(
+        1e-3, 5.0, 20.0, K, a0=0.5, mechanisms=mechs, delta_sl=1e-4, n_cycles=1000
+    )
     assert d.n_cycles == 1000
-    # the target is a few ms per 1,000 cycles; 25 ms leaves room for a loaded CI machine
-    assert best < 0.025
+    assert np.all(np.diff(d.peak) < 0)  # every cycle loses energy
 
 
 def test_stuck_constricted_joint_dissipates_nothing() -> None:

@@ -353,25 +353,6 @@ def test_never_closed_joint_stays_out() -> None:
     assert d.switch_cycle[1] == 0 and math.isnan(d.switch_t_s[1])
 
 
-@pytest.mark.slow
-def test_benchmark_scaling_is_linear() -> None:
-    import sys
-    import time
-    from pathlib import Path
-
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-    from bench_decay import synthetic_mode
-
-    inp = synthetic_mode(500)
-    times = []
-    for nc in (2_000, 8_000):
-        t0 = time.perf_counter()
-        step_decay(inp, 1.2e-2, cycles=nc)
-        times.append(time.perf_counter() - t0)
-    # 4x the cycles: linear cost would be 4x; allow for a loaded machine
-    assert times[1] / times[0] < 6.0
-
-
 # --- from the model: the paper's configurations built as FE models ------------------------
 
 

@@ -168,8 +168,7 @@ def test_bad_input_names_the_item():
 
 @pytest.mark.slow
 def test_assembly_scales_to_1e5_dof():
-    import time
-
+    # Its time is measured by benchmarks/bench_fe.py, not asserted here.
     n = 100_000 // 6
     x = np.linspace(0, 100.0, n)
     nodes = np.c_[x, np.sin(x), np.cos(x)]
@@ -182,12 +181,10 @@ def test_assembly_scales_to_1e5_dof():
         {"al": Material("al", E, G, RHO)},
         supports=(Support("root", np.array([0]), (True,) * 6),),
     )
-    t0 = time.perf_counter()
     s = assemble(model)
-    dt = time.perf_counter() - t0
     assert s.n == 6 * n - 6
-    # generous bound for a shared 2-core machine; measured about 1 s
-    assert dt < 20.0
+    # A helix of beams: symmetric stiffness, and the clamped root leaves it nonsingular.
+    assert abs(s.K - s.K.T).max() <= 1e-9 * abs(s.K).max()
 
 
 def test_options_from_analysis_and_expand_shapes():

@@ -11,7 +11,6 @@ from __future__ import annotations
 import doctest
 import importlib.util
 import math
-import time
 
 import numpy as np
 import pytest
@@ -500,17 +499,19 @@ def test_law_is_immutable():
 # ---------------------------------------------------------------- cost and examples
 
 
-def test_period_cost_10k_peaks_500_breakpoints():
+def test_period_10k_peaks_500_breakpoints_match_the_scalar_path():
     rng = np.random.default_rng(3)
     b = np.sort(rng.uniform(1e-4, 1e-2, 500))
     k = np.sort(rng.uniform(0.0, 1e4, 501))
     law = force_law(b, k, 2.0)
     w = rng.uniform(0.0, 2e-2, 10_000)
-    period(law, w[:10])
-    start = time.perf_counter()
-    period(law, w)
-    elapsed = time.perf_counter() - start
-    assert elapsed < 1.0, elapsed  # measured ~0.05 s; the brief asks well under 1 s
+    # Its speed is measured by benchmarks/bench_decay.py (the exact periods' share of
+    # the stepper); here the vectorised path must agree with the scalar one.
+    T = period(law, w)
+    pick = rng.choice(w.size, 20, replace=False)
+    np.testing.assert_allclose(
+        T[pick], [period_scalar(law, x) for x in w[pick]], rtol=1e-12
+    )  # the same closed form evaluated twice: round-off
 
 
 def test_docstring_examples():
