@@ -371,6 +371,16 @@ def page(results: list[tuple[str, str, dict, str, dict]], wall_time: float) -> s
         'Errors are prediction minus simulation, relative to the simulation. "n/a": the',
         "quantity was not reached in the run, or does not exist (no clearance joint).",
         "",
+        "How far the reference itself can be trusted on the late, rattling part of a decay:",
+        "before every ARPACK solve started from a fixed vector (`modes.arpack_start`), two",
+        "runs of the 6-bay mast differed only in that start, i.e. in the modes at ARPACK's",
+        "1e-8 tolerance. They gave nearly the same t50 (0.419 s and 0.412 s; 0.415 s in the",
+        "run on this page), but t10 17.6 s and 3.4 s (14.1 s here) and worst last-contact",
+        "errors of 166 % and 893 % of the decay time (223 % here). Once many joints rattle",
+        "near the 10 % level, the contact sequence is chaotic, and t10 and the last",
+        "contacts of such a run are one sample of it. The runs are now reproducible bit for",
+        "bit; the sensitivity remains.",
+        "",
     ]
     for case, ex, opt, note, info in results:
         m = info["metrics"]
