@@ -46,9 +46,10 @@ operator is a leading block of one inverse Cholesky factor of the largest state'
 ``A - sigma I`` (:func:`jointnet.reduction.ritz.shift_invert`, with the released springs
 by Woodbury), started from the previous state's eigenvectors and the new coordinates.
 Most states settle in one iteration. On the antenna example (120 states, up to 736
-coordinates) the states went from 1.27 s to 0.46 s. They agree with the dense solve to
-2.5e-10 in k*, and to 6e-7 on the mast, where the residuals reach their rounding floor
-``eps |A|``. Small states (under :data:`WARM_MIN_SIZE` coordinates) and any state that
+coordinates) the states went from 1.30 s to 0.46 s; on the 72-joint mast, whose wide
+blocks of zero modes take 3-6 iterations, they are 8 % slower than the dense solve. They
+agree with it to 2.5e-10 in k* on the antenna and 3e-8 on the mast, where the residuals
+reach their rounding floor ``eps |A|``. Small states (under :data:`WARM_MIN_SIZE` coordinates) and any state that
 does not settle are solved densely.
 """
 
