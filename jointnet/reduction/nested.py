@@ -49,8 +49,8 @@ Most states settle in one iteration. On the antenna example (120 states, up to 7
 coordinates) the states went from 1.30 s to 0.46 s; on the 72-joint mast, whose wide
 blocks of zero modes take 3-6 iterations, they are 8 % slower than the dense solve. They
 agree with it to 2.5e-10 in k* on the antenna and 3e-8 on the mast, where the residuals
-reach their rounding floor ``eps |A|``. Small states (under :data:`WARM_MIN_SIZE` coordinates) and any state that
-does not settle are solved densely.
+reach their rounding floor ``eps |A|``. Small states (under :data:`WARM_MIN_SIZE`
+coordinates) and any state that does not settle are solved densely.
 """
 
 from __future__ import annotations

@@ -19,6 +19,7 @@ rigid entry, whose contact is not in ``K^0`` at all).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -344,22 +345,31 @@ class ShiftInvert:
     G: np.ndarray
     dk: np.ndarray
 
-    def apply(self, d: int, X: np.ndarray, springs: np.ndarray) -> np.ndarray:
-        """``(A_s - sigma I)^-1 X`` for the leading ``d`` block with ``springs`` on.
+    def operator(self, d: int, springs: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
+        """``X -> (A_s - sigma I)^-1 X`` for the leading ``d`` block with ``springs`` on.
 
         .. math::
 
             (L L^T + W C W^T)^{-1} = L^{-T} \\left[I - G (C^{-1} + G^T G)^{-1} G^T\\right] L^{-1}
 
-        ``springs`` indexes the columns of ``G`` (and ``dk``) released in the state.
+        ``springs`` indexes the columns of ``G`` (and ``dk``) released in the state; the
+        capacitance matrix is factored once here, for every application.
         """
         Li = self.Linv[:d, :d]
-        Y = Li @ X
-        if springs.size:
-            G = self.G[:d, springs]
-            cap = np.diag(1.0 / self.dk[springs]) + G.T @ G
-            Y = Y - G @ np.linalg.solve(cap, G.T @ Y)
-        return Li.T @ Y
+        if not springs.size:
+            return lambda X: Li.T @ (Li @ X)
+        G = self.G[:d, springs]
+        cap = scipy.linalg.lu_factor(np.diag(1.0 / self.dk[springs]) + G.T @ G)
+
+        def apply(X: np.ndarray) -> np.ndarray:
+            Y = Li @ X
+            return Li.T @ (Y - G @ scipy.linalg.lu_solve(cap, G.T @ Y))
+
+        return apply
+
+    def apply(self, d: int, X: np.ndarray, springs: np.ndarray) -> np.ndarray:
+        """``(A_s - sigma I)^-1 X``: :meth:`operator` applied once."""
+        return self.operator(d, springs)(X)
 
 
 def shift_invert(A: np.ndarray, sigma: float, W: np.ndarray | None = None, dk=None):
@@ -489,8 +499,9 @@ def warm_lowest(
     X = X0[:, :q]
     if X.shape[1] < q:
         X = np.hstack([X, rng.standard_normal((d, q - X.shape[1]))])
+    inverse = op.operator(d, springs)
     for it in range(1, maxiter + 1):
-        Q, _ = np.linalg.qr(op.apply(d, X, springs))
+        Q, _ = np.linalg.qr(inverse(X))
         AQ = A @ Q
         H = Q.T @ AQ
         theta, S = np.linalg.eigh(0.5 * (H + H.T))
