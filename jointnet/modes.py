@@ -49,6 +49,7 @@ __all__ = [
     "bodies_of",
     "can_move_freely",
     "arpack_start",
+    "eigsh_shift_invert",
 ]
 
 #: Names of a joint's relative DOFs in its own frame (e1, e2, e3), as in the model file.
@@ -183,14 +184,39 @@ def _eig_dense(K, M, n, sigma):
     return sigma + 1.0 / mu, V
 
 
-def _eig_sparse(K, M, n, sigma, v0=None, lu=None):
+def eigsh_shift_invert(K, M, n, sigma, v0=None, lu=None, ncv=None, maxiter=None):
+    """``n`` eigenpairs of ``K x = lam M x`` nearest ``sigma`` by shift-invert ARPACK.
+
+    The one ARPACK call of the package: started from :func:`arpack_start` unless ``v0``
+    is given, so the same problem always gives the same modes.
+
+    Parameters
+    ----------
+    K, M : sparse, shape (N, N)
+    n : int
+    sigma : float
+        Shift, rad^2/s^2.
+    v0 : ndarray, shape (N,), optional
+    lu : object with ``solve``, optional
+        Factorisation of ``K - sigma M`` (made here if omitted).
+    ncv, maxiter : int, optional
+        ARPACK's Krylov size (default ``max(2 n + 1, 20)``) and iteration limit.
+
+    Returns
+    -------
+    lam : ndarray, shape (n,)
+        Unordered, as ARPACK returns them.
+    V : ndarray, shape (N, n)
+    """
+    N = K.shape[0]
     lu = _factor(K - sigma * M) if lu is None else lu
     op = scipy.sparse.linalg.LinearOperator(K.shape, matvec=lu.solve, dtype=float)
-    ncv = min(K.shape[0], max(2 * n + 1, 20))
-    v0 = arpack_start(K.shape[0]) if v0 is None else v0
+    ncv = min(N, max(2 * n + 1, 20)) if ncv is None else ncv
+    v0 = arpack_start(N) if v0 is None else v0
     lam, V = scipy.sparse.linalg.eigsh(
-        K, k=n, M=M, sigma=sigma, which="LM", OPinv=op, ncv=ncv, mode="normal", v0=v0
-    )
+        K, k=n, M=M, sigma=sigma, which="LM", OPinv=op, ncv=ncv, mode="normal", v0=v0,
+        maxiter=maxiter,
+    )  # fmt: skip
     return lam, V
 
 
@@ -269,7 +295,7 @@ def _solve(K, M, n, shift, zero_tol, v0=None, lu=None):
     if K.shape[0] <= _DENSE_MAX:
         lam, V = _eig_dense(K, M, n, shift)
     else:
-        lam, V = _eig_sparse(K, M, n, shift, v0, lu)
+        lam, V = eigsh_shift_invert(K, M, n, shift, v0, lu)
     order = np.argsort(lam)
     lam, V = lam[order], V[:, order]
     V = V / np.sqrt(np.einsum("im,im->m", V, M @ V))

@@ -50,7 +50,7 @@ import scipy.sparse.linalg as sla
 
 from jointnet.errors import InputError
 from jointnet.fe.joints import clearance_entries
-from jointnet.modes import arpack_start
+from jointnet.modes import eigsh_shift_invert
 
 __all__ = [
     "SHIFT_FRACTION",
@@ -149,31 +149,13 @@ def eig_lowest(K: sp.spmatrix, M: sp.spmatrix, m: int, sigma: float, lu: Any = N
     else:
         if lu is None:
             lu = factor(K - sigma * M)
-        op = sla.LinearOperator(K.shape, matvec=lu.solve, dtype=float)
         try:
-            lam, X = sla.eigsh(
-                K,
-                k=m,
-                M=M,
-                sigma=sigma,
-                which="LM",
-                OPinv=op,
-                ncv=min(n, max(2 * m + 1, 20)),
-                v0=arpack_start(n),
-            )
+            lam, X = eigsh_shift_invert(K, M, m, sigma, lu=lu)
         except sla.ArpackNoConvergence:
             # A cluster of many zero-frequency modes (a released state full of
             # mechanisms) converges slowly with a short Krylov space: widen it.
-            lam, X = sla.eigsh(
-                K,
-                k=m,
-                M=M,
-                sigma=sigma,
-                which="LM",
-                OPinv=op,
-                ncv=min(n, 4 * m + 40),
-                maxiter=20 * n,
-                v0=arpack_start(n),
+            lam, X = eigsh_shift_invert(
+                K, M, m, sigma, lu=lu, ncv=min(n, 4 * m + 40), maxiter=20 * n
             )
     order = np.argsort(lam)
     lam, X = lam[order], X[:, order]

@@ -479,10 +479,10 @@ def warm_lowest(
 
     Notes
     -----
-    Cost per iteration for a block of ``q`` vectors: two triangular solves and one
-    product with ``A``, ``3 d^2 q``, and a QR and a ``q``-sized eigenproblem. Rounding
-    bounds the residuals at about ``eps |A|``, so the tolerance is at least
-    ``64 eps |A|``.
+    Cost per iteration for a block of ``q`` vectors: two products with the inverse
+    factor and one with ``A``, ``3 d^2 q``, and a QR and a ``q``-sized eigenproblem.
+    Rounding bounds the residuals at about ``eps |A|``, so the tolerance is at least
+    ``eps |A|`` (with ``|A|`` bounded by its largest row sum).
 
     Examples
     --------

@@ -49,7 +49,7 @@ import scipy.sparse.linalg as sla
 from jointnet.errors import InputError
 from jointnet.fe import FESystem, assemble
 from jointnet.model import Model, frozen_array
-from jointnet.modes import arpack_start
+from jointnet.modes import eigsh_shift_invert
 
 __all__ = ["ReducedModel", "craig_bampton", "gravity_load", "reference_row", "DEFAULT_N_MODES"]
 
@@ -171,17 +171,7 @@ def _fixed_interface_modes(K_ii, M_ii, m: int, lu) -> tuple[np.ndarray, np.ndarr
         mu, X = scipy.linalg.eigh(M_ii.toarray(), K_ii.toarray(), subset_by_index=(n - m, n - 1))
         lam = 1.0 / mu
     else:
-        op = sla.LinearOperator(K_ii.shape, matvec=lu.solve, dtype=float)
-        lam, X = sla.eigsh(
-            K_ii,
-            k=m,
-            M=M_ii,
-            sigma=0.0,
-            which="LM",
-            OPinv=op,
-            ncv=min(n, max(2 * m + 1, 20)),
-            v0=arpack_start(n),
-        )
+        lam, X = eigsh_shift_invert(K_ii, M_ii, m, 0.0, lu=lu)
     order = np.argsort(lam)
     lam, X = lam[order], X[:, order]
     X = X / np.sqrt(np.einsum("im,im->m", X, M_ii @ X))
