@@ -73,7 +73,7 @@ def test_simulate_writes_history_cycles_contacts_json_plot(beam, tmp_path, capsy
     assert main(["simulate", str(beam), "-o", str(out), "--n-modes", "2"]) == 0
     for name in ("history.csv", "cycles.csv", "contacts.csv", "simulate.json", "simulate.png"):
         assert (out / name).is_file(), name
-    rows = list(csv.DictReader((out / "cycles.csv").open()))
+    rows = list(csv.DictReader((out / "cycles.csv").read_text().splitlines()))
     assert len(rows) == 4  # the release and 3 cycles ([analysis] cycles = 3)
     info = json.loads((out / "simulate.json").read_text())
     assert info["n_cycles"] == 3 and info["stop_reason"] == "cycles"
