@@ -256,7 +256,12 @@ class Analysis:
     delta_sl : float
         Logarithmic decrement of structural damping, -.
     impact_calibration : str or None
-        Path of a calibration file written by ``jointnet calibrate-impact``.
+        Path of a calibration file written by ``jointnet calibrate-impact`` (used by
+        ``impact_law = "paper"``).
+    impact_law : str
+        ``"structure"`` (default): each joint's decrement gradient measured on its own
+        sides by a short exact simulation (:mod:`jointnet.impact`); ``"paper"``:
+        Eq. (28) with the paper's (or the calibration file's) constants.
     lumped_mass : bool
     shear_deformation : bool
     extra : dict
@@ -272,6 +277,7 @@ class Analysis:
     gravity: np.ndarray | None = None
     delta_sl: float = 0.0
     impact_calibration: str | None = None
+    impact_law: str = "structure"
     lumped_mass: bool = False
     shear_deformation: bool = False
     extra: dict[str, Any] = field(default_factory=dict)

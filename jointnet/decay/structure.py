@@ -67,6 +67,7 @@ joint per cycle (about 0.1 ms each): the slow path.
 # ruff: noqa: E741  (l and I are the paper's symbols for the joint length and area moment)
 from __future__ import annotations
 
+import dataclasses
 import math
 from bisect import bisect_left
 from collections.abc import Mapping
@@ -84,6 +85,7 @@ from jointnet.decay.single import (
     _num,
 )
 from jointnet.errors import InputError
+from jointnet.impact.measure import ImpactDrop
 from jointnet.model import frozen_array
 
 __all__ = [
@@ -141,6 +143,9 @@ class JointDecayInput:
         ``s_j`` in [0, 1]: the share of the mode's energy that the joint's two sides
         carry (:func:`impact_share`); 1 (the default) for a pair that is the whole
         mode, as in the paper's two configurations.
+    impact_drop : ImpactDrop or None
+        The joint's impact drop of the reference peak per cycle, measured on its own
+        sides (:mod:`jointnet.impact`, the default law); used instead of ``impact``.
     kind : str
         ``"constricted"``, ``"small_clearance"`` or ``"none"`` (the friction law), derived.
     """
@@ -153,6 +158,7 @@ class JointDecayInput:
     impact: Impact | None = None
     impact_psi: float | None = None
     impact_share: float = 1.0
+    impact_drop: ImpactDrop | None = None
     kind: str = field(init=False)
 
     def __post_init__(self) -> None:
@@ -175,6 +181,8 @@ class JointDecayInput:
             raise InputError("must be a GravityFriction", item=f"{self.name}.gravity")
         if self.impact is not None and not isinstance(self.impact, Impact):
             raise InputError("must be an Impact", item=f"{self.name}.impact")
+        if self.impact_drop is not None and not isinstance(self.impact_drop, ImpactDrop):
+            raise InputError("must be an ImpactDrop", item=f"{self.name}.impact_drop")
         if self.impact_psi is not None:
             psi = _num(self.impact_psi, f"{self.name}.impact_psi", strict=True)
             object.__setattr__(self, "impact_psi", psi)
@@ -369,6 +377,43 @@ def _constricted_loss_scalar(a: float, row: tuple[float, ...]) -> float:
 _SCALAR_MAX = 8
 
 
+@dataclass(frozen=True)
+class _DropTables:
+    """The measured impact tables of a mode's joints, padded for vectorised lookup."""
+
+    index: np.ndarray  # (t,) joints with a table
+    rho: np.ndarray  # (t, p) levels W / eps_ref, ascending, padded with the last
+    drop: np.ndarray  # (t, p) D / eps_ref
+    eps_ref: np.ndarray  # (t,)
+
+    @classmethod
+    def of(cls, tables: list[tuple[int, ImpactDrop]], n_joints: int) -> _DropTables:
+        if not tables:
+            z = np.zeros((0, 1))
+            return cls(np.zeros(0, int), z, z, np.zeros(0))
+        p = max(t.rho.size for _, t in tables)
+        rho = np.array([np.pad(t.rho, (0, p - t.rho.size), mode="edge") for _, t in tables])
+        drop = np.array([np.pad(t.drop, (0, p - t.drop.size), mode="edge") for _, t in tables])
+        return cls(
+            np.array([j for j, _ in tables], dtype=int), rho, drop,
+            np.array([t.eps_ref for _, t in tables]),
+        )  # fmt: skip
+
+    def __call__(self, w: np.ndarray) -> np.ndarray:
+        """Drop per cycle (m), shape ``(len(w), t)``: :meth:`ImpactDrop.__call__` per row."""
+        x = np.asarray(w, dtype=float).reshape(-1, 1) / self.eps_ref[None, :]
+        lo, hi = self.rho[:, 0], self.rho[:, -1]
+        xc = np.clip(x, lo, hi)
+        out = np.broadcast_to(self.drop[:, 0], xc.shape).copy()
+        for s in range(self.rho.shape[1] - 1):
+            a, b = self.rho[:, s], self.rho[:, s + 1]
+            da, db = self.drop[:, s], self.drop[:, s + 1]
+            span = np.where(b > a, b - a, 1.0)
+            seg = (xc >= a) & (xc <= b) & (b > a)
+            out = np.where(seg, da + (xc - a) / span * (db - da), out)
+        return out * self.eps_ref[None, :]
+
+
 @dataclass(frozen=True, eq=False)
 class ModeDecayInput:
     r"""Everything :func:`step_decay` needs for one mode, as plain data.
@@ -434,6 +479,7 @@ class ModeDecayInput:
     impact_gradient_ref: np.ndarray = field(init=False, repr=False)
     impact_share: np.ndarray = field(init=False, repr=False)
     xi_sl: float = field(init=False, repr=False)
+    _tab: _DropTables = field(init=False, repr=False)
     _sc: _SmallClearanceGroup = field(init=False, repr=False)
     _cs: _ConstrictedGroup = field(init=False, repr=False)
     _solved: tuple = field(init=False, repr=False)  # (index, eps_ref, E_FL(a) closure)
@@ -477,6 +523,7 @@ class ModeDecayInput:
         grav = np.zeros(len(joints))
         cref = np.zeros(len(joints))
         shares = np.zeros(len(joints))
+        tables: list[tuple[int, ImpactDrop]] = []
         for j, jt in enumerate(joints):
             fr = jt.friction
             if isinstance(fr, SmallClearanceFriction):
@@ -496,7 +543,10 @@ class ModeDecayInput:
             if jt.gravity is not None:
                 gr = jt.gravity
                 grav[j] = gr.mu * gr.m * gr.g * gr.d * gr.theta0
-            if jt.impact is not None and np.isfinite(jt.eps_ref) and jt.impact_share > 0:
+            if jt.impact_drop is not None and np.isfinite(jt.eps_ref) and jt.eps_ref > 0:
+                if float(np.max(jt.impact_drop.drop)) > 0:
+                    tables.append((j, jt.impact_drop.scaled(jt.eps_ref)))
+            elif jt.impact is not None and np.isfinite(jt.eps_ref) and jt.impact_share > 0:
                 shares[j] = jt.impact_share
                 if jt.impact_psi is None:
                     # psi = eps / eps_ref: Eq. (28) is linear in eps, so C/psi = C(eps_ref)
@@ -539,6 +589,7 @@ class ModeDecayInput:
         set_(self, "impact_gradient_ref", frozen_array(cref))
         set_(self, "impact_share", frozen_array(shares))
         set_(self, "xi_sl", 1.0 - (1.0 - d) ** 2)
+        set_(self, "_tab", _DropTables.of(tables, len(joints)))
         set_(self, "_sc", sc)
         set_(self, "_cs", cs)
         set_(self, "_solved", (np.array(solved_i, dtype=int), eps_ref[solved_i], solved_fn))
@@ -547,6 +598,24 @@ class ModeDecayInput:
     @property
     def n_joints(self) -> int:
         return len(self.joints)
+
+    @property
+    def has_impact(self) -> bool:
+        """Any joint loses energy by impact (either law)."""
+        return bool(np.any(self.impact_gradient_ref > 0) or self._tab.index.size)
+
+    def impact_drop_at(self, w: np.ndarray, f: np.ndarray) -> np.ndarray:
+        """Impact drop per cycle (m) of every joint at cycle-start peaks ``w`` (m) with
+        frequencies ``f`` (Hz): ``C_ref / f`` (Eq. 28) or the measured table, shape
+        ``(len(w), n_joints)``; 0 for joints not in contact (``w <= eps_ref``)."""
+        w = np.asarray(w, dtype=float).reshape(-1)
+        f = np.asarray(f, dtype=float).reshape(-1)
+        d = self.impact_gradient_ref[None, :] / f[:, None]
+        tab = self._tab
+        if tab.index.size:
+            d[:, tab.index] += tab(w)
+        d *= w[:, None] > self.eps_ref[None, :]
+        return d
 
     @property
     def m_star(self) -> float:
@@ -849,11 +918,13 @@ def step_decay(
     sorted_eps = inp.eps_ref[inp._order]
     grav_cum = np.concatenate(([0.0], np.cumsum(inp.gravity_loss_j[inp._order]))).tolist()
     imp_sel = inp.impact_gradient_ref > 0
+    imp_sel[inp._tab.index] = True
     imp_idx = np.flatnonzero(imp_sel)
     imp_idx = imp_idx[np.argsort(inp.eps_ref[imp_idx], kind="stable")]
     imp_eps = inp.eps_ref[imp_idx]
     imp_c = inp.impact_gradient_ref[imp_idx]
     has_imp = imp_idx.size > 0
+    has_tab = inp._tab.index.size > 0
     imp_cum = np.concatenate(([0.0], np.cumsum(imp_c))).tolist()
     crossings: list[tuple[int, int, float]] = []
     sc_eps_l, cs_eps_l, sv_eps_l = sc.eps_ref.tolist(), cs.eps_ref.tolist(), sv_eps.tolist()
@@ -916,12 +987,18 @@ def step_decay(
         if has_imp:
             n = bisect_left(imp_eps_l, w)
             if n:
-                # the impact drop of the cycle: the peak falls at the rate sum C_j / f of
-                # the joints still in contact; a joint stops adding when the peak reaches
-                # its eps_ref (tau_j < 1, recorded for the per-joint shares)
+                # the impact drop of the cycle: the peak falls at the rate sum D_j per
+                # cycle (C_j / f, or the measured D_j(w)) of the joints still in contact;
+                # a joint stops adding when the peak reaches its eps_ref (tau_j < 1,
+                # recorded for the per-joint shares)
+                if has_tab:
+                    dk = inp.impact_drop_at(np.array([w]), np.array([f]))[0, imp_idx[:n]]
+                    cum = np.concatenate(([0.0], np.cumsum(dk))).tolist()
+                else:
+                    cum = [c / f for c in imp_cum[: n + 1]]
                 w_cur, used, k = w, 0.0, n
                 while k:
-                    rate = imp_cum[k] / f
+                    rate = cum[k]
                     e = imp_eps_l[k - 1]
                     need = (w_cur - e) / rate
                     if used + need >= 1.0:
@@ -1035,13 +1112,12 @@ def _assemble(
     energy["gravity"] = 4.0 * g * contact.sum(axis=0)
     if np.any(g > 0):
         xi_joint += np.where(contact, g, 0.0) * scale[:, None]
-    cref = inp.impact_gradient_ref
     xi_im = np.zeros(nc)
     energy["impact"] = np.zeros(nj)
-    if np.any(cref > 0):
-        # D_j = tau_j C_ref / f in contact: tau_j = 1 except in the cycle where the
-        # impact drop takes the peak to the joint's eps_ref
-        d = np.multiply(1.0 / f[:, None], cref[None, :])
+    if inp.has_impact:
+        # D_j = tau_j C_ref / f (or tau_j times the measured drop) in contact: tau_j = 1
+        # except in the cycle where the impact drop takes the peak to the joint's eps_ref
+        d = inp.impact_drop_at(ws, f)
         d *= contact
         ci, cj, ct = tau
         d[ci, cj] *= ct
@@ -1200,7 +1276,8 @@ def _constricted_m0_p(model, jm, joints: np.ndarray) -> tuple[np.ndarray, np.nda
 
 
 def decay_input(
-    model, jm, mode: int | None = None, *, states=None, calibration=None
+    model, jm, mode: int | None = None, *, states=None, calibration=None, peak0=None,
+    impact_law: str | None = None, impact_cache=None,
 ) -> ModeDecayInput:
     r"""Map one mode's joint modes and the model's joint parameters to a :class:`ModeDecayInput`.
 
@@ -1252,6 +1329,15 @@ def decay_input(
         Computed from ``jm`` when not given.
     calibration : ImpactCalibration, optional
         Constants of Eq. (28); default ``analysis.impact_calibration`` or the paper's.
+    peak0 : float, optional
+        Initial peak of the reference (m): the measured impact tables cover it; default
+        ``analysis.amplitude`` (else up to ``jointnet.impact.measure.RHO_MAX``).
+    impact_law : {"structure", "paper"}, optional
+        Default ``analysis.impact_law``. ``"structure"``: every impacting joint's drop per
+        cycle measured on its own sides (:func:`jointnet.impact.law.structure_drops`);
+        ``"paper"``: Eq. (28) mapped as described above.
+    impact_cache : DropCache, optional
+        Reused measured tables (:class:`jointnet.impact.law.DropCache`).
 
     Returns
     -------
@@ -1310,9 +1396,14 @@ def decay_input(
 
     gvec = an.gravity
     g = float(np.linalg.norm(gvec)) if gvec is not None else 0.0
+    law_name = an.impact_law if impact_law is None else impact_law
+    if law_name not in ("structure", "paper"):
+        raise InputError(f'must be "structure" or "paper", got {law_name!r}', item="impact_law")
     joints: list[JointDecayInput] = []
     m_total = None
     bridges = None
+    measured: list[int] = []
+    measured_e: list[float] = []
     for p, j in enumerate(np.asarray(jm.joints, dtype=int)):
         joint = model.joints[int(j)]
         jt = model.joint_types[joint.type]
@@ -1354,7 +1445,11 @@ def decay_input(
 
                     bridges = joint_bridges(model)
                 share = float(impact_share(m_a, m_b, psi, m_c, bool(bridges[int(j)])))
-            if psi > 0 and share > 0:
+            if psi > 0 and share > 0 and law_name == "structure":
+                measured.append(p)
+                measured_e.append(float(jt.params.get("e") or 0.0))
+                psi, share = None, 1.0
+            elif psi > 0 and share > 0:
                 imp = Impact(
                     min(m_a, m_b) / max(m_a, m_b), f_a, f_b, float(jt.params.get("e") or 0.0),
                     calibration=cal, name=f"{joint.name}:impact",
@@ -1367,6 +1462,15 @@ def decay_input(
             JointDecayInput(joint.name, eps_own, er, fr, grav, imp, impact_psi=psi,
                             impact_share=share)
         )  # fmt: skip
+    if measured:
+        from jointnet.impact.law import structure_drops
+
+        w0 = an.amplitude if peak0 is None else peak0
+        drops = structure_drops(model, jm, w0, measured, measured_e, cache=impact_cache)
+        joints = [
+            dataclasses.replace(jt, impact_drop=drops[p]) if p in drops else jt
+            for p, jt in enumerate(joints)
+        ]
     constricted = np.array(
         [
             int(j)
@@ -1439,7 +1543,7 @@ def predict_decay(
             item="analysis.amplitude",
         )
     jm = joint_modes(model, mode, exact=exact)
-    inp = decay_input(model, jm, mode, calibration=calibration)
+    inp = decay_input(model, jm, mode, calibration=calibration, peak0=float(amp))
     return step_decay(
         inp,
         float(amp),

@@ -422,6 +422,7 @@ def build_model(settings: ModelSettings, mesh: MeshData) -> Model:
         gravity=an.gravity,
         delta_sl=an.delta_sl,
         impact_calibration=an.impact_calibration,
+        impact_law=an.impact_law,
         lumped_mass=an.lumped_mass,
         shear_deformation=an.shear_deformation,
         extra=an.extra,

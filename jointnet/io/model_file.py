@@ -123,6 +123,7 @@ _ANALYSIS_KEYS = (
     "gravity",
     "delta_sl",
     "impact_calibration",
+    "impact_law",
     "lumped_mass",
     "shear_deformation",
     "extra",
@@ -193,6 +194,7 @@ class AnalysisSpec:
     gravity: np.ndarray | None = None
     delta_sl: float = 0.0
     impact_calibration: str | None = None
+    impact_law: str = "structure"
     lumped_mass: bool = False
     shear_deformation: bool = False
     extra: dict[str, Any] = field(default_factory=dict)
@@ -895,6 +897,9 @@ def _parse_analysis(ctx: _Ctx, t: dict[str, Any], path: Path, scale: float) -> A
         gravity=gravity,
         delta_sl=delta_sl,
         impact_calibration=calibration,
+        impact_law=ctx.string(
+            t, "impact_law", item, default="structure", choices=("structure", "paper")
+        ),
         lumped_mass=ctx.boolean(t, "lumped_mass", item, False),
         shear_deformation=ctx.boolean(t, "shear_deformation", item, False),
         extra=extra,

@@ -51,7 +51,15 @@ from jointnet.fe import FESystem, assemble
 from jointnet.model import Model, frozen_array
 from jointnet.modes import eigsh_shift_invert
 
-__all__ = ["ReducedModel", "craig_bampton", "gravity_load", "reference_row", "DEFAULT_N_MODES"]
+__all__ = [
+    "ReducedModel",
+    "craig_bampton",
+    "gravity_load",
+    "reference_row",
+    "modal_damping",
+    "structural_zeta",
+    "DEFAULT_N_MODES",
+]
 
 #: Fixed-interface modes kept when neither a number nor a cut-off frequency is given.
 #: docs/simulate.md shows the convergence: the frequency and decay of the reference
@@ -298,3 +306,29 @@ def craig_bampton(
         system=system,
         gravity_vector=gravity_vector,
     )
+
+
+def structural_zeta(delta_sl: float) -> float:
+    """Damping ratio of a mode whose amplitude falls by ``delta_sl`` per cycle (-).
+
+    .. math:: \\zeta = \\frac{\\delta}{\\sqrt{4\\pi^2 + \\delta^2}}, \\quad
+        \\delta = -\\ln(1 - \\delta_{SL})
+
+    >>> round(structural_zeta(0.01), 6)
+    0.0016
+    """
+    d = float(delta_sl)
+    if not 0.0 <= d < 1.0:
+        raise InputError(f"must be in [0, 1), got {d}", item="analysis.delta_sl")
+    dlog = -math.log1p(-d)
+    return dlog / math.sqrt(4 * math.pi**2 + dlog**2)
+
+
+def modal_damping(cb: ReducedModel, delta_sl: float) -> np.ndarray:
+    """Damping matrix of a Craig-Bampton model: ``diag(0, 2 zeta Omega)`` (module notes of
+    :mod:`jointnet.sim.structure`), shape ``(nz, nz)``, in the reduced DOFs' units."""
+    zeta = structural_zeta(delta_sl)
+    C = np.zeros((cb.nz, cb.nz))
+    m_idx = cb.n_r + np.arange(cb.n_modes)
+    C[m_idx, m_idx] = 2.0 * zeta * np.asarray(cb.omega_fixed)
+    return C

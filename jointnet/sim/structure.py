@@ -62,7 +62,7 @@ from jointnet.sim.joint_forces import (
     contact_stiffness,
     joint_forces_model,
 )
-from jointnet.sim.reduced import ReducedModel, craig_bampton
+from jointnet.sim.reduced import ReducedModel, craig_bampton, modal_damping, structural_zeta
 
 __all__ = ["TimeHistory", "simulate", "initial_state", "STOP_REASONS", "DEFAULT_FLOOR"]
 
@@ -396,13 +396,8 @@ def _setup(
         v_scale=omega_c * max(scale, 1e-12),
     )
     delta_sl = float(model.analysis.delta_sl or 0.0)
-    if not 0.0 <= delta_sl < 1.0:
-        raise InputError(f"must be in [0, 1), got {delta_sl}", item="analysis.delta_sl")
-    dlog = -math.log1p(-delta_sl)
-    zeta_sl = dlog / math.sqrt(4 * math.pi**2 + dlog**2)
-    C = np.zeros((cb.nz, cb.nz))
-    m_idx = cb.n_r + np.arange(cb.n_modes)
-    C[m_idx, m_idx] = 2.0 * zeta_sl * np.asarray(cb.omega_fixed)
+    zeta_sl = structural_zeta(delta_sl)
+    C = modal_damping(cb, delta_sl)
     entries, names = _joint_groups(cb)
     missing = tuple(
         jn.name for jn in model.joints if model.joint_types[jn.type].kind == "constricted"

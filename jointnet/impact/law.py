@@ -1,0 +1,154 @@
+r"""Every joint's measured impact drop for one mode (the default impact law).
+
+:func:`structure_drops` builds the Craig-Bampton model of the structure once (the time
+reference's own reduction, :func:`jointnet.sim.reduced.craig_bampton`, with its modal
+damping), then for each clearance joint that closes in the mode its gap system
+(:func:`jointnet.impact.sides.joint_gap`) and its drop table
+(:func:`jointnet.impact.measure.measure_drop`). Tables are cached by the joint system's
+signature and filled level by level, so the symmetric joints of a truss, and later
+calls with a cache passed in (a tolerance study), simulate nothing twice.
+
+Levels: ``rho = 1.5 * 3^k`` below the start ``rho_0 = W_0 / eps_ref`` (capped at
+``RHO_MAX``), and ``rho_0`` itself when it is more than 1.5 times the last of them: the
+stepper interpolates linearly in ``rho`` between them and holds the end values outside.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from jointnet.impact.measure import RHO_MAX, ImpactDrop, gap_signature, measure_drop
+from jointnet.impact.sides import joint_gap
+
+__all__ = ["structure_drops", "levels_for", "DropCache", "LEVEL_BASE", "LEVEL_RATIO"]
+
+#: Lowest level ``W / eps_ref`` measured, and the ratio between levels.
+LEVEL_BASE = 1.5
+LEVEL_RATIO = 3.0
+#: Grid the top level is rounded up to.
+_FINE = 1.25
+
+
+@dataclass
+class DropCache:
+    """Measured levels per joint signature: ``{signature: {level: (rho, d, n_impacts, err)}}``.
+
+    Pass one to :func:`structure_drops` (or ``predict_decay(..., impact_cache=)``) to reuse
+    the simulations across calls; it holds plain data and may be pickled.
+    """
+
+    levels: dict[str, dict[float, tuple[float, float, int, float]]] = field(default_factory=dict)
+    n_simulated: int = 0
+    n_reused: int = 0
+
+
+def levels_for(rho0: float) -> list[float]:
+    """Levels ``rho`` to measure for a decay that starts at ``rho0`` (module notes).
+
+    ``1.5 * 3^k`` below ``rho0`` (capped at ``RHO_MAX``), then ``rho0`` rounded up to the
+    grid ``1.5 * 1.25^k`` (so that joints of the same signature share it) when that is
+    more than 1.5 times the last level.
+
+    >>> [round(x, 2) for x in levels_for(20.0)]
+    [1.5, 4.5, 13.5, 21.83]
+    """
+    hi = max(min(float(rho0), RHO_MAX), LEVEL_BASE)
+    out = []
+    lv = LEVEL_BASE
+    while lv < hi * (1 - 1e-12):
+        out.append(lv)
+        lv *= LEVEL_RATIO
+    top = LEVEL_BASE * _FINE ** math.ceil(math.log(hi / LEVEL_BASE) / math.log(_FINE) - 1e-9)
+    top = min(top, RHO_MAX)
+    if not out or top > 1.5 * out[-1]:
+        out.append(top)
+    return out
+
+
+def _mode_index(cb, jm) -> int:
+    """The fixed-interface mode of ``cb`` that is ``jm``'s contact mode (largest MAC)."""
+    V = np.asarray(cb.V)[:, cb.n_r :]
+    phi = np.asarray(jm.shape_contact, dtype=float)
+    M = cb.system.M
+    Mphi = M @ phi
+    num = (V.T @ Mphi) ** 2
+    den = np.einsum("ij,ij->j", V, M @ V) * float(phi @ Mphi)
+    return int(np.argmax(num / np.where(den > 0, den, np.inf)))
+
+
+def structure_drops(
+    model, jm, peak0: float | None, joints: list[int], restitution: list[float],
+    *, cache: DropCache | None = None, n_modes: int | None = None,
+) -> dict[int, ImpactDrop]:
+    """Measured :class:`ImpactDrop` of the listed joints of ``jm`` (module notes).
+
+    Parameters
+    ----------
+    model : Model
+    jm : JointModes
+        The mode's joint modes (contact shape, openings, ``eps_ref``).
+    peak0 : float or None
+        Initial peak of the reference DOF (m); None: levels up to ``RHO_MAX``.
+    joints : list of int
+        Positions ``p`` in ``jm`` of the joints to measure (finite ``eps_ref``).
+    restitution : list of float
+        Their ``e``.
+    cache : DropCache, optional
+    n_modes : int, optional
+        Fixed-interface modes of the reduction (default the reference's).
+
+    Returns
+    -------
+    dict
+        ``p -> ImpactDrop``.
+    """
+    from jointnet.sim.reduced import craig_bampton, modal_damping
+
+    if not joints:
+        return {}
+    cache = DropCache() if cache is None else cache
+    cb = craig_bampton(jm.system, n_modes=n_modes)
+    C = modal_damping(cb, float(model.analysis.delta_sl or 0.0))
+    mi = _mode_index(cb, jm)
+    period = 1.0 / float(jm.f_contact)
+    cs = jm.system.clearance
+    delta_sl = float(model.analysis.delta_sl or 0.0)
+    gravity = bool(np.any(np.asarray(cb.gravity)))
+    out: dict[int, ImpactDrop] = {}
+    for p, e in zip(joints, restitution, strict=True):
+        ent = np.asarray(jm.entries[p], dtype=int)
+        rel = np.asarray(cs.rel_dof[ent], dtype=int)
+        d = np.asarray(jm.delta[p, rel], dtype=float)
+        if not (np.all(np.isfinite(d)) and np.linalg.norm(d) > 0):
+            d = np.ones(ent.size)
+        jg = joint_gap(cb, C, ent, d, mi, float(e))
+        eps_ref = float(jm.eps_ref[p])
+        sig = gap_signature(jg)
+        if gravity:
+            sig += f":{eps_ref!r}"
+        have = cache.levels.setdefault(sig, {})
+        rho0 = math.inf if peak0 is None else abs(float(peak0)) / eps_ref
+        want = [lv for lv in levels_for(rho0) if lv not in have]
+        if want:
+            drop = measure_drop(jg, eps_ref, np.array(want), delta_sl, period)
+            # one point per wanted level, matched by order (levels that gave no cycle: 0)
+            got = list(zip(drop.rho.tolist(), drop.drop.tolist(), strict=True))
+            for lv in want:
+                near = [g for g in got if abs(math.log(g[0] / lv)) < math.log(LEVEL_RATIO) / 2]
+                r_, d_ = near[0] if near else (lv, 0.0)
+                have[lv] = (r_, d_, drop.n_impacts, drop.balance_error)
+            cache.n_simulated += 1
+        else:
+            cache.n_reused += 1
+        pts = sorted({v[0]: v for v in have.values()}.values())
+        rho = np.array([v[0] for v in pts])
+        dd = np.array([v[1] for v in pts])
+        keep = np.concatenate(([True], np.diff(rho) > 0))
+        out[p] = ImpactDrop(
+            rho[keep], dd[keep], eps_ref, int(sum(v[2] for v in pts)),
+            float(max(v[3] for v in pts)),
+        )  # fmt: skip
+    return out

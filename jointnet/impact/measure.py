@@ -1,0 +1,278 @@
+r"""A joint's decrement gradient measured on its own sides (the paper's Fig. 11 route).
+
+The paper obtained the decrement gradient ``C`` of the linear impact envelope (Eq. 27)
+numerically, from time simulations of its joint model, and fitted Eq. (28) to them.
+This module does the same on the joint's actual sides: the structure reduced onto the
+joint (:func:`jointnet.impact.sides.joint_gap`, every other joint in contact), released
+from the followed mode's shape at a few peaks ``W`` of the reference coordinate, and
+integrated exactly (:func:`jointnet.sim.exact.integrate_exact`: rigid walls, Newton
+restitution with the mass matrix, chatter resolved). The drop of the reference peak per
+cycle,
+
+.. math::
+
+    D(W) = \overline{a_k - a_{k+1}} - \delta_{SL}\, \overline{a_k}
+    \qquad (k = 1 \ldots n-1,\ a_k \text{ the peaks about the centre})
+
+is the impact's share of it: the structural part (a fraction ``delta_SL`` of the peak
+per cycle) is taken out, since the decay stepper adds ``xi_SL`` itself. The first cycle
+after release is left out (it carries the release transient). ``D`` per cycle is the
+paper's ``C / f`` in the reference coordinate (Eq. 29).
+
+Scale invariance: with rigid walls, no gravity and linear damping, the motion from
+``W`` with clearance ``eps`` is ``eps`` times the motion from ``W/eps`` with a unit
+clearance, so ``D / eps_ref`` is a function of ``rho = W / eps_ref`` alone. The table
+is stored in that form (:class:`ImpactDrop`); joints whose reduced systems are the same
+(the symmetric joints of a truss) are simulated once (:func:`gap_signature`), and a
+clearance changed in a tolerance study needs no new simulation. With gravity the
+invariance does not hold and the joint is simulated at its own clearance.
+
+Which settings, and why (docs/theory.md, "Impact: the decrement gradient of a joint's
+own sides"): ``CYCLES_PER_LEVEL = 4`` cycles from each level (three measured): on the
+paper's configuration 2 the measured drop per cycle scatters by about 30 % from cycle to
+cycle (the impact sequence of a ringing beam), so three cycles are averaged; levels at
+``rho = 1.5, sqrt(1.5 rho_0), rho_0`` with ``rho_0 = W_0 / eps_ref`` (capped at
+``RHO_MAX``): the envelope's ends and its middle on a logarithmic scale.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from jointnet.errors import InputError
+from jointnet.impact.sides import JointGap
+from jointnet.model import frozen_array
+from jointnet.sim.exact import integrate_exact
+
+__all__ = [
+    "ImpactDrop",
+    "measure_drop",
+    "drop_levels",
+    "gap_signature",
+    "release_state",
+    "CYCLES_PER_LEVEL",
+    "RHO_MAX",
+]
+
+#: Cycles simulated from each level (the first one is the release transient).
+CYCLES_PER_LEVEL = 12
+#: Largest ``W / eps_ref`` simulated; above it the table is held constant.
+RHO_MAX = 40.0
+#: Events allowed per simulated cycle before a level is given up as chattering without end.
+_EVENTS_PER_CYCLE = 2000
+
+
+@dataclass(frozen=True)
+class ImpactDrop:
+    """Measured impact drop of the reference peak per cycle (module notes).
+
+    Attributes
+    ----------
+    rho : ndarray, shape (p,)
+        ``W / eps_ref`` where it was measured, ascending (-).
+    drop : ndarray, shape (p,)
+        ``D / eps_ref`` there (-), >= 0.
+    eps_ref : float
+        The joint's contact point in the reference coordinate (m) the table is scaled by.
+    n_impacts : int
+        Impacts simulated for the table.
+    balance_error : float
+        Largest relative energy-balance error of the runs (-).
+
+    Examples
+    --------
+    >>> d = ImpactDrop(np.array([1.5, 10.0]), np.array([0.1, 0.3]), 1e-3)
+    >>> round(d(5e-3), 9), d(0.5e-3)  # m per cycle; none below the contact point
+    (0.000182353, 0.0)
+    """
+
+    rho: np.ndarray
+    drop: np.ndarray
+    eps_ref: float
+    n_impacts: int = 0
+    balance_error: float = 0.0
+
+    def __post_init__(self) -> None:
+        rho = np.asarray(self.rho, dtype=float).reshape(-1)
+        drop = np.asarray(self.drop, dtype=float).reshape(-1)
+        if rho.size == 0 or rho.size != drop.size:
+            raise InputError("needs one drop per level, at least one", item="impact_drop")
+        if not (np.all(np.isfinite(rho)) and np.all(np.diff(rho) > 0) and rho[0] > 0):
+            raise InputError("levels must be finite, positive and ascending", item="impact_drop")
+        if not (np.all(np.isfinite(drop)) and np.all(drop >= 0)):
+            raise InputError("drops must be finite and >= 0", item="impact_drop")
+        if not (math.isfinite(self.eps_ref) and self.eps_ref > 0):
+            raise InputError(f"must be finite and > 0, got {self.eps_ref!r}", item="eps_ref")
+        object.__setattr__(self, "rho", frozen_array(rho))
+        object.__setattr__(self, "drop", frozen_array(drop))
+
+    def scaled(self, eps_ref: float) -> ImpactDrop:
+        """The same dimensionless table for a joint whose contact point is ``eps_ref``."""
+        return ImpactDrop(self.rho, self.drop, float(eps_ref), self.n_impacts, self.balance_error)
+
+    def __call__(self, w: float | np.ndarray) -> float | np.ndarray:
+        """Drop per cycle (m) at peak(s) ``w`` (m): linear in ``rho`` between levels,
+        constant outside, 0 at or below the contact point."""
+        x = np.asarray(w, dtype=float) / self.eps_ref
+        d = np.interp(x, self.rho, self.drop) * self.eps_ref
+        d = np.where(x > 1.0, d, 0.0)
+        return float(d) if np.ndim(d) == 0 else d
+
+
+def drop_levels(rho0: float) -> np.ndarray:
+    """The levels ``rho`` simulated for a decay starting at ``rho0 = W0 / eps_ref`` (-)."""
+    hi = min(max(float(rho0), 1.5), RHO_MAX)
+    if hi <= 2.0:
+        return np.array([hi])
+    return np.unique(np.array([1.5, math.sqrt(1.5 * hi), hi]))
+
+
+def gap_signature(jg: JointGap, decimals: int = 7) -> str:
+    """A key that identical joint systems share (up to the sign of the gap coordinate).
+
+    The gap coordinate's sign is fixed by its coupling to the followed mode; the
+    matrices and the reference row are compared to ``decimals`` significant digits
+    relative to their largest entry.
+    """
+    s = jg.system
+    i = 1 + jg.mode_index
+    sign = 1.0 if (s.K[0, i] + s.M[0, i]) >= 0 else -1.0
+    flip = np.ones(s.n)
+    flip[0] = sign
+    parts = []
+    for a in (s.M, s.K, s.C):
+        b = flip[:, None] * a * flip[None, :]
+        scale = float(np.max(np.abs(b), initial=0.0)) or 1.0
+        parts.append(np.round(b / scale, decimals))
+    r = s.ref * flip
+    parts.append(np.round(r / (float(np.max(np.abs(r), initial=0.0)) or 1.0), decimals))
+    parts.append(np.array([s.eps[0] if np.any(s.f) else 0.0, s.restitution[0], jg.mode_index]))
+    parts.append(np.round(s.f * flip / (float(np.max(np.abs(s.f), initial=0.0)) or 1.0), 5))
+    h = hashlib.sha1()
+    for p in parts:
+        h.update(np.ascontiguousarray(p + 0.0).tobytes())
+    return h.hexdigest()
+
+
+def release_state(jg: JointGap, w: float) -> np.ndarray | None:
+    """Static shape at the peak ``w`` of the reference: the followed mode's inertia load,
+    the gap pressed on the wall it loads, or floating where the load leaves it inside its
+    clearance (as the reference simulation starts). None if neither is consistent.
+    """
+    s = jg.system
+    n = s.n
+    i = 1 + jg.mode_index
+    phi = np.zeros(n)
+    phi[i] = 1.0
+    p = s.M @ phi
+    K = s.K
+    eps = float(s.eps[0])
+    for sigma in (1.0, -1.0):
+        # unknowns eta (n - 1) and the load factor q: K_ee eta - q p_e = f_e - K_er r,
+        # ref_e eta = w - ref_r r, with r = sigma eps
+        A = np.zeros((n, n))
+        A[: n - 1, : n - 1] = K[1:, 1:]
+        A[: n - 1, n - 1] = -p[1:]
+        A[n - 1, : n - 1] = s.ref[1:]
+        r = sigma * eps
+        b = np.concatenate((s.f[1:] - K[1:, 0] * r, [w - s.ref[0] * r]))
+        try:
+            x = np.linalg.solve(A, b)
+        except np.linalg.LinAlgError:
+            continue
+        z = np.concatenate(([r], x[: n - 1]))
+        q = x[n - 1]
+        mu = float(K[0] @ z - q * p[0] - s.f[0])  # the wall's force on the gap
+        if sigma * mu <= 0.0 and q * np.sign(w) >= 0.0:
+            return z
+    # the load does not press the gap on a wall at this peak: it starts floating
+    A = np.zeros((n + 1, n + 1))
+    A[:n, :n] = K
+    A[:n, n] = -p
+    A[n, :n] = s.ref
+    try:
+        x = np.linalg.solve(A, np.concatenate((s.f, [w])))
+    except np.linalg.LinAlgError:
+        return None
+    return x[:n] if abs(x[0]) <= eps else None
+
+
+def measure_drop(
+    jg: JointGap,
+    eps_ref: float,
+    levels: np.ndarray,
+    delta_sl: float,
+    period_s: float,
+    *,
+    cycles: int = CYCLES_PER_LEVEL,
+) -> ImpactDrop:
+    """Measure a joint's :class:`ImpactDrop` at ``rho = levels`` (module notes).
+
+    Parameters
+    ----------
+    jg : JointGap
+    eps_ref : float
+        The joint's contact point in the reference coordinate (m).
+    levels : ndarray
+        ``W / eps_ref`` to start from (-).
+    delta_sl : float
+        Structural decrement per cycle (-) of the damping in ``jg`` (taken out).
+    period_s : float
+        Period of the followed mode in contact (s).
+    cycles : int
+        Cycles per level (>= 2; the first is not measured).
+
+    Returns
+    -------
+    ImpactDrop
+    """
+    from jointnet.sim._gap1 import HAVE_NUMBA, one_gap_arrays, run_one_gap
+    from jointnet.sim.exact import FORCE_TOL, POS_TOL, STICK_VELOCITY
+
+    rho_out, d_out = [], []
+    n_imp = 0
+    bal = 0.0
+    s = jg.system
+    eps = float(s.eps[0])
+    p_tol = POS_TOL * eps
+    f_tol = FORCE_TOL * abs(float(s.K[0, 0])) * eps
+    v_stick = STICK_VELOCITY * 2.0 * math.pi / period_s * eps
+    arrays = one_gap_arrays(s, p_tol, f_tol) if HAVE_NUMBA else None
+    for rho in np.asarray(levels, dtype=float):
+        z0 = release_state(jg, float(rho) * eps_ref)
+        if z0 is None:
+            continue
+        if arrays is not None:
+            peak_t, peak_w, ni, _, imp, damp, e0, e1, _, _ = run_one_gap(
+                s, arrays, z0, cycles=cycles, period=period_s,
+                max_events=_EVENTS_PER_CYCLE * cycles, v_stick=v_stick, p_tol=p_tol,
+                f_tol=f_tol,
+            )  # fmt: skip
+            err = abs(e0 - (e1 + imp + damp)) / max(abs(e0), 1e-300)
+        else:
+            run = integrate_exact(
+                s, z0, cycles=cycles, period_hint=period_s,
+                max_events=_EVENTS_PER_CYCLE * cycles, samples_per_period=0,
+            )  # fmt: skip
+            peak_w, ni, err = run.peak_w, run.n_impacts, run.balance_error
+        n_imp += int(ni)
+        bal = max(bal, float(err))
+        a = np.asarray(peak_w, dtype=float)
+        if a.size < 3:
+            continue
+        a = a[1:]
+        mean_a = float(np.mean(a[:-1]))
+        drop = (a[0] - a[-1]) / (a.size - 1) - delta_sl * mean_a
+        rho_out.append(mean_a / eps_ref)
+        d_out.append(max(drop, 0.0) / eps_ref)
+    if not rho_out:
+        return ImpactDrop(np.array([1.0]), np.array([0.0]), eps_ref, n_imp, bal)
+    o = np.argsort(rho_out)
+    rho_a = np.array(rho_out)[o]
+    d_a = np.array(d_out)[o]
+    keep = np.concatenate(([True], np.diff(rho_a) > 0))
+    return ImpactDrop(rho_a[keep], d_a[keep], eps_ref, n_imp, bal)

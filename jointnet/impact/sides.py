@@ -1,0 +1,111 @@
+r"""A joint and its two sides as a small gap system: the structure reduced onto one gap.
+
+The Craig-Bampton model of the whole structure (:func:`jointnet.sim.reduced.craig_bampton`,
+every clearance entry a boundary DOF ``r``, fixed-interface modes ``eta``) is restricted
+to joint ``j`` along its opening direction ``d`` (a unit vector over the joint's
+clearance entries), with every other joint held in contact (its entries locked at
+``r = 0``; locking at ``±eps`` only shifts the statics of a linear structure):
+
+.. math::
+
+    z_j = \begin{bmatrix} r_d \\ \eta \end{bmatrix}, \qquad
+    r = d\, r_d, \qquad
+    M_j = T^T M_{cb} T, \quad K_j = T^T K_{cb} T + d^T k_0 d, \quad C_j = T^T C T
+
+so the joint's sides are the structure itself, loops included: no side has to be cut
+out of a looped truss. With every mode of the Craig-Bampton model kept, the pair of a
+graph bridge (the paper's configuration 2) is its two cantilevers exactly. The gap
+is ``|r_d| <= eps_d`` with ``eps_d`` the joint's clearance along ``d``: a pin in a round
+hole (the same ``eps`` on its two translations) moves along ``d`` in a straight line
+through the hole, so ``eps_d = eps``; a box of different clearances is crossed at
+``min_k eps_k / |d_k|``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from jointnet.sim.exact import GapSystem
+
+__all__ = ["JointGap", "joint_gap"]
+
+
+@dataclass(frozen=True)
+class JointGap:
+    """One joint's gap system and what maps it to the decay's reference coordinate.
+
+    Attributes
+    ----------
+    system : GapSystem
+        Coordinates ``(r_d, eta_1..eta_m)`` (module notes).
+    mode_index : int
+        Index in ``eta`` of the followed all-contact mode (0-based).
+    eps : float
+        ``eps_d`` (m or rad).
+    """
+
+    system: GapSystem
+    mode_index: int
+    eps: float
+
+
+def joint_gap(
+    cb, damping: np.ndarray, entries: np.ndarray, direction: np.ndarray, mode_index: int,
+    restitution: float,
+) -> JointGap:
+    """The gap system of one joint (module notes).
+
+    Parameters
+    ----------
+    cb : ReducedModel
+        Craig-Bampton model of the structure on every clearance entry.
+    damping : ndarray, shape (cb.nz, cb.nz)
+        Its damping matrix (modal damping of the fixed-interface modes).
+    entries : ndarray of int
+        The joint's clearance entries (columns of ``cb``'s boundary block).
+    direction : ndarray, shape (len(entries),)
+        Opening direction over the entries (normalised here).
+    mode_index : int
+        The followed all-contact mode among the fixed-interface modes (0-based).
+    restitution : float
+        The joint's ``e`` (-).
+
+    Returns
+    -------
+    JointGap
+    """
+    d = np.asarray(direction, dtype=float)
+    d = d / np.linalg.norm(d)
+    nr, nz = cb.n_r, cb.nz
+    m = nz - nr
+    T = np.zeros((nz, 1 + m))
+    T[np.asarray(entries, int), 0] = d
+    T[nr:, 1:] = np.eye(m)
+    M = T.T @ np.asarray(cb.M) @ T
+    K = T.T @ np.asarray(cb.K) @ T
+    cs = cb.system.clearance
+    k0 = np.asarray(cs.k0, dtype=float)[np.asarray(entries, int)]
+    K[0, 0] += float(d @ (k0 * d))
+    C = T.T @ np.asarray(damping) @ T
+    eps_e = np.asarray(cs.eps, dtype=float)[np.asarray(entries, int)]
+    if np.allclose(eps_e, eps_e[0], rtol=1e-12, atol=0.0):
+        eps = float(eps_e[0])
+    else:
+        big = np.abs(d) > 1e-12
+        eps = float(np.min(eps_e[big] / np.abs(d[big])))
+    G = np.zeros((1, 1 + m))
+    G[0, 0] = 1.0
+    sys = GapSystem(
+        M=0.5 * (M + M.T),
+        K=0.5 * (K + K.T),
+        C=0.5 * (C + C.T),
+        f=np.asarray(cb.gravity) @ T,
+        G=G,
+        eps=np.array([eps]),
+        restitution=np.array([float(restitution)]),
+        ref=np.asarray(cb.ref) @ T,
+        group=np.zeros(1, int),
+    )
+    return JointGap(sys, int(mode_index), eps)
