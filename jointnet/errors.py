@@ -7,7 +7,14 @@ one-line message on stderr and exit code 2.
 
 from __future__ import annotations
 
-__all__ = ["InputError", "JointnetError", "NoRootError"]
+__all__ = [
+    "InputError",
+    "JointnetError",
+    "NoRootError",
+    "InternalError",
+    "PlausibilityWarning",
+    "JointnetWarning",
+]
 
 
 class JointnetError(Exception):
@@ -43,3 +50,24 @@ class InputError(JointnetError, ValueError):
 
 class NoRootError(JointnetError, ValueError):
     """A closed-form equation has no root in its physical range (e.g. Eqs. 19-21)."""
+
+
+class InternalError(JointnetError, RuntimeError):
+    """A computation inside jointnet went wrong (a NaN, a solver that did not converge).
+
+    Not the user's input: the CLI reports it as a failure (exit code 1), with the
+    traceback only under ``--debug``.
+    """
+
+
+class JointnetWarning(UserWarning):
+    """Base class of jointnet's warnings (issued with :func:`warnings.warn`)."""
+
+
+class PlausibilityWarning(JointnetWarning):
+    """A value that is legal but almost surely a unit slip (``E = 71`` for 71 GPa, a mesh
+    in metres read as millimetres, a start amplitude larger than the structure).
+
+    The CLI prints each one as a line beginning ``warning:`` on stderr and lists them
+    under ``warnings`` in ``--json`` output.
+    """

@@ -307,6 +307,10 @@ class Model:
         line cells; both halves of a split ``line3`` share it), for messages.
     title : str
         The model file's ``title``.
+    length_unit : str
+        The model file's ``[mesh] length_unit`` (``"m"`` or ``"mm"``): the unit in
+        which the command line reads lengths (``--amplitude``). Everything in the model
+        is SI regardless.
     """
 
     nodes: np.ndarray
@@ -324,6 +328,7 @@ class Model:
     source: Path | None = None
     element_ids: np.ndarray | None = None
     title: str = ""
+    length_unit: str = "m"
 
     @property
     def n_nodes(self) -> int:

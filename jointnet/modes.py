@@ -50,6 +50,8 @@ __all__ = [
     "can_move_freely",
     "arpack_start",
     "eigsh_shift_invert",
+    "reference_fraction",
+    "reference_moves",
 ]
 
 #: Names of a joint's relative DOFs in its own frame (e1, e2, e3), as in the model file.
@@ -128,8 +130,16 @@ class Modes:
     modal_stiffness : ndarray, shape (m,)
         ``omega^2 * modal_mass``: N/m for a translation reference (N m/rad for a rotation).
     normalisation : tuple of str, length m
-        ``"reference"`` (reference DOF = 1) or ``"mass"`` (``phi^T M phi = 1``; no
-        reference given, or the reference DOF does not move in this mode).
+        ``"reference"`` (reference DOF = 1), ``"largest"`` (the reference DOF does not
+        move in this mode: its largest DOF = 1, rotations weighed by the structure's
+        span; which one is ``norm_dof``, and ``modal_mass`` is then in that DOF's
+        coordinate) or ``"mass"`` (``phi^T M phi = 1``; no
+        reference given, or a zero-frequency mode).
+    norm_dof : tuple of (int, int) or None, length m
+        The DOF scaled to 1, as ``(node index, dof 0..5)``; None for ``"mass"``.
+    reference_fraction : ndarray, shape (m,)
+        :func:`reference_fraction` of each mode (NaN without a reference and for
+        zero-frequency modes): below ``ref_tol`` the reference DOF counts as still.
     kind : tuple of str, length m
         ``"elastic"``, ``"rigid_body"`` or ``"mechanism"``.
     elastic : ndarray of bool, shape (m,)
@@ -152,6 +162,8 @@ class Modes:
     modal_mass: np.ndarray
     modal_stiffness: np.ndarray
     normalisation: tuple[str, ...]
+    norm_dof: tuple[tuple[int, int] | None, ...]
+    reference_fraction: np.ndarray
     kind: tuple[str, ...]
     elastic: np.ndarray
     mechanisms: tuple[Mechanism, ...]
@@ -300,6 +312,49 @@ def _solve(K, M, n, shift, zero_tol, v0=None, lu=None):
     lam, V = lam[order], V[:, order]
     V = V / np.sqrt(np.einsum("im,im->m", V, M @ V))
     return lam, V, _is_zero(K, V, zero_tol)
+
+
+def _span(model: Model) -> float:
+    """Largest extent of the model's bounding box (m); 1 for a model without extent."""
+    x = np.asarray(model.nodes, dtype=float)
+    span = float(np.ptp(x, axis=0).max()) if x.size else 0.0
+    return span if span > 0 else 1.0
+
+
+def reference_fraction(u: np.ndarray, dof: int, span: float, value: float | None = None) -> float:
+    """How much the reference DOF moves in a shape, relative to the shape's largest motion.
+
+    .. math::
+
+        r = \\frac{|u_{ref}|}{\\max(\\max|u_t|,\\ L \\max|u_r|)} \\ \\text{(translation
+        reference)}, \\qquad
+        r = \\frac{|u_{ref}|}{\\max(\\max|u_r|,\\ \\max|u_t| / L)} \\ \\text{(rotation)}
+
+    with ``L`` the structure's span, so that a torsion mode (all translations round-off)
+    does not count as moving a translation reference.
+
+    Parameters
+    ----------
+    u : ndarray, shape (n_nodes, 6)
+        The shape on all nodes (m and rad).
+    dof : int
+        The reference DOF, 0..5 (``ux uy uz rx ry rz``).
+    span : float
+        Length scale ``L`` (m), > 0.
+    value : float, optional
+        The reference DOF's value when already known (it is ``u[node, dof]``).
+
+    Returns
+    -------
+    float
+        In [0, 1]; 0 for a zero shape.
+    """
+    ut = float(np.abs(u[:, :3]).max(initial=0.0))
+    ur = float(np.abs(u[:, 3:]).max(initial=0.0))
+    largest = max(ut, span * ur) if dof < 3 else max(ur, ut / span)
+    if value is None or not largest > 0:
+        return 0.0 if not largest > 0 else float("nan")
+    return abs(float(value)) / largest
 
 
 def _reference_row(system, ref: Reference) -> np.ndarray:
@@ -560,8 +615,9 @@ def solve_modes(
         139,000-DOF, 50 m slender mast gives 6e-12 (see docs/modes.md). Not used when
         :func:`can_move_freely` says the structure cannot move (all modes elastic).
     ref_tol : float
-        The reference DOF counts as not moving in a mode when it is below ``ref_tol``
-        times the largest displacement (or rotation) of that kind in the mode.
+        The reference DOF counts as not moving in a mode when
+        :func:`reference_fraction` is below ``ref_tol``: it is then round-off in the
+        mode, and the mode is scaled to its largest DOF instead (``"largest"``).
 
     Returns
     -------
@@ -622,22 +678,35 @@ def solve_modes(
         V[:, ~zero] = _rotate_clusters(lam[~zero], V[:, ~zero], t)
 
     norm = []
+    norm_dofs: list[tuple[int, int] | None] = []
+    ref_frac = np.full(V.shape[1], np.nan)
+    span = _span(model) if model is not None else 1.0
     for i in range(V.shape[1]):
-        ok = False
         if t is not None and not zero[i]:
             r_i = float(t @ V[:, i])
             u_i = np.asarray(system.T @ V[:, i]).reshape(-1, 6)
             assert ref is not None  # t is set only from a reference
-            largest = np.abs(u_i[:, :3] if ref.dof < 3 else u_i[:, 3:]).max()
-            ok = abs(r_i) > ref_tol * largest
-        if ok:
-            V[:, i] /= r_i
-            norm.append("reference")
+            ref_frac[i] = reference_fraction(u_i, ref.dof, span, r_i)
+            if ref_frac[i] > ref_tol:
+                V[:, i] /= r_i
+                norm.append("reference")
+                norm_dofs.append((int(ref.node), int(ref.dof)))
+                continue
+            # The reference DOF is round-off in this mode: scale to its largest DOF
+            # instead (rotations weighed by the span, as in reference_fraction; a
+            # torsion mode is scaled to a rotation), and say which.
+            w = np.abs(u_i) * np.array([1.0, 1.0, 1.0, span, span, span])
+            node, d = np.unravel_index(int(np.argmax(w)), w.shape)
+            d = int(d)
+            V[:, i] /= u_i[node, d]
+            norm.append("largest")
+            norm_dofs.append((int(node), d))
         else:
             # Mass-normalised already; fix the sign so the largest component is positive.
             j = int(np.argmax(np.abs(V[:, i])))
             V[:, i] *= np.sign(V[j, i])
             norm.append("mass")
+            norm_dofs.append(None)
 
     omega2 = np.where(zero, 0.0, np.maximum(lam, 0.0))
     omega = np.sqrt(omega2)
@@ -680,6 +749,8 @@ def solve_modes(
         modal_mass=read_only(modal_mass),
         modal_stiffness=read_only(omega2 * modal_mass),
         normalisation=tuple(norm),
+        norm_dof=tuple(norm_dofs),
+        reference_fraction=read_only(ref_frac),
         kind=tuple(kinds),
         elastic=read_only(~zero),
         mechanisms=tuple(mechanisms),
@@ -804,3 +875,107 @@ def mac(phi_a: np.ndarray, phi_b: np.ndarray, M: Any = None) -> np.ndarray:
     Ma = a if M is None else np.asarray(M @ a)
     cross = a.T @ Mb
     return cross**2 / np.outer(np.einsum("ip,ip->p", a, Ma), np.einsum("iq,iq->q", b, Mb))
+
+
+def reference_moves(model: Model, mode: int, *, n: int | None = None, ref_tol: float = 1e-6):
+    """Refuse a mode for decay prediction when its reference DOF does not move.
+
+    The decay is stepped in the reference DOF's coordinate; in a mode where that DOF is
+    round-off (:func:`reference_fraction` below ``ref_tol``) the modal mass in that
+    coordinate is meaningless (1e27 kg and more) and so is every prediction.
+
+    Parameters
+    ----------
+    model : Model
+    mode : int
+        1-based elastic mode (as ``jointnet run --mode``).
+    n : int, optional
+        Modes solved to look for ones where the reference moves; default
+        ``max(model.analysis.modes, mode)``.
+    ref_tol : float
+
+    Returns
+    -------
+    Modes
+        The modes solved (when the reference moves in ``mode``).
+
+    Raises
+    ------
+    InputError
+        No reference DOF, or it does not move in ``mode``; the message names the
+        modes among the first ``n`` where it does move.
+    """
+    ref = model.analysis.reference
+    src = str(model.source) if model.source else None
+    if ref is None:
+        raise InputError(
+            "needs a reference DOF: the decay is stepped in its coordinate",
+            file=src,
+            item="analysis.reference",
+        )
+    n_want = max(int(model.analysis.modes), int(mode))
+    n_want = n_want if n is None else max(int(n), int(mode))
+    from jointnet.fe import assemble
+
+    system = assemble(model)
+    n_rigid = 0
+    n_dof = system.K.shape[0]
+    modes = None
+    for _ in range(2):
+        k = min(n_want + n_rigid, n_dof)
+        modes = solve_modes(system, k, model=model, ref_tol=ref_tol)
+        n_rigid = int(np.count_nonzero(~modes.elastic))
+        if int(np.count_nonzero(modes.elastic)) >= min(mode, n_dof - n_rigid) or k == n_dof:
+            break
+    assert modes is not None
+    elastic = np.flatnonzero(modes.elastic)
+    if mode > elastic.size:
+        raise InputError(
+            f"mode {mode} asked, only {elastic.size} elastic modes solved", item="mode"
+        )
+    moving = [k + 1 for k, i in enumerate(elastic) if modes.normalisation[i] == "reference"]
+    i = elastic[mode - 1]
+    if modes.normalisation[i] != "reference":
+        dof = ("ux", "uy", "uz", "rx", "ry", "rz")[ref.dof]
+        node = int(model.node_ids[ref.node])
+        where = (
+            "it moves in mode" + ("s " if len(moving) > 1 else " ") + ", ".join(map(str, moving))
+            if moving
+            else f"it moves in none of the first {elastic.size} elastic modes"
+        )
+        raise InputError(
+            f"the reference DOF (node {node} {dof}) does not move in mode {mode} "
+            f"({modes.reference_fraction[i]:.1e} of the mode's largest motion): its decay "
+            f"cannot be stepped in that coordinate; {where}",
+            file=src,
+            item="mode",
+        )
+    return modes
+
+
+def mechanisms(model: Model, *, max_modes: int = 256) -> tuple[Mechanism, ...]:
+    """Every zero-frequency mode of a model (rigid-body modes and mechanisms), named.
+
+    Solves for more modes until an elastic one appears (``12, 24, ...`` up to
+    ``max_modes``), so that no mechanism is missed behind the first few. Without the
+    topology for free motion (:func:`can_move_freely`) it solves nothing.
+
+    Returns
+    -------
+    tuple of Mechanism
+        Each with its ``kind`` (``"rigid_body"`` or ``"mechanism"``), ``joint`` and
+        ``rel_dof`` (the joint and its relative DOF that moves most).
+    """
+    from jointnet.fe import assemble
+
+    system = assemble(model)
+    if not can_move_freely(system, model):
+        return ()
+    n_dof = system.K.shape[0]
+    k = 12
+    while True:
+        k = min(k, n_dof if n_dof <= _DENSE_MAX else n_dof - 2)
+        modes = solve_modes(system, k, model=model)
+        if np.any(modes.elastic) or k >= min(max_modes, n_dof - 2):
+            return modes.mechanisms
+        k *= 2

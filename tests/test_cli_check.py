@@ -84,6 +84,7 @@ def test_check_json_equals_summary(model_path, capsys):
     out = capsys.readouterr().out
     assert out.startswith("{")  # nothing else on stdout (meshio's stray prints silenced)
     got = json.loads(out)
+    assert got.pop("mechanisms") == []  # check adds the named zero-frequency modes
     want = json.loads(json.dumps(summary(load(model_path))))
     assert got == want
     assert got["joints_by_type"] == {"pin": 1} and got["supported"] is True

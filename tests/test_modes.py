@@ -204,9 +204,10 @@ def test_reference_normalisation_and_modal_mass():
     model = beam_model(40, 1.0, reference=Reference(node=tip, dof=1))  # uy at the tip
     modes = solve_modes(model, 4)
     u = shapes_full(modes)
-    # Bending in x-y moves uy: scaled to 1 exactly; bending in x-z does not: mass-normalised.
+    # Bending in x-y moves uy: scaled to 1 exactly; bending in x-z does not: scaled to its
+    # largest translation instead.
     ref_modes = [i for i in range(4) if modes.normalisation[i] == "reference"]
-    assert len(ref_modes) == 2 and set(modes.normalisation) == {"reference", "mass"}
+    assert len(ref_modes) == 2 and set(modes.normalisation) == {"reference", "largest"}
     np.testing.assert_allclose(u[tip, 1, ref_modes], 1.0, rtol=1e-12)  # division by itself
     s = modes.system
     m_star = np.einsum("im,im->m", modes.shapes, s.M @ modes.shapes)
@@ -218,11 +219,39 @@ def test_reference_normalisation_and_modal_mass():
     np.testing.assert_allclose(modes.modal_mass[ref_modes[0]], 0.25 * RHO * sec.A, rtol=1e-4)
 
 
-def test_reference_that_does_not_move_falls_back_to_mass():
+def test_reference_that_does_not_move_falls_back_to_the_largest_dof():
     model = beam_model(20, 1.0, reference=Reference(node=20, dof=0))  # ux: axial only
     modes = solve_modes(model, 4)  # all four are bending modes
-    assert modes.normalisation == ("mass",) * 4
-    np.testing.assert_allclose(modes.modal_mass, 1.0, rtol=1e-12)
+    assert modes.normalisation == ("largest",) * 4
+    u = shapes_full(modes)
+    span = 1.0  # the beam's length, m: rotations are weighed by it
+    w = np.abs(u) * np.array([1.0, 1.0, 1.0, span, span, span])[None, :, None]
+    for i, (node, dof) in enumerate(modes.norm_dof):
+        assert dof != 0  # not the axial reference
+        # the named DOF is the largest (weighed) and equals 1: a division by itself
+        np.testing.assert_allclose(u[node, dof, i], 1.0, rtol=1e-12)
+        np.testing.assert_allclose(w[:, :, i].max(), w[node, dof, i], rtol=1e-12)
+    assert np.all(modes.reference_fraction < 1e-6)
+
+
+def test_torsion_mode_does_not_count_as_moving_a_translation_reference():
+    # A straight beam along x: its torsion modes move no node sideways; the tip's uy
+    # is round-off in them and must not be used to scale them (modal mass 1e29 kg).
+    model = beam_model(20, 1.0, reference=Reference(node=20, dof=1))
+    modes = solve_modes(model, 10)
+    u = shapes_full(modes)
+    torsion = [
+        i for i in range(10) if np.abs(u[:, 3, i]).max() > 10 * np.abs(u[:, [4, 5], i]).max()
+    ]
+    assert torsion, "no torsion mode among the first 10"
+    for i in torsion:
+        assert modes.normalisation[i] == "largest"
+        assert modes.norm_dof[i][1] == 3  # scaled to its twist rx, not to round-off
+        assert modes.modal_mass[i] < 1.0  # kg m^2 per rad^2 of a thin tube: small, not 1e29
+    assert all(
+        modes.normalisation[i] == "reference" or i in torsion or modes.reference_fraction[i] < 1e-6
+        for i in range(10)
+    )
 
 
 def test_element_forces_balance_inertia():
@@ -246,7 +275,7 @@ def test_degenerate_pair_is_rotated_to_the_reference():
     model = beam_model(20, 1.0, reference=Reference(node=20, dof=2))  # uz at the tip
     modes = solve_modes(model, 2)
     u = shapes_full(modes)
-    assert modes.normalisation == ("reference", "mass")
+    assert modes.normalisation == ("reference", "largest")
     # The second mode of the pair is rotated so that it does not move the reference.
     assert abs(u[20, 2, 1]) < 1e-9 * np.abs(u[:, :3, 1]).max()
     assert mac(modes.shapes[:, 0], modes.shapes[:, 1], modes.system.M)[0, 0] < 1e-12

@@ -309,7 +309,7 @@ def configuration_1(spec: Config1Spec | None = None, name: str = "config1") -> t
     doc = {
         "title": f"paper configuration 1: cantilever on a {spec.root.replace('_', '-')} root joint",
         **_beam_doc(spec, name, [1.0, 0.0, 0.0]),
-        "supports": {"clamp": {"nodes": "clamp", "fix": "all"}},
+        "supports": {"clamp": {"nodes": "clamp", "fix": "all", "joint_nodes": "ground"}},
         "joints": {"root": joint},
         "analysis": {
             "modes": 4,

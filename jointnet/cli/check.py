@@ -32,6 +32,14 @@ def _format(s: dict) -> str:
         "bbox      [" + ", ".join(f"{v:.6g}" for v in lo) + "] .. ["
         + ", ".join(f"{v:.6g}" for v in hi) + "] m",
     ]  # fmt: skip
+    shown = set()
+    for m in s.get("mechanisms", []):
+        if m["kind"] == "mechanism":
+            if (m["joint"], m["rel_dof"]) not in shown:
+                shown.add((m["joint"], m["rel_dof"]))
+                lines.append(f"mechanism joint {m['joint']} moves freely in {m['rel_dof']}")
+        else:
+            lines.append(f"rigid     {m['description']}")
     lines += [f"warning: {w}" for w in s["warnings"]]
     return "\n".join(lines) + "\n"
 
@@ -40,8 +48,22 @@ def run(args: argparse.Namespace) -> int:
     from jointnet.cli import emit_json
     from jointnet.graph import summary
     from jointnet.io import load
+    from jointnet.modes import mechanisms
 
-    s = summary(load(args.model))
+    model = load(args.model)
+    s = summary(model)
+    mech = mechanisms(model)
+    s["mechanisms"] = [
+        {"kind": m.kind, "joint": m.joint, "rel_dof": m.rel_dof, "description": m.description}
+        for m in mech
+    ]
+    n_mech = len({(m.joint, m.rel_dof) for m in mech if m.kind == "mechanism"})
+    if n_mech:
+        s["warnings"] = [
+            *s["warnings"],
+            f"{n_mech} mechanism(s): a joint DOF that nothing holds (listed above); "
+            "`jointnet run` refuses a mechanism under gravity",
+        ]
     if args.json:
         emit_json(s)
     else:

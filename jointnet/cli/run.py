@@ -56,7 +56,8 @@ def add_args(parser: argparse.ArgumentParser) -> None:
         "--amplitude",
         type=float,
         default=None,
-        help="initial peak of the reference DOF in SI units (m or rad; default analysis.amplitude)",
+        help="initial peak of the reference DOF, in the model's length_unit (mm or m; rad for "
+        "a rotation reference); default analysis.amplitude, else 3 x the largest eps_ref",
     )
     parser.add_argument(
         "--cycles",
@@ -73,6 +74,12 @@ def add_args(parser: argparse.ArgumentParser) -> None:
         help="full eigen re-solves instead of the Ritz reduction (slow)",
     )
     parser.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    parser.add_argument(
+        "--progress", action="store_true", help="progress bars even when stderr is not a terminal"
+    )
+    from jointnet.cli._common import add_output_args
+
+    add_output_args(parser)
 
 
 @dataclass(frozen=True)
@@ -94,8 +101,8 @@ def options(args: argparse.Namespace) -> Options:
         raise InputError("give a MODEL file or --example NAME (one of them)", item="MODEL")
     if args.model is not None and not Path(args.model).is_file():
         raise InputError("no such file", file=str(args.model))
-    if args.amplitude is not None and not args.amplitude > 0:
-        raise InputError(f"must be > 0, got {args.amplitude}", item="--amplitude")
+    if args.amplitude is not None and not (np.isfinite(args.amplitude) and args.amplitude > 0):
+        raise InputError(f"must be a finite number > 0, got {args.amplitude}", item="--amplitude")
     if args.cycles is not None and args.cycles < 1:
         raise InputError(f"must be at least 1, got {args.cycles}", item="--cycles")
     if args.mode is not None and any(m < 1 for m in args.mode):
@@ -104,8 +111,9 @@ def options(args: argparse.Namespace) -> Options:
         raise InputError(f"must be >= 0, got {args.top}", item="--top")
     stem = args.example if args.example is not None else Path(args.model).stem
     out = args.out if args.out is not None else Path(f"run-{stem}")
-    if out.exists() and not out.is_dir():
-        raise InputError("exists and is not a folder", item=f"-o {out}")
+    from jointnet.cli._common import prepare_out
+
+    prepare_out(out, force=bool(getattr(args, "force", False)))
     return Options(
         model=None if args.model is None else Path(args.model),
         example=args.example,
@@ -129,42 +137,40 @@ def model_path(opts: Options) -> Path:
     return write_example(opts.example, opts.out / "model", force=True)["model"]
 
 
-def solve(model: Any, opts: Options) -> list[Any]:
-    """Every requested mode's decay, as :class:`jointnet.report.decay_writers.ModeResult`."""
-    from jointnet.decay.structure import decay_input, step_decay
-    from jointnet.reduction import joint_modes
-    from jointnet.report.decay_writers import ModeResult
+def solve(model: Any, opts: Options, progress: Any = None) -> list[Any]:
+    """Every requested mode's :class:`jointnet.decay.prediction.ModePrediction`:
+    :func:`jointnet.decay.prediction.predict_mode`, the library's one path."""
+    from jointnet.cli._common import cli_length
+    from jointnet.decay.prediction import predict_mode
 
     an = model.analysis
     modes = opts.modes if opts.modes is not None else tuple(an.decay_modes)
-    cycles = int(opts.cycles if opts.cycles is not None else an.cycles)
-    results = []
-    for mode in modes:
-        jm = joint_modes(model, mode, exact=opts.exact)
-        inp = decay_input(model, jm, mode)
-        amp = opts.amplitude if opts.amplitude is not None else an.amplitude
-        note = ""
-        if amp is None:
-            fin = inp.eps_ref[np.isfinite(inp.eps_ref) & (inp.eps_ref > 0)]
-            if not fin.size:
-                raise InputError(
-                    "needs the initial peak of the reference DOF (--amplitude)",
-                    item="analysis.amplitude",
-                )
-            # every joint in contact at the start: the whole mode-switch history shows
-            amp = 3.0 * float(fin.max())
-            note = "analysis.amplitude not given: 3 x the largest eps_ref (all joints in contact)"
-        decay = step_decay(inp, float(amp), cycles=cycles, peak_floor=an.amplitude_floor)
-        f0 = np.full(inp.n_joints, np.nan)
-        mac = np.full(inp.n_joints, np.nan)
-        pos = {name: p for p, name in enumerate(jm.names)}
-        for j, name in enumerate(inp.names):
-            if name in pos:
-                f0[j] = jm.f_noncontact[pos[name]]
-                mac[j] = jm.mac[pos[name]]
-        kinds = {jt.name: model.joint_types[jt.type].kind for jt in model.joints}
-        results.append(ModeResult(decay, inp, f0, mac, note, tuple(kinds[n] for n in inp.names)))
-    return results
+    amp = cli_length(opts.amplitude, model, "--amplitude")
+    refuse_mechanism_under_gravity(model)
+    return [
+        predict_mode(model, mode, amp, opts.cycles, exact=opts.exact, progress=progress)
+        for mode in modes
+    ]
+
+
+def refuse_mechanism_under_gravity(model: Any) -> None:
+    """A mechanism cannot carry its weight: refuse it when the model has gravity."""
+    g = model.analysis.gravity
+    if g is None or not np.any(np.asarray(g) != 0):
+        return
+    from jointnet.modes import mechanisms
+
+    mech = [m for m in mechanisms(model) if m.kind == "mechanism"]
+    if mech:
+        m = mech[0]
+        more = f" (and {len(mech) - 1} more)" if len(mech) > 1 else ""
+        raise InputError(
+            f"the structure is a mechanism: joint {m.joint} moves freely in {m.rel_dof}{more}, "
+            "so it cannot carry its weight under analysis.gravity; fix the joint DOF or "
+            "add a support",
+            file=str(model.source) if model.source else None,
+            item="analysis.gravity",
+        )
 
 
 def summary(model: Any, path: Path, results: list[Any], opts: Options) -> dict[str, Any]:
@@ -242,7 +248,13 @@ def text(summ: dict[str, Any], files: list[Path]) -> str:
             f"last {m['freq_last_hz']:.4g} Hz",
             f"  time to 50 % of the start peak: {_time(m['t_50_s'])}, "
             f"to 10 %: {_time(m['t_10_s'])}",
-            f"  {m['joints_switched']} joints stopped making contact",
+            f"  {m['joints_switched']} joints stopped making contact"
+            + (
+                "; with every joint floating the structure is a mechanism (0 Hz): the "
+                "frequency falls towards 0 as the joints open"
+                if not ff > 0
+                else ""
+            ),
             "  loss by mechanism: "
             + ", ".join(f"{k} {100 * v:.1f} %" for k, v in m["loss_share_by_mechanism"].items()),
         ]
@@ -266,9 +278,16 @@ def text(summ: dict[str, Any], files: list[Path]) -> str:
     if files:
         lines += [
             "",
-            f"wrote {len(files)} files into {files[0].parent}: " + ", ".join(p.name for p in files),
+            f"wrote {len(files)} files into {_common_dir(files)}: "
+            + ", ".join(str(p.relative_to(_common_dir(files))) for p in files),
         ]
     return "\n".join(lines) + "\n"
+
+
+def _common_dir(files: list[Path]) -> Path:
+    import os
+
+    return Path(os.path.commonpath([str(p.parent) for p in files]))
 
 
 def _reason(r: str) -> str:
@@ -284,15 +303,20 @@ def _reason(r: str) -> str:
 
 def run(args: argparse.Namespace) -> int:
     from jointnet.cli import emit_json
+    from jointnet.cli._common import progress_bar, write_manifest
     from jointnet.io import load
     from jointnet.report.decay_writers import per_cycle_json
 
     opts = options(args)
     path = model_path(opts)
     model = load(path)
-    results = solve(model, opts)
+    with progress_bar(args) as progress:
+        results = solve(model, opts, progress)
     summ = summary(model, path, results, opts)
     files = write(opts, results, summ)
+    if opts.example is not None:
+        files = [*sorted(p for p in (opts.out / "model").iterdir() if p.is_file()), *files]
+    files.append(write_manifest(opts.out, files, "run", model=str(path)))
     if args.json:
         emit_json(
             {

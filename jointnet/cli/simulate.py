@@ -44,7 +44,8 @@ def add_common(parser: argparse.ArgumentParser) -> None:
         "--amplitude",
         type=float,
         default=None,
-        help="initial peak in SI (m or rad; default [analysis] amplitude)",
+        help="initial peak, in the model's length_unit (mm or m; rad for a rotation "
+        "reference); default [analysis] amplitude",
     )
     parser.add_argument(
         "--cycles", type=int, default=None, help="cycles to simulate (default [analysis] cycles)"
@@ -59,12 +60,19 @@ def add_common(parser: argparse.ArgumentParser) -> None:
         default=None,
         help="stop the integration after this many seconds (result flagged)",
     )
-    parser.add_argument("--progress", action="store_true", help="show a progress bar")
+    parser.add_argument(
+        "--progress",
+        action="store_true",
+        help="progress bar even when stderr is not a terminal (on a terminal by default)",
+    )
     parser.add_argument("--no-plot", action="store_true", help="skip the PNG")
 
 
 def add_args(parser: argparse.ArgumentParser) -> None:
     add_common(parser)
+    from jointnet.cli._common import add_output_args
+
+    add_output_args(parser)
     parser.add_argument(
         "--format", choices=("csv", "npz"), default="csv", help="history file format (default csv)"
     )
@@ -77,35 +85,49 @@ def check_common(args: argparse.Namespace, prefix: str) -> Path:
         raise InputError("no such file", file=str(model))
     for name in ("cycles", "n_modes", "mode"):
         val = getattr(args, name)
-        if val is not None and val < (0 if name == "n_modes" else 1):
+        if val is not None and val < 1:
             raise InputError(
-                f"must be >= {0 if name == 'n_modes' else 1}, got {val}",
+                f"must be >= 1, got {val}"
+                + (" (the reduced model needs a fixed-interface mode)" * (name == "n_modes")),
                 item="--" + name.replace("_", "-"),
             )
     for name in ("t_end", "wall_time"):
         val = getattr(args, name)
         if val is not None and not val > 0:
             raise InputError(f"must be > 0, got {val}", item="--" + name.replace("_", "-"))
+    for name in ("amplitude",):
+        val = getattr(args, name, None)
+        if val is not None and not (np.isfinite(val) and val > 0):
+            raise InputError(f"must be a finite number > 0, got {val}", item="--amplitude")
     out = args.out if args.out is not None else Path(f"{prefix}-{model.stem}")
-    if out.exists() and not out.is_dir():
-        raise InputError("exists and is not a folder", item=f"-o {out}")
+    from jointnet.cli._common import prepare_out
+
+    prepare_out(out, force=bool(getattr(args, "force", False)))
     return out
 
 
 def run_simulation(model: Any, args: argparse.Namespace) -> Any:
     """Call :func:`jointnet.sim.structure.simulate` with the command-line options."""
+    from jointnet.cli._common import cli_length, progress_enabled
+    from jointnet.modes import reference_moves
     from jointnet.sim.structure import simulate
 
     mode = args.mode if args.mode is not None else int(model.analysis.decay_modes[0])
+    reference_moves(model, mode)  # refuses a mode whose reference DOF is round-off
+    amp = cli_length(args.amplitude, model, "--amplitude")
+    if amp is not None:
+        from jointnet.plausibility import check_amplitude
+
+        check_amplitude(model, amp, item="--amplitude", unit=model.length_unit)
     return simulate(
         model,
         mode=mode,
-        amplitude=args.amplitude,
+        amplitude=amp,
         t_end=args.t_end,
         cycles=args.cycles,
         n_modes=args.n_modes,
         wall_time=args.wall_time,
-        progress=args.progress,
+        progress=progress_enabled(args),
     )
 
 
@@ -236,6 +258,7 @@ def write_outputs(
 def run(args: argparse.Namespace) -> int:
     out = check_common(args, "simulate")
     from jointnet.cli import emit_json
+    from jointnet.cli._common import write_manifest
     from jointnet.io import load
 
     model = load(args.model)
@@ -244,14 +267,18 @@ def run(args: argparse.Namespace) -> int:
     files = write_outputs(
         out, h, info, args.format, not args.no_plot, model.title or Path(args.model).stem
     )
-    info["files"] = {k: str(v) for k, v in files.items()}
+    man = write_manifest(out, files.values(), "simulate", model=str(args.model))
+    info["files"] = {**{k: str(v) for k, v in files.items()}, "manifest": str(man)}
     if args.json:
         emit_json(info)
     else:
-        early = " (stopped by the wall-time limit)" if h.stopped_early else ""
+        early = {
+            "wall_time": " (stopped by the wall-time limit)",
+            "interrupted": " (interrupted: the history so far is written)",
+        }.get(h.stop_reason, " (stopped by the wall-time limit)" if h.stopped_early else "")
         print(
             f"simulated {h.n_cycles} cycles of mode {h.mode} in {h.run_time_s:.2f} s"
             f"{early}; peak {h.peak_w[0]:.4g} -> {h.peak_w[-1]:.4g}; "
             f"stop: {h.stop_reason}; wrote {out}"
         )
-    return 0
+    return 130 if h.stop_reason == "interrupted" else 0

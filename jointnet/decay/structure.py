@@ -1397,8 +1397,9 @@ def predict_decay(
 
     .. math:: V(W^i) = (1 - \xi^i)\, V(W^{i-1}), \qquad W^0 = \text{amplitude}
 
-    :func:`jointnet.reduction.joint_modes` and ``nested_states`` for the mode, then
-    :func:`decay_input` and :func:`step_decay`.
+    ``jointnet.decay.prediction.predict_mode(...).decay``: the one path that
+    ``jointnet run`` also takes (:func:`jointnet.reduction.joint_modes` and
+    ``nested_states`` for the mode, then :func:`decay_input` and :func:`step_decay`).
 
     Parameters
     ----------
@@ -1406,7 +1407,8 @@ def predict_decay(
     mode : int
         1-based elastic mode.
     amplitude : float, optional
-        Initial peak of the reference DOF (m); default ``analysis.amplitude``.
+        Initial peak of the reference DOF (m); default ``analysis.amplitude``, else
+        :func:`jointnet.decay.prediction.default_amplitude` (3 x the largest eps_ref).
     cycles : int, optional
         Maximum number of cycles; default ``analysis.cycles``.
     exact : bool
@@ -1419,6 +1421,14 @@ def predict_decay(
     Decay
         Stops also at ``analysis.amplitude_floor`` when given.
 
+    Raises
+    ------
+    InputError
+        No reference DOF, or one that does not move in the mode (the message names the
+        modes where it does).
+    InternalError
+        The joint modes came out NaN.
+
     Examples
     --------
     >>> import tempfile, jointnet
@@ -1428,21 +1438,6 @@ def predict_decay(
     >>> d.stop_reason, round(float(d.switch_t_s[0]), 2)  # the pin opens at 2.03 s
     ('peak_floor', 2.03)
     """
-    from jointnet.reduction import joint_modes
+    from jointnet.decay.prediction import predict_mode
 
-    an = model.analysis
-    amp = an.amplitude if amplitude is None else amplitude
-    if amp is None:
-        raise InputError(
-            "needs the initial peak of the reference DOF",
-            file=str(model.source) if model.source else None,
-            item="analysis.amplitude",
-        )
-    jm = joint_modes(model, mode, exact=exact)
-    inp = decay_input(model, jm, mode, calibration=calibration)
-    return step_decay(
-        inp,
-        float(amp),
-        cycles=int(an.cycles if cycles is None else cycles),
-        peak_floor=an.amplitude_floor,
-    )
+    return predict_mode(model, mode, amplitude, cycles, exact=exact, calibration=calibration).decay

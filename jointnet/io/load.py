@@ -92,7 +92,11 @@ def load(path: str | Path) -> Model:
         tag_names=settings.mesh.tags,
         model_file=str(settings.path),
     )
-    return build_model(settings, mesh)
+    model = build_model(settings, mesh)
+    from jointnet.plausibility import check_model
+
+    check_model(model, unit=settings.mesh.length_unit)
+    return model
 
 
 @dataclass
@@ -216,6 +220,41 @@ def build_model(settings: ModelSettings, mesh: MeshData) -> Model:
         return np.unique(np.array(out, dtype=np.int64))
 
     support_nodes = [resolve(s.nodes, f"supports.{s.name}.nodes") for s in settings.supports]
+    # A support on a node that a joint tag splits would ground every member there and
+    # turn the joint into member-to-ground joints: never silently (docs/model-file.md).
+    joint_node_of: dict[int, str] = {}
+    for name in node_joint_types:
+        for p in mesh.point_sets[name].tolist():
+            joint_node_of.setdefault(int(p), name)
+    for k, s in enumerate(settings.supports):
+        nodes = support_nodes[k]
+        hit = [int(p) for p in nodes.tolist() if int(p) in joint_node_of]
+        rule = s.joint_nodes
+        if rule == "auto":
+            # nodes named one by one (a node tag, ids) are grounded as documented; a tag
+            # of line cells names them only in passing
+            on_lines = s.nodes.tag is not None and s.nodes.tag not in mesh.point_sets
+            rule = "error" if on_lines else "ground"
+        if not hit or rule == "ground":
+            continue
+        if rule == "exclude":
+            nodes = np.setdiff1d(nodes, np.array(hit, dtype=nodes.dtype))
+            if not nodes.size:
+                raise err.model(
+                    f"supports.{s.name}.nodes",
+                    'has only joint nodes, and joint_nodes = "exclude" leaves none',
+                )
+            support_nodes[k] = nodes
+            continue
+        p = hit[0]
+        more = f" and {len(hit) - 1} more joint nodes" if len(hit) > 1 else ""
+        raise err.model(
+            f"supports.{s.name}.nodes",
+            f"tag {s.nodes.tag!r} of line cells includes node {int(point_ids[p])} of joint "
+            f"{joint_node_of[p]!r}{more}: a support there grounds the joint "
+            "(member-to-ground joints); set joint_nodes = 'exclude' to leave the joint "
+            "nodes free or 'ground' to ground them",
+        )
     mass_nodes = [resolve(m.nodes, f"masses.{m.name}.nodes") for m in settings.masses]
     grounded = np.zeros(len(points), dtype=bool)
     for nodes in support_nodes:
@@ -443,6 +482,7 @@ def build_model(settings: ModelSettings, mesh: MeshData) -> Model:
         source=settings.path.resolve(),
         element_ids=frozen_array(element_ids, dtype=np.int64),
         title=settings.title,
+        length_unit=settings.mesh.length_unit,
     )
 
 

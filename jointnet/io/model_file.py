@@ -82,7 +82,9 @@ _SHAPE_KEYS = {
     "general": ("A", "Iy", "Iz", "J"),
 }
 _SECTION_COMMON = ("material", "shape", "orientation", "shear_area_y", "shear_area_z")
-_SUPPORT_KEYS = ("nodes", "fix")
+_SUPPORT_KEYS = ("nodes", "fix", "joint_nodes")
+#: What a support does with joint nodes among its nodes (docs/model-file.md).
+JOINT_NODE_RULES = ("auto", "error", "exclude", "ground")
 _MASS_KEYS = ("nodes", "mass", "inertia")
 _JOINT_PARAMS = ("mu", "b", "h", "l", "E", "n", "e", "d", "k_alpha", "k_beta")
 _JOINT_KEYS = (
@@ -169,6 +171,7 @@ class SupportSpec:
     name: str
     nodes: NodeSpec
     fixed: tuple[bool, bool, bool, bool, bool, bool]
+    joint_nodes: str = "auto"
 
 
 @dataclass(frozen=True)
@@ -421,7 +424,12 @@ def read_model_file(path: str | Path) -> ModelSettings:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise InputError(f"TOML syntax error: {exc}", file=str(path)) from None
-    return parse_model(data, path)
+    except RecursionError:
+        raise InputError("TOML nested too deeply to read", file=str(path)) from None
+    try:
+        return parse_model(data, path)
+    except RecursionError:
+        raise InputError("TOML nested too deeply to read", file=str(path)) from None
 
 
 def parse_model(data: dict[str, Any], path: str | Path) -> ModelSettings:
@@ -638,7 +646,13 @@ def _parse_supports(ctx: _Ctx, t: dict[str, Any]) -> tuple[SupportSpec, ...]:
         ctx.check_keys(s, _SUPPORT_KEYS, item)
         nodes = ctx.nodes(s, item)
         fixed = _parse_fix(ctx, s.get("fix", "all"), f"{item}.fix")
-        out.append(SupportSpec(name=name, nodes=nodes, fixed=fixed))
+        rule = s.get("joint_nodes", "auto")
+        if rule not in JOINT_NODE_RULES:
+            raise ctx.error(
+                f"{item}.joint_nodes",
+                f"must be one of {', '.join(map(repr, JOINT_NODE_RULES))}, got {rule!r}",
+            )
+        out.append(SupportSpec(name=name, nodes=nodes, fixed=fixed, joint_nodes=rule))
     return tuple(out)
 
 

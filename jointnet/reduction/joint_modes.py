@@ -723,7 +723,15 @@ def joint_modes(
         lam_c, coef = contact_vector(basis.lam, basis.zero, t @ basis.Phi, mode)
         q_c = basis.Phi @ coef
     r_c = float(t @ q_c)
-    norm_c = "reference" if ref is not None and r_c != 0 else "mass"
+    norm_c = "mass"
+    if ref is not None and r_c != 0:
+        # the reference DOF must move in the contact mode, not be round-off in it
+        # (jointnet.modes.reference_fraction; a torsion mode of a translation reference)
+        from jointnet.modes import _span, reference_fraction
+
+        u_c = np.asarray(system.T @ q_c).reshape(-1, 6)
+        if reference_fraction(u_c, ref.dof, _span(model), r_c) > REF_TOL:
+            norm_c = "reference"
     scale_c = r_c if norm_c == "reference" else 1.0
     q_c /= scale_c
     omega_c = np.sqrt(max(lam_c, 0.0))

@@ -13,7 +13,6 @@ import io
 import math
 import os
 from collections.abc import Sequence
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -21,7 +20,8 @@ import numpy as np
 
 from jointnet._atomic import write_json, write_text
 from jointnet.decay.force_law import potential_energy
-from jointnet.decay.structure import MECHANISMS, Decay, ModeDecayInput
+from jointnet.decay.prediction import ModePrediction
+from jointnet.decay.structure import MECHANISMS, Decay
 
 __all__ = [
     "ModeResult",
@@ -50,35 +50,10 @@ JOINT_COLUMNS: tuple[str, ...] = (
 )  # fmt: skip
 
 
-@dataclass(frozen=True)
-class ModeResult:
-    """One mode's decay with what the report needs alongside it.
-
-    Attributes
-    ----------
-    decay : Decay
-    inp : ModeDecayInput
-    f_noncontact_hz : ndarray, shape (n_joints,)
-        Each joint released alone (Hz), NaN where not known (joints without clearance).
-    mac : ndarray, shape (n_joints,)
-        MAC of that noncontact shape with the contact shape, NaN where not known.
-    amplitude_note : str
-        Empty, or how the initial peak was chosen when the model did not give it.
-    joint_kind : tuple of str
-        The model's joint type kind per joint (``clearance``, ``small_clearance``, ...);
-        empty: the friction law's name (``ModeDecayInput.kind``) is shown instead.
-    """
-
-    decay: Decay
-    inp: ModeDecayInput
-    f_noncontact_hz: np.ndarray
-    mac: np.ndarray
-    amplitude_note: str = ""
-    joint_kind: tuple[str, ...] = ()
-
-    @property
-    def kinds(self) -> tuple[str, ...]:
-        return self.joint_kind if self.joint_kind else self.inp.kind
+#: One mode's decay with what the report needs alongside it: the library's
+#: :class:`jointnet.decay.prediction.ModePrediction` (``jointnet run`` writes what
+#: :func:`jointnet.decay.prediction.predict_mode` returns).
+ModeResult = ModePrediction
 
 
 def time_to_fraction(decay: Decay, fraction: float) -> float:

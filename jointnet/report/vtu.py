@@ -45,7 +45,13 @@ def write_meshio(path: str | os.PathLike[str], mesh: Any, **kwargs: Any) -> Path
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=target.suffix, dir=target.parent)
     os.close(fd)
     try:
+        # mkstemp makes the file 0600: give it an ordinary file's permissions, as every
+        # other writer does (jointnet._atomic.atomic_open)
+        from jointnet._atomic import _umask
+
+        os.chmod(tmp, 0o666 & ~_umask())
         meshio.write(tmp, mesh, **kwargs)
+        os.chmod(tmp, 0o666 & ~_umask())
         os.replace(tmp, target)
     except BaseException:
         with contextlib.suppress(FileNotFoundError):

@@ -67,7 +67,9 @@ from jointnet.sim.reduced import ReducedModel, craig_bampton
 __all__ = ["TimeHistory", "simulate", "initial_state", "STOP_REASONS", "DEFAULT_FLOOR"]
 
 #: Values of :attr:`TimeHistory.stop_reason`.
-STOP_REASONS = ("cycles", "t_end", "peak_floor", "no_loss", "no_crossing", "wall_time")
+STOP_REASONS = (
+    "cycles", "t_end", "peak_floor", "no_loss", "no_crossing", "wall_time", "interrupted"
+)  # fmt: skip
 #: "auto" integrates implicitly only up to this many joint DOFs: every change of
 #: the contact set refactorises the dense (nz, nz) Newton matrix, which on the many-joint
 #: examples costs more than the explicit method's short steps (docs/simulate.md).
@@ -123,7 +125,8 @@ class TimeHistory:
         Wall time of the integration (s), setup excluded (``settings["setup_s"]``).
     n_steps : int
     stopped_early : bool
-        Stopped by the wall-time limit: what was computed is returned.
+        Stopped by the wall-time limit or by Ctrl-C (``stop_reason`` ``"interrupted"``):
+        what was computed is returned.
     stop_reason : str
         One of :data:`STOP_REASONS`.
     """
@@ -805,7 +808,7 @@ def simulate(
         Stop cleanly after this many seconds of integration and return what was
         computed (``stopped_early``).
     progress : bool
-        Show a tqdm progress bar (when tqdm is installed).
+        Show a tqdm progress bar of the cycles on stderr.
     f_cut_hz : float, optional
         Keep the fixed-interface modes below this frequency instead.
     contact_tol : float
@@ -941,12 +944,9 @@ def simulate(
     )
     bar = None
     if progress:
-        try:
-            from tqdm import tqdm
+        from tqdm import tqdm
 
-            bar = tqdm(total=n_cyc, unit="cycle", leave=False)
-        except ImportError:  # tqdm is optional
-            bar = None
+        bar = tqdm(total=n_cyc, unit="cycle", desc="simulate", leave=False)
     setup_s = time.perf_counter() - t_setup
     t0 = time.perf_counter()
     n_steps = 0
@@ -961,74 +961,79 @@ def simulate(
     for p_, ent in enumerate(st.joint_entries):
         if np.any(d_old[ent] > 0):
             rec.open_at[p_] = 0.0
-    while solver.status == "running":
-        solver.step()
-        n_steps += 1
-        if solver.status == "failed":
-            raise InputError(f"the integration failed: {solver.message}", item="model")
-        t_old_s, t_new = solver.t_old, solver.t
-        y = solver.y
-        w_new = float(ref @ y[:nz])
-        v_new = float(ref @ y[nz:])
-        x_new = w_new - st.w_centre
-        dense = None
-        if rec.next_sample <= t_new:
-            dense = solver.dense_output()
-            rec.sample(t_new, lambda ts, _d=dense: ref @ _d(ts)[:nz])
-        d_new = jf.penetration(y[:nr])
-        if nr and not np.array_equal(d_old > 0.0, d_new > 0.0):
-            dense = solver.dense_output() if dense is None else dense
-            rec.contact(
-                t_old_s,
-                t_new,
-                d_old,
-                d_new,
-                st.joint_entries,
-                lambda tt, _d=dense: jf.penetration(_d(tt)[:nr]),
-            )
-        if v_old > 0.0 >= v_new:
-            dense = solver.dense_output() if dense is None else dense
+    try:
+        while solver.status == "running":
+            solver.step()
+            n_steps += 1
+            if solver.status == "failed":
+                raise InputError(f"the integration failed: {solver.message}", item="model")
+            t_old_s, t_new = solver.t_old, solver.t
+            y = solver.y
+            w_new = float(ref @ y[:nz])
+            v_new = float(ref @ y[nz:])
+            x_new = w_new - st.w_centre
+            dense = None
+            if rec.next_sample <= t_new:
+                dense = solver.dense_output()
+                rec.sample(t_new, lambda ts, _d=dense: ref @ _d(ts)[:nz])
+            d_new = jf.penetration(y[:nr])
+            if nr and not np.array_equal(d_old > 0.0, d_new > 0.0):
+                dense = solver.dense_output() if dense is None else dense
+                rec.contact(
+                    t_old_s,
+                    t_new,
+                    d_old,
+                    d_new,
+                    st.joint_entries,
+                    lambda tt, _d=dense: jf.penetration(_d(tt)[:nr]),
+                )
+            if v_old > 0.0 >= v_new:
+                dense = solver.dense_output() if dense is None else dense
 
-            def vref(tt, _d=dense):
-                return float(ref @ _d(tt)[nz:])
+                def vref(tt, _d=dense):
+                    return float(ref @ _d(tt)[nz:])
 
-            try:
-                tp = brentq(vref, t_old_s, t_new, xtol=1e-14 * max(1.0, t_new))
-            except ValueError:
-                tp = t_new
-            rec.maximum(tp, float(ref @ dense(tp)[:nz]))
-        finished_cycle = False
-        if x_old < 0.0 <= x_new:
-            finished_cycle = rec.up_crossing()
+                try:
+                    tp = brentq(vref, t_old_s, t_new, xtol=1e-14 * max(1.0, t_new))
+                except ValueError:
+                    tp = t_new
+                rec.maximum(tp, float(ref @ dense(tp)[:nz]))
+            finished_cycle = False
+            if x_old < 0.0 <= x_new:
+                finished_cycle = rec.up_crossing()
+                if finished_cycle:
+                    period = max(t_new - t_cross, 1.0 / f_c_hz)
+                t_cross = t_new
+            if t_new - t_cross > _STALL_PERIODS * period:
+                reason = "no_crossing"
+                break
             if finished_cycle:
-                period = max(t_new - t_cross, 1.0 / f_c_hz)
-            t_cross = t_new
-        if t_new - t_cross > _STALL_PERIODS * period:
-            reason = "no_crossing"
-            break
-        if finished_cycle:
-            n_done = len(rec.peak_t) - 1
-            if bar is not None:
-                bar.update(1)
-            if rec.contact_since_cycle or np.any(~np.isnan(rec.open_at)):
-                no_contact_cycles = 0
-            else:
-                no_contact_cycles += 1
-            rec.contact_since_cycle = False
-            if n_done >= n_cyc:
-                reason = "cycles"
+                n_done = len(rec.peak_t) - 1
+                if bar is not None:
+                    bar.update(1)
+                if rec.contact_since_cycle or np.any(~np.isnan(rec.open_at)):
+                    no_contact_cycles = 0
+                else:
+                    no_contact_cycles += 1
+                rec.contact_since_cycle = False
+                if n_done >= n_cyc:
+                    reason = "cycles"
+                    break
+                if floor is not None and rec.peak_w[-1] - st.w_centre < float(floor):
+                    reason = "peak_floor"
+                    break
+                if no_contact_cycles >= _NO_LOSS_CYCLES and not damped and not jf.has_friction:
+                    reason = "no_loss"
+                    break
+            if wall_time is not None and n_steps % 50 == 0 and time.perf_counter() - t0 > wall_time:
+                reason = "wall_time"
+                stopped_early = True
                 break
-            if floor is not None and rec.peak_w[-1] - st.w_centre < float(floor):
-                reason = "peak_floor"
-                break
-            if no_contact_cycles >= _NO_LOSS_CYCLES and not damped and not jf.has_friction:
-                reason = "no_loss"
-                break
-        if wall_time is not None and n_steps % 50 == 0 and time.perf_counter() - t0 > wall_time:
-            reason = "wall_time"
-            stopped_early = True
-            break
-        v_old, x_old, d_old = v_new, x_new, d_new
+            v_old, x_old, d_old = v_new, x_new, d_new
+    except KeyboardInterrupt:
+        # Ctrl-C: stop here and return the history so far, flagged; the caller writes it
+        reason = "interrupted"
+        stopped_early = True
     run_s = time.perf_counter() - t0
     if bar is not None:
         bar.close()
