@@ -29,7 +29,7 @@ COLUMNS_CONFIG2 = [
 
 
 def _json_run(capsys, argv: list[str]) -> dict:
-    assert main(argv + ["--json"]) == 0
+    assert main(argv + ["--json", "--force"]) == 0  # --force: several runs into one folder
     return json.loads(capsys.readouterr().out)
 
 
@@ -45,6 +45,7 @@ def test_config2_writes_files(tmp_path: Path, capsys) -> None:
         "envelope.png",
         "frequency.png",
         "log_decrement.png",
+        "manifest.json",
         "summary.json",
     ]
     with (out / "decay.csv").open(newline="") as fh:

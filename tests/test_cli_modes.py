@@ -28,7 +28,10 @@ def test_writes_csv_json_vtu_png(mast, tmp_path, capsys):
     assert "mode" in capsys.readouterr().out
     names = {p.name for p in out.iterdir()}
     # Atomic writes leave no temporary files behind.
-    assert names == {"modes.csv", "modes.json", "modes.vtu", "mode_shapes.png"}
+    assert names == {"modes.csv", "modes.json", "modes.vtu", "mode_shapes.png", "manifest.json"}
+    # every output file gets the same permissions (the VTU was 0600)
+    modes_set = {(p.stat().st_mode & 0o777) for p in out.iterdir()}
+    assert len(modes_set) == 1, modes_set
 
     ref = solve_modes(load(mast), 4)
     with open(out / "modes.csv", newline="") as fh:

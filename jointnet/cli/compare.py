@@ -53,6 +53,9 @@ PRED_REPEATS = 3
 
 def add_args(parser: argparse.ArgumentParser) -> None:
     add_common(parser)
+    from jointnet.cli._common import add_output_args
+
+    add_output_args(parser)
 
 
 def time_to_fraction(t: np.ndarray, a: np.ndarray, frac: float) -> float:
@@ -200,12 +203,12 @@ def time_prediction(model: Any, mode: int, **kwargs: Any) -> tuple[Any, float, f
 
 def run_compare(model: Any, args: argparse.Namespace) -> tuple[Any, Any, dict[str, Any]]:
     """Predict and simulate ``model``; return (decay, history, compare.json data)."""
+    from jointnet.cli._common import cli_length
     from jointnet.sim import structure as _sim  # noqa: F401  (imported before timing)
 
     mode = args.mode if args.mode is not None else int(model.analysis.decay_modes[0])
-    decay, first_s, pred_s = time_prediction(
-        model, mode, amplitude=args.amplitude, cycles=args.cycles
-    )
+    amp = cli_length(args.amplitude, model, "--amplitude")
+    decay, first_s, pred_s = time_prediction(model, mode, amplitude=amp, cycles=args.cycles)
     t0 = time.perf_counter()
     history = run_simulation(model, args)
     sim_s = time.perf_counter() - t0
@@ -259,6 +262,9 @@ def run(args: argparse.Namespace) -> int:
         from jointnet.report.compare_plots import plot_compare
 
         files["plot"] = plot_compare(out / "compare.png", history, decay, title=title)
+    from jointnet.cli._common import write_manifest
+
+    files["manifest"] = write_manifest(out, files.values(), "compare", model=str(args.model))
     info["files"] = {k: str(v) for k, v in files.items()}
     if args.json:
         emit_json(info)

@@ -86,6 +86,9 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     c.add_argument("--reference", action="store_true", help="also run the time-domain reference")
     c.add_argument("--no-plot", action="store_true", help="skip the PNG plots")
     c.add_argument("-o", "--out", type=Path, help="output folder (default out/<name>)")
+    c.add_argument(
+        "--force", action="store_true", help="replace an earlier run's files in the folder"
+    )
 
 
 @dataclass(frozen=True)
@@ -407,10 +410,12 @@ def run(args: argparse.Namespace) -> int:
     """Build the case, predict (and simulate), write, report; return the exit code."""
     case = build_case(args)
     out = args.out if args.out is not None else Path("out") / case.name
-    if out.exists() and not out.is_dir():
-        raise InputError("exists and is not a folder", item=f"-o {out}")
+    from jointnet.cli._common import prepare_out, write_manifest
+
+    prepare_out(out, force=bool(getattr(args, "force", False)))
     result = compute(case, reference=args.reference)
     files = write_outputs(result, out, plot=not args.no_plot)
+    files["manifest"] = write_manifest(out, files.values(), "decay-single")
     if args.json:
         from jointnet.cli import emit_json
 

@@ -43,6 +43,9 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--no-plot", action="store_true", help="skip mode_shapes.png")
     parser.add_argument("--no-vtu", action="store_true", help="skip modes.vtu")
+    from jointnet.cli._common import add_output_args
+
+    add_output_args(parser)
     from jointnet.cli.joints_study import add_joint_args
 
     add_joint_args(parser)  # --joints, --exact, --mode: the mode-switch study
@@ -68,8 +71,9 @@ def options(args: argparse.Namespace) -> Options:
     if not model.is_file():
         raise InputError("no such file", file=str(model))
     out = args.out if args.out is not None else Path(f"modes-{model.stem}")
-    if out.exists() and not out.is_dir():
-        raise InputError("exists and is not a folder", item=f"-o {out}")
+    from jointnet.cli._common import prepare_out
+
+    prepare_out(out, force=bool(getattr(args, "force", False)))
     return Options(model, args.modes, out, args.plot_modes, not args.no_plot, not args.no_vtu)
 
 
@@ -96,6 +100,17 @@ def summary(modes: Any, opts: Options) -> dict[str, Any]:
         "modal_stiffness": modes.modal_stiffness,
         "kind": list(modes.kind),
         "normalisation": list(modes.normalisation),
+        "normalised_dof": [
+            None
+            if d is None
+            else {
+                "node": int(modes.system.model.node_ids[d[0]])
+                if getattr(modes.system, "model", None) is not None
+                else int(d[0]),
+                "dof": ("ux", "uy", "uz", "rx", "ry", "rz")[d[1]],
+            }
+            for d in modes.norm_dof
+        ],
         "reference": None
         if ref is None
         else {"node": int(model.node_ids[ref.node]), "direction": DOF_NAMES[ref.dof]},
@@ -166,6 +181,17 @@ def write_outputs(modes: Any, opts: Options) -> dict[str, Path]:
     return files
 
 
+def _norm_note(modes: Any, i: int) -> str:
+    """Which DOF a ``largest``-normalised mode is scaled to (the reference does not move)."""
+    if modes.normalisation[i] != "largest":
+        return ""
+    node, dof = modes.norm_dof[i]
+    model = getattr(modes.system, "model", None)
+    nid = int(model.node_ids[node]) if model is not None else node
+    name = ("ux", "uy", "uz", "rx", "ry", "rz")[dof]
+    return f": the reference DOF does not move; scaled to node {nid} {name}"
+
+
 def run(args: argparse.Namespace) -> int:
     from jointnet.cli.joints_study import check_joint_args
 
@@ -179,6 +205,9 @@ def run(args: argparse.Namespace) -> int:
 
         study = run_joint_study(args, modes.system.model, opts.out)
         files.update({k: Path(v) for k, v in study["files"].items()})
+    from jointnet.cli._common import write_manifest
+
+    files["manifest"] = write_manifest(opts.out, files.values(), "modes", model=str(opts.model))
     if args.json:
         from jointnet.cli import emit_json
 
@@ -193,7 +222,9 @@ def run(args: argparse.Namespace) -> int:
     for i in range(modes.n_modes):
         print(
             f"{i + 1:>4} {modes.freq_hz[i]:>12.6g} {modes.modal_mass[i]:>12.6g} "
-            f"{modes.modal_stiffness[i]:>12.6g}  {modes.kind[i]} ({modes.normalisation[i]})"
+            f"{modes.modal_stiffness[i]:>12.6g}  {modes.kind[i]} ({modes.normalisation[i]}"
+            + _norm_note(modes, i)
+            + ")"
         )
     for m in modes.mechanisms:
         print(f"mode {m.mode + 1}: {m.description}")
