@@ -30,9 +30,16 @@ from jointnet.fe import assemble, joint_forces, with_contact
 from jointnet.fe.joints import frame6, rigid_link
 from jointnet.model import Model, Reference, read_only
 from jointnet.reduction.basis import ReducedBasis, eig_lowest, reduced_basis, zero_modes
-from jointnet.reduction.ritz import Tracked, projected, small_eig, track
+from jointnet.reduction.ritz import Tracked, group_of, projected, small_eig, track
 
-__all__ = ["MECHANISM_RTOL", "REF_TOL", "JointModes", "joint_modes", "default_n_base"]
+__all__ = [
+    "MECHANISM_RTOL",
+    "REF_TOL",
+    "JointModes",
+    "joint_modes",
+    "default_n_base",
+    "contact_group",
+]
 
 #: A released state's mode is zero-frequency (a mechanism) when its eigenvalue is below
 #: this fraction of the contact eigenvalue, i.e. f0 < 1e-3 f1. Below that ratio Eq. (2)
@@ -538,6 +545,24 @@ def contact_vector(lam, zero, tX, mode: int) -> tuple[float, np.ndarray]:
     return float(np.mean(lam[cl])), coef
 
 
+def contact_group(lam, zero, mode: int) -> np.ndarray:
+    """Elastic contact modes in the (near-)degenerate group of mode ``mode``.
+
+    The chain of neighbours within :data:`jointnet.reduction.ritz.PAIR_RTOL` of the
+    ``mode``-th elastic eigenvalue (:func:`jointnet.reduction.ritz.group_of`).
+
+    Examples
+    --------
+    >>> contact_group(np.array([0.0, 1.0, 1.01, 2.0]), np.array([1, 0, 0, 0], bool), 1).tolist()
+    [1, 2]
+    """
+    lam = np.asarray(lam, float)
+    elastic = np.flatnonzero(~np.asarray(zero, bool))
+    idx = int(elastic[mode - 1])
+    g = group_of(lam, idx)
+    return g[~np.asarray(zero, bool)[g]]
+
+
 def _exact_contact_modes(system, m: int, sigma: float | None):
     """Lowest ``m`` modes of the penalty-contact system and the shift for re-solves.
 
@@ -754,6 +779,11 @@ def joint_modes(
     if not exact:
         tPhi, tPsi = t @ basis.Phi, t @ basis.Psi
     nq_c = np.sqrt(m_star_c)
+    # The followed contact mode's (near-)degenerate group: released states rank their
+    # candidates by the overlap with it when the shape splits (ritz.track).
+    grp = contact_group(lam_all, zero_all, mode)
+    lam_top = float(np.max(lam_all[grp]))
+    G_c = Xc[:, grp] if exact else None
     side_rows: list[tuple[sp.csr_matrix, sp.csr_matrix]] = []
     for p, (j, S) in enumerate(zip(jset, entries, strict=True)):
         rel = cs.rel_dof[S]
@@ -763,7 +793,8 @@ def joint_modes(
             K_rel = with_contact(system, mask).K
             theta, X, _ = eig_lowest(K_rel, system.M, n_modes, sig_e)
             c = X.T @ Mq_c / nq_c
-            tr: Tracked = track(theta, X, c, lam_c, n_zero, mech_rtol)
+            gw = np.sum((X.T @ (system.M @ G_c)) ** 2, axis=1)
+            tr: Tracked = track(theta, X, c, lam_c, n_zero, mech_rtol, bound=lam_c, top=lam_top, group=gw)
             y = tr.y
             r = float(t @ y)
             d_raw = y[cs.q_index[S]]
@@ -771,7 +802,8 @@ def joint_modes(
             Kv, Mv = projected(basis, S)
             theta, X = small_eig(Kv, Mv)
             c = X.T @ (Mv[:, : basis.m] @ coef)  # |coef|_M = 1: Phi is M-orthonormal
-            tr = track(theta, X, c, lam_c, n_zero, mech_rtol)
+            gw = np.sum((X.T @ Mv[:, grp]) ** 2, axis=1)
+            tr = track(theta, X, c, lam_c, n_zero, mech_rtol, bound=lam_c, top=lam_top, group=gw)
             y = tr.y
             cols = basis.columns(S)
             tv = np.concatenate([tPhi, tPsi[cols]])

@@ -67,10 +67,12 @@ from jointnet.reduction.joint_modes import (
     REF_TOL,
     JointModes,
     _reference_row,
+    contact_group,
     contact_vector,
     joint_modes,
 )
 from jointnet.reduction.ritz import (
+    group_of,
     lowest_eigh,
     nested_cholesky,
     shift_invert,
@@ -129,6 +131,34 @@ class NestedStates:
     floating: np.ndarray
     n_zero: np.ndarray
     exact: bool
+
+
+def _followed_group(theta, tr, lam_c: float, mech_rtol: float) -> np.ndarray:
+    """Indices of the followed mode's group among a state's ascending ``theta``.
+
+    The zero-frequency modes when it floats; else the chain of neighbours within
+    :data:`jointnet.reduction.ritz.PAIR_RTOL` of its eigenvalue.
+    """
+    theta = np.asarray(theta, float)
+    zero = theta <= mech_rtol * lam_c
+    if tr.floating:
+        return np.flatnonzero(zero)
+    i = int(np.argmin(np.abs(theta - tr.theta_mode)))
+    g = group_of(theta, i)
+    return g[~zero[g]]
+
+
+def _next_bounds(theta, gi, tr, ceiling: float) -> tuple[float, float]:
+    """Bound and top (:func:`jointnet.reduction.ritz.track`) for the state after this.
+
+    The bound is this state's followed eigenvalue (as reported, capped or not); the
+    top is its group's highest eigenvalue, never above the contact mode's group
+    (``ceiling``): a turned pair may trade shape up to its partner, no further.
+    """
+    bound = float(tr.theta)
+    if tr.floating or not np.size(gi):
+        return bound, bound
+    return bound, max(bound, min(float(np.max(np.asarray(theta)[gi])), float(ceiling)))
 
 
 def nested_states(
@@ -233,6 +263,10 @@ def nested_states(
         m0 = normalise(float(t @ q_c))
         mstar[0], kstar[0] = m0, lam_c * m0
         prev = q_c
+        bound = lam_c
+        gc = contact_group(lamx, zc, jm.mode)
+        ceiling = top = float(np.max(lamx[gc]))
+        G = Xc[:, gc]
         contact = np.ones(cs.k, bool)
         for s in range(1, J + 1):
             contact[jm.entries[order_p[s - 1]]] = False
@@ -241,7 +275,12 @@ def nested_states(
             theta, X, _ = eig_lowest(K, system.M, n_want, sig)
             Mp = system.M @ prev
             c = X.T @ Mp / np.sqrt(prev @ Mp)
-            tr = track(theta, X, c, lam_c, n_zero, mech_rtol)
+            gw = np.sum((X.T @ (system.M @ G)) ** 2, axis=1)
+            tr = track(theta, X, c, lam_c, n_zero, mech_rtol, bound=bound, top=top, group=gw)
+            # the next state releases more: its followed eigenvalue is at most this one
+            gi = _followed_group(theta, tr, lam_c, mech_rtol)
+            bound, top = _next_bounds(theta, gi, tr, ceiling)
+            G = X[:, gi]
             zeros[s] = int(np.count_nonzero(theta <= mech_rtol * lam_c))
             mac_con[s] = float((tr.y @ (system.M @ q_c)) ** 2)
             mac_prev[s] = tr.mac
@@ -276,6 +315,12 @@ def nested_states(
         )
         rng = np.random.default_rng(0)
         prev = cz
+        bound = lam_c
+        grp_c = contact_group(b.lam, b.zero, jm.mode)
+        ceiling = top = float(np.max(b.lam[grp_c]))
+        E = np.zeros((Kv.shape[0], grp_c.size))
+        E[grp_c, np.arange(grp_c.size)] = 1.0
+        G = nb.L.T @ (E[nb.keep] * nb.scale[:, None])  # the contact group's coordinates
         Zp = np.zeros((m, 0))
         ns = 0
         d_full = m
@@ -312,6 +357,9 @@ def nested_states(
                     n_zero,
                     mech_rtol,
                     rng,
+                    bound=bound,
+                    top=top,
+                    prev_group=G[:dk_],
                 )
             if out is not None and np.count_nonzero(out[0] <= mech_rtol * lam_c) <= p - m:
                 theta, Z, tr = out[0], out[1], out[2]
@@ -322,8 +370,13 @@ def nested_states(
                     p = min(dk_, 2 * p)
                     theta, Z = lowest_eigh(A[:dk_, :dk_], p)
                 c = Z.T @ prev[:dk_]
-                tr = track(theta, Z, c, lam_c, n_zero, mech_rtol)
+                gw = np.sum((Z.T @ G[:dk_]) ** 2, axis=1)
+                tr = track(theta, Z, c, lam_c, n_zero, mech_rtol, bound=bound, top=top, group=gw)
             Zp = Z
+            gi = _followed_group(theta, tr, lam_c, mech_rtol)
+            bound, top = _next_bounds(theta, gi, tr, ceiling)
+            G = np.zeros((nb.A.shape[0], gi.size))
+            G[:dk_] = Z[:, gi]
             zeros[s] = int(np.count_nonzero(theta <= mech_rtol * lam_c))
             mac_con[s] = float(tr.y @ cz[:dk_]) ** 2
             mac_prev[s] = tr.mac

@@ -36,7 +36,11 @@ __all__ = [
     "shift_invert",
     "warm_lowest",
     "Tracked",
+    "TrackingError",
     "track",
+    "group_of",
+    "TRACK_RTOL",
+    "PAIR_RTOL",
     "CLUSTER_RTOL",
     "ORTH_TOL",
 ]
@@ -60,6 +64,20 @@ WARM_RTOL = 1e-9
 WARM_GUARD = 8
 #: Iterations before :func:`warm_lowest` gives up (its caller then solves densely).
 WARM_MAXITER = 40
+#: Relative tolerance on the bound of :func:`track` (a released state's followed
+#: eigenvalue is at most the followed one of the state before). It must cover what
+#: separates two computed eigenvalues of the same unchanged mode: a cluster's mean over
+#: members within :data:`CLUSTER_RTOL` (1e-5), and the eigensolvers' errors, far below
+#: (warm solver: residual <= 1e-9 relative, so the eigenvalue is within that by
+#: Krylov-Weinstein; dense and ARPACK solves: ~1e-12).
+TRACK_RTOL = CLUSTER_RTOL
+#: Consecutive eigenvalues within this relative gap form the followed mode's group (a
+#: near-degenerate pair) for :func:`track`. A clearance release moves the followed
+#: eigenvalue by up to tens of percent (a mast's knee: 66 to 35 Hz), far more than a
+#: pair's split (0.1-1 % on the masts), so the pair's members mix; modes 5 % apart are
+#: still turned by such a release. The group only ranks the candidates when the shape
+#: has split (:func:`track` Notes), so its width is not critical.
+PAIR_RTOL = 0.05
 
 
 def projected(
@@ -432,6 +450,9 @@ def warm_lowest(
     rtol: float = WARM_RTOL,
     guard: int = WARM_GUARD,
     maxiter: int = WARM_MAXITER,
+    bound: float | None = None,
+    top: float | None = None,
+    prev_group: np.ndarray | None = None,
 ):
     """The lowest eigenpairs of a state by shift-invert subspace iteration from a start.
 
@@ -470,6 +491,11 @@ def warm_lowest(
         Source of the guard vectors (seeded by the caller: the result is reproducible).
     rtol, guard, maxiter
         Module constants by default.
+    bound, top : float, optional
+        Passed to :func:`track`.
+    prev_group : ndarray, shape (d, q), optional
+        Orthonormal vectors of the followed mode's group in the state before (for
+        :func:`track`'s ``group``: ``sum((Z^T prev_group)^2, axis=1)``).
 
     Returns
     -------
@@ -506,8 +532,12 @@ def warm_lowest(
         H = Q.T @ AQ
         theta, S = np.linalg.eigh(0.5 * (H + H.T))
         X = Q @ S
-        tr = track(theta[:p], X[:, :p], X[:, :p].T @ prev, lam_ref, n_zero_contact, mech_rtol)
-        top = mech_rtol * lam_ref if tr.floating else tr.theta * (1.0 + 1e-3)
+        grp = None if prev_group is None else np.sum((X[:, :p].T @ prev_group) ** 2, axis=1)
+        tr = track(
+            theta[:p], X[:, :p], X[:, :p].T @ prev, lam_ref, n_zero_contact, mech_rtol,
+            bound=bound, top=top, group=grp,
+        )  # fmt: skip
+        top = mech_rtol * lam_ref if tr.floating else tr.theta_mode * (1.0 + 1e-3)
         k = p if tr.mac <= 0.5 else int(np.count_nonzero(theta[:p] <= top))
         kk = min(k + 1, p)
         r = np.linalg.norm(AQ @ S[:, :kk] - X[:, :kk] * theta[:kk], axis=0)
@@ -532,13 +562,20 @@ class Tracked:
     y : ndarray, shape (d,)
         Its shape in the state's coordinates, unit modal mass.
     theta : float
-        Its eigenvalue, rad^2/s^2 (0 when ``floating``).
+        Its eigenvalue, rad^2/s^2 (0 when ``floating``), at most the bound of
+        :func:`track` (see ``capped``).
     mac : float
         MAC against the mode followed.
     floating : bool
         It is a zero-frequency mode (the released joint floats as a mechanism).
     mechanism : bool
         The state has more zero-frequency modes than the contact state.
+    theta_mode : float
+        The eigenvalue of the chosen mode (or cluster mean) itself; differs from
+        ``theta`` only when ``capped``.
+    capped : bool
+        The chosen mode lies above the bound, within the followed group; ``theta`` is
+        the bound (:func:`track` Notes).
     """
 
     y: np.ndarray
@@ -546,10 +583,49 @@ class Tracked:
     mac: float
     floating: bool
     mechanism: bool
+    theta_mode: float = np.nan
+    capped: bool = False
 
 
-def track(theta, X, c, lam_ref: float, n_zero_contact: int, mech_rtol: float) -> Tracked:
-    """Follow a mode into a state by MAC, cluster by cluster.
+class TrackingError(RuntimeError):
+    """Internal: a followed mode above the bound that interlacing sets (a bug, not input)."""
+
+
+def group_of(theta: np.ndarray, i: int, rtol: float | None = None) -> np.ndarray:
+    """Indices of the (near-)degenerate group of eigenvalue ``i``: a chain of neighbours.
+
+    Consecutive ascending eigenvalues whose relative gap is at most ``rtol``
+    (:data:`PAIR_RTOL`) belong to one group.
+
+    Examples
+    --------
+    >>> group_of(np.array([1.0, 2.0, 2.02, 2.05, 3.0]), 2).tolist()
+    [1, 2, 3]
+    """
+    rtol = PAIR_RTOL if rtol is None else rtol
+    theta = np.asarray(theta, float)
+    lo = hi = int(i)
+    while lo > 0 and theta[lo] - theta[lo - 1] <= rtol * abs(theta[lo]):
+        lo -= 1
+    while hi + 1 < theta.size and theta[hi + 1] - theta[hi] <= rtol * abs(theta[hi + 1]):
+        hi += 1
+    return np.arange(lo, hi + 1)
+
+
+def track(
+    theta,
+    X,
+    c,
+    lam_ref: float,
+    n_zero_contact: int,
+    mech_rtol: float,
+    *,
+    bound: float | None = None,
+    top: float | None = None,
+    group=None,
+    rtol: float | None = None,
+) -> Tracked:
+    """Follow a mode into a state: by MAC, cluster by cluster, at or below a bound.
 
     .. math::
 
@@ -575,18 +651,72 @@ def track(theta, X, c, lam_ref: float, n_zero_contact: int, mech_rtol: float) ->
         Zero-frequency modes of the contact state (rigid-body modes).
     mech_rtol : float
         A mode is zero-frequency when ``theta <= mech_rtol * lam_ref``.
+    bound : float, optional
+        The followed mode's eigenvalue in the state it comes from (rad^2/s^2): the state
+        here releases more, so its followed eigenvalue is at most this (Notes). None:
+        no bound (the plain largest MAC).
+    top : float, optional
+        The highest eigenvalue (rad^2/s^2) the followed shape's own continuation may
+        have: the top of the followed mode's (near-)degenerate group in the state it
+        comes from, and never above the top of the contact mode's group (Notes).
+        Default ``bound``.
+    group : ndarray, shape (p,), optional
+        Each mode's overlap with the followed mode's (near-)degenerate group in the
+        state it comes from, ``sum_g (x_i^T M y_g)^2`` (:func:`group_of`); default
+        ``c**2`` (a group of one).
+    rtol : float, optional
+        Relative tolerance on the bound (:data:`TRACK_RTOL`).
 
     Returns
     -------
     Tracked
+
+    Raises
+    ------
+    TrackingError
+        No mode at or below the bound (cannot happen for a correct eigensolution: the
+        state has at least as many eigenvalues at or below the bound as the state it
+        comes from has up to the followed one).
+
+    Notes
+    -----
+    Releasing a joint (a constraint removed, or a spring softened) lowers every
+    eigenvalue: the ``k``-th eigenvalue of the released state is at most the ``k``-th
+    of the state before (Courant-Fischer; the Ritz problems keep it exactly, their
+    bases nest). A single released eigenvector that resembles the followed shape may
+    still lie above the followed eigenvalue: inside a near-degenerate pair the release
+    turns the pair, and a mode that drops from above mixes into it. The rule:
+
+    1. the cluster with the largest MAC is followed if it lies at or below
+       ``bound (1 + rtol)``;
+    2. if it lies above the bound but not above ``top`` (the pair that the followed
+       mode belongs to has turned: its members trade shape), its shape is still
+       followed and its eigenvalue is capped at the bound (``capped``); the excess is
+       at most the pair's split;
+    3. above ``top`` it is another mode (one pulled down from above, which took part
+       of the shape): among the clusters at or below the bound, the one with the
+       largest overlap with the followed group (``group``, the subspace of the pair)
+       plus MAC is followed.
+
+    So the followed eigenvalue never exceeds the bound, and never follows a mode
+    above the followed group.
 
     Examples
     --------
     >>> t = track(np.array([1.0, 2.0]), np.eye(2), np.array([0.6, 0.8]), 1.0, 0, 1e-6)
     >>> round(t.mac, 2), t.theta
     (0.64, 2.0)
+    >>> t = track(np.array([1.0, 2.0]), np.eye(2), np.array([0.6, 0.8]), 1.0, 0, 1e-6,
+    ...           bound=1.9, top=2.0)
+    >>> round(t.mac, 2), t.theta, t.capped
+    (0.64, 1.9, True)
+    >>> t = track(np.array([1.0, 2.0]), np.eye(2), np.array([0.6, 0.8]), 1.0, 0, 1e-6,
+    ...           bound=1.5)
+    >>> round(t.mac, 2), t.theta, t.capped
+    (0.36, 1.0, False)
     """
     theta = np.asarray(theta, float)
+    c = np.asarray(c, float)
     zero = theta <= mech_rtol * lam_ref
     label = np.zeros(theta.size, int)
     for i in range(1, theta.size):
@@ -596,14 +726,50 @@ def track(theta, X, c, lam_ref: float, n_zero_contact: int, mech_rtol: float) ->
         label[i] = label[i - 1] + (0 if same else 1)
     weight = np.bincount(label, weights=c**2)
     best = int(np.argmax(weight))
+    capped = False
+    if bound is not None:
+        tol = TRACK_RTOL if rtol is None else float(rtol)
+        n_cl = int(label[-1]) + 1 if theta.size else 0
+        cl_theta = np.bincount(label, weights=np.where(zero, 0.0, theta), minlength=n_cl)
+        cl_theta = cl_theta / np.maximum(np.bincount(label, minlength=n_cl), 1)
+        cl_zero = np.bincount(label, weights=(~zero).astype(float), minlength=n_cl) == 0
+        ok = cl_zero | (cl_theta <= float(bound) * (1.0 + tol))
+        top_ = float(bound) if top is None else max(float(top), float(bound))
+        if not ok[best]:
+            if weight[best] > 0.5 or cl_theta[best] <= top_ * (1.0 + tol):
+                capped = True
+            else:
+                if not ok.any():
+                    raise TrackingError(
+                        f"no mode at or below the followed eigenvalue {bound:.6g} rad^2/s^2 "
+                        f"(lowest {theta.min():.6g}): the eigensolution is inconsistent"
+                    )
+                g = c**2 if group is None else np.asarray(group, float)
+                score = np.bincount(label, weights=g, minlength=n_cl) + weight
+                best = int(np.flatnonzero(ok)[np.argmax(score[ok])])
     sel = label == best
-    y = X[:, sel] @ c[sel]
-    y = y / np.linalg.norm(c[sel])
+    nc = float(np.linalg.norm(c[sel]))
+    if nc == 0.0:
+        y = X[:, sel][:, 0]
+    else:
+        y = X[:, sel] @ c[sel] / nc
     floating = bool(zero[sel].all())
+    theta_mode = 0.0 if floating else float(np.mean(theta[sel]))
+    th = theta_mode
+    if bound is not None and not floating:
+        tol = TRACK_RTOL if rtol is None else float(rtol)
+        if capped:
+            th = float(bound)
+        elif theta_mode > float(bound) * (1.0 + tol):
+            raise TrackingError(
+                f"followed eigenvalue {theta_mode:.9g} above the bound {bound:.9g} rad^2/s^2"
+            )
     return Tracked(
         y=y,
-        theta=0.0 if floating else float(np.mean(theta[sel])),
+        theta=th,
         mac=float(min(1.0, weight[best])),
         floating=floating,
         mechanism=bool(np.count_nonzero(zero) > n_zero_contact),
+        theta_mode=theta_mode,
+        capped=capped,
     )
