@@ -794,7 +794,9 @@ def joint_modes(
             theta, X, _ = eig_lowest(K_rel, system.M, n_modes, sig_e)
             c = X.T @ Mq_c / nq_c
             gw = np.sum((X.T @ (system.M @ G_c)) ** 2, axis=1)
-            tr: Tracked = track(theta, X, c, lam_c, n_zero, mech_rtol, bound=lam_c, top=lam_top, group=gw)
+            tr: Tracked = track(
+                theta, X, c, lam_c, n_zero, mech_rtol, bound=lam_c, top=lam_top, group=gw
+            )
             y = tr.y
             r = float(t @ y)
             d_raw = y[cs.q_index[S]]
