@@ -30,11 +30,19 @@ from jointnet.fe import assemble, joint_forces, with_contact
 from jointnet.fe.joints import frame6, rigid_link
 from jointnet.model import Model, Reference, read_only
 from jointnet.reduction.basis import ReducedBasis, eig_lowest, reduced_basis, zero_modes
-from jointnet.reduction.ritz import Tracked, group_of, projected, small_eig, track
+from jointnet.reduction.ritz import (
+    Tracked,
+    cluster_labels,
+    group_of,
+    projected,
+    small_eig,
+    track,
+)
 
 __all__ = [
     "MECHANISM_RTOL",
     "REF_TOL",
+    "OPEN_TOL",
     "JointModes",
     "joint_modes",
     "default_n_base",
@@ -51,6 +59,12 @@ SIDE_BAND = 1.5
 #: The reference DOF counts as still for a shape when its value is below this fraction
 #: of its value in the contact mode at the same modal mass (shape then mass-normalised).
 REF_TOL = 1e-6
+#: A joint does not open in a shape (``eps_ref = inf``) when the relative displacement
+#: across it is below this fraction of its sides' own motion there. The opening is a
+#: difference of the two sides' motions; where symmetry cancels it (configuration 2
+#: with the pin at mid-span) it comes out at 4e-13 to 9e-13 of them, rounding; the
+#: smallest genuine opening measured (100-bay mast pins) is ~1e-5 of it.
+OPEN_TOL = 1e-9
 
 
 @dataclass(frozen=True)
@@ -98,9 +112,13 @@ class JointModes:
     eps : ndarray, shape (J, 6)
         Half clearances, NaN on non-clearance DOFs.
     eps_ref : ndarray, shape (J,)
-        Reference amplitude at which the joint reaches contact, m (or rad):
-        ``inf`` when the joint does not open in its noncontact shape, NaN when the
-        reference DOF does not move in it.
+        Reference amplitude at which the joint reaches contact, m (or rad), read in
+        the released mode that carries the contact mode's reference motion
+        (:func:`joint_modes` Notes): ``inf`` when the joint does not open in it, NaN
+        only without a reference DOF that moves in the contact mode.
+    f_switch : ndarray, shape (J,)
+        Frequency (Hz) of that released mode (``f_noncontact`` when it is the
+        followed one; 0 for a mechanism).
     joint_force : ndarray, shape (J, 6)
         Force (N) and moment (N m) across the joint in its frame in the contact mode
         per unit reference amplitude, inertia included (:func:`jointnet.fe.joint_forces`).
@@ -146,6 +164,7 @@ class JointModes:
     delta: np.ndarray
     eps: np.ndarray
     eps_ref: np.ndarray
+    f_switch: np.ndarray
     joint_force: np.ndarray
     M0: np.ndarray
     P: np.ndarray
@@ -312,6 +331,55 @@ def _eps_ref(eps: np.ndarray, rel: np.ndarray, delta: np.ndarray, ref_value: flo
         if d > 0:
             out = min(out, e * ref_value / d)
     return out
+
+
+def _switch_modes(theta, part, lam_c: float, mech_rtol: float, lam_mid: float) -> np.ndarray:
+    """The released cluster that carries most of the contact mode's reference motion.
+
+    ``part[i]`` is mode ``i``'s share of the contact mode's reference displacement,
+    ``(x_i^T M phi_c) x_i(ref)`` (the shares add up to ``phi_c(ref)``). Clusters of
+    repeated eigenvalues (:func:`jointnet.reduction.ritz.cluster_labels`) add their
+    members' shares; only modes up to ``lam_mid`` (where the Ritz vectors are accurate)
+    compete, zero-frequency ones included.
+
+    Returns
+    -------
+    ndarray of int
+        The cluster's mode indices.
+    """
+    theta = np.asarray(theta, float)
+    label = cluster_labels(theta, lam_c, mech_rtol)
+    share = np.abs(np.bincount(label, weights=np.where(theta <= lam_mid, part, 0.0)))
+    return np.flatnonzero(label == int(np.argmax(share)))
+
+
+def _switch_point(eps, rel, d, r, sides, has_ref, model, j, r_scale) -> float:
+    """``eps_ref`` from a released shape's opening ``d`` and reference value ``r``.
+
+    ``inf`` when the joint does not open in it (``|d|`` at most :data:`OPEN_TOL` of its
+    sides' motion ``sides``); NaN without a reference DOF that moves in the contact mode.
+
+    Raises
+    ------
+    InputError
+        The reference moves in the contact mode but in no released mode computed.
+    """
+    if not has_ref:
+        return np.nan
+    d = np.asarray(d, float)
+    scale = max(float(np.linalg.norm(sides[0])), float(np.linalg.norm(sides[1])))
+    if not np.linalg.norm(d) > OPEN_TOL * scale:
+        return np.inf
+    if not abs(r) > REF_TOL * abs(r_scale):
+        joint = model.joints[j].name
+        raise InputError(
+            "the reference DOF moves in the contact mode but in none of the released "
+            "modes computed with this joint floating, so the joint's switch point in "
+            "the reference coordinate is undefined; raise [analysis] modes",
+            file=str(model.source) if model.source else None,
+            item=f"joints.{joint}",
+        )
+    return _eps_ref(eps, rel, d, r)
 
 
 def _member_axis(model: Model, node: int) -> np.ndarray | None:
@@ -766,6 +834,7 @@ def joint_modes(
     delta = np.full((J, 6), np.nan)
     epsm = np.full((J, 6), np.nan)
     eps_ref = np.zeros(J)
+    f_sw = np.full(J, np.nan)
     m_side = np.full((J, 2), np.inf)
     f_side = np.full((J, 2), np.nan)
     coords: list[np.ndarray] = []
@@ -775,6 +844,8 @@ def joint_modes(
     # lower half of the contact band, where the Ritz vectors are accurate (near the top
     # of the band they are not: 1e-2 on a mast).
     lam_band = min(SIDE_BAND**2 * lam_c, float(lam_all[n_zero + (n_modes - n_zero) // 2]))
+    # Ritz vectors are accurate in the lower half of the contact band.
+    lam_mid = float(lam_all[n_zero + (n_modes - n_zero) // 2])
     Mq_c = np.asarray(system.M @ q_c)
     if not exact:
         tPhi, tPsi = t @ basis.Phi, t @ basis.Psi
@@ -800,6 +871,7 @@ def joint_modes(
             y = tr.y
             r = float(t @ y)
             d_raw = y[cs.q_index[S]]
+            tX = t @ X
         else:
             Kv, Mv = projected(basis, S)
             theta, X = small_eig(Kv, Mv)
@@ -812,6 +884,7 @@ def joint_modes(
             r = float(tv @ y)
             rows = np.hstack([basis.row_Phi[S], basis.row_Psi[S][:, cols]])
             d_raw = rows @ y
+            tX = tv @ X
         ok = ref is not None and abs(r) > REF_TOL * abs(r_c_unit)
         s = r if ok else 1.0
         if not ok:
@@ -831,11 +904,31 @@ def joint_modes(
         floating[p] = tr.floating
         delta[p, rel] = d
         epsm[p, rel] = cs.eps[S]
-        # A shape whose reference DOF stays still cannot say when the joint switches
-        # in the reference coordinate: NaN.
-        eps_ref[p] = _eps_ref(cs.eps[S], rel, d, 1.0) if ok else np.nan
+        # The switch point in the reference coordinate (Notes): read in the followed
+        # shape when the reference moves in it, else in the released mode that carries
+        # the contact mode's reference motion (the reference's own side).
+        has_ref = ref is not None and norm_c == "reference"
+        jcols, Ga, Gb = joint_rows_compact(system, int(j))
+        if ok or not has_ref:
+            f_sw[p], psi, r_psi, d_psi = f0[p], y, 1.0, d
+        else:
+            i_sw = _switch_modes(theta, c * tX, lam_c, mech_rtol, lam_mid)
+            th_sw = float(np.mean(theta[i_sw]))
+            f_sw[p] = 0.0 if th_sw <= mech_rtol * lam_c else np.sqrt(th_sw) / (2 * np.pi)
+            psi = X[:, i_sw] @ c[i_sw]
+            if exact:
+                r_psi, d_psi = float(t @ psi), psi[cs.q_index[S]]
+            else:
+                r_psi, d_psi = float(tv @ psi), rows @ psi
+        if exact:
+            q_j = psi[jcols]
+        else:
+            q_j = basis.Phi[jcols] @ psi[: basis.m] + basis.Psi[jcols][:, cols] @ psi[basis.m :]
+        eps_ref[p] = _switch_point(
+            cs.eps[S], rel, d_psi, r_psi, (Ga[rel] @ q_j, Gb[rel] @ q_j), has_ref, model,
+            int(j), 1.0 if ok else r_c_unit,
+        )  # fmt: skip
         if sides:
-            jcols, Ga, Gb = joint_rows_compact(system, int(j))
             nd = np.linalg.norm(d)
             dirn = d / nd if nd > 0 else np.eye(rel.size)[0]
             ga = _sparse_row(dirn @ Ga[rel], jcols, system.n)
@@ -886,6 +979,7 @@ def joint_modes(
         delta=read_only(delta),
         eps=read_only(epsm),
         eps_ref=read_only(eps_ref),
+        f_switch=read_only(f_sw),
         joint_force=read_only(forces),
         M0=read_only(m0),
         P=read_only(pp),

@@ -39,6 +39,7 @@ __all__ = [
     "TrackingError",
     "track",
     "group_of",
+    "cluster_labels",
     "TRACK_RTOL",
     "PAIR_RTOL",
     "CLUSTER_RTOL",
@@ -612,6 +613,28 @@ def group_of(theta: np.ndarray, i: int, rtol: float | None = None) -> np.ndarray
     return np.arange(lo, hi + 1)
 
 
+def cluster_labels(theta, lam_ref: float, mech_rtol: float) -> np.ndarray:
+    """Cluster number of each ascending eigenvalue: repeated ones share a number.
+
+    Neighbours within :data:`CLUSTER_RTOL`, or both zero-frequency
+    (``theta <= mech_rtol * lam_ref``), are one cluster.
+
+    Examples
+    --------
+    >>> cluster_labels(np.array([0.0, 1e-9, 1.0, 1.0 + 1e-7, 2.0]), 1.0, 1e-6).tolist()
+    [0, 0, 1, 1, 2]
+    """
+    theta = np.asarray(theta, float)
+    zero = theta <= mech_rtol * lam_ref
+    label = np.zeros(theta.size, int)
+    for i in range(1, theta.size):
+        same = (zero[i] and zero[i - 1]) or (
+            abs(theta[i] - theta[i - 1]) <= CLUSTER_RTOL * max(abs(theta[i]), abs(theta[i - 1]))
+        )
+        label[i] = label[i - 1] + (0 if same else 1)
+    return label
+
+
 def track(
     theta,
     X,
@@ -710,20 +733,15 @@ def track(
     ...           bound=1.9, top=2.0)
     >>> round(t.mac, 2), t.theta, t.capped
     (0.64, 1.9, True)
-    >>> t = track(np.array([1.0, 2.0]), np.eye(2), np.array([0.6, 0.8]), 1.0, 0, 1e-6,
-    ...           bound=1.5)
+    >>> c = np.sqrt([0.3, 0.25, 0.45])
+    >>> t = track(np.array([1.0, 2.0, 3.0]), np.eye(3), c, 1.0, 0, 1e-6, bound=1.5)
     >>> round(t.mac, 2), t.theta, t.capped
-    (0.36, 1.0, False)
+    (0.3, 1.0, False)
     """
     theta = np.asarray(theta, float)
     c = np.asarray(c, float)
     zero = theta <= mech_rtol * lam_ref
-    label = np.zeros(theta.size, int)
-    for i in range(1, theta.size):
-        same = (zero[i] and zero[i - 1]) or (
-            abs(theta[i] - theta[i - 1]) <= CLUSTER_RTOL * max(abs(theta[i]), abs(theta[i - 1]))
-        )
-        label[i] = label[i - 1] + (0 if same else 1)
+    label = cluster_labels(theta, lam_ref, mech_rtol)
     weight = np.bincount(label, weights=c**2)
     best = int(np.argmax(weight))
     capped = False
