@@ -57,7 +57,10 @@ MECHANISM_RTOL = 1e-6
 #: sides that impact while the followed mode vibrates are those tuned near it.
 SIDE_BAND = 1.5
 #: The reference DOF counts as still for a shape when its value is below this fraction
-#: of its value in the contact mode at the same modal mass (shape then mass-normalised).
+#: of its value in the contact mode at the same modal mass (shape then mass-normalised);
+#: and still in the contact mode when below this fraction of the mode's largest nodal
+#: translation (or rotation, for a rotation reference): an axial DOF in a bending mode
+#: comes out at ~1e-17 of it, rounding.
 REF_TOL = 1e-6
 #: A joint does not open in a shape (``eps_ref = inf``) when the relative displacement
 #: across it is below this fraction of its sides' own motion there. The opening is a
@@ -304,6 +307,13 @@ def joint_rows_compact(system, j: int) -> tuple[np.ndarray, np.ndarray, np.ndarr
         np.add.at(D, (rows, np.searchsorted(cols, T.indices[lo:hi])), T.data[lo:hi])
         blocks.append(D)
     return cols, (R6 @ L) @ blocks[0], R6 @ blocks[1]
+
+
+def _largest_like(system, q: np.ndarray, dof: int) -> float:
+    """Largest nodal translation (``dof < 3``) or rotation of the shape ``q``."""
+    u = np.asarray(system.expand(q))
+    part = u[:, :3] if dof < 3 else u[:, 3:]
+    return float(np.abs(part).max()) if part.size else 0.0
 
 
 def _sparse_row(vals: np.ndarray, cols: np.ndarray, n: int) -> sp.csr_matrix:
@@ -816,7 +826,8 @@ def joint_modes(
         lam_c, coef = contact_vector(basis.lam, basis.zero, t @ basis.Phi, mode)
         q_c = basis.Phi @ coef
     r_c = float(t @ q_c)
-    norm_c = "reference" if ref is not None and r_c != 0 else "mass"
+    moves = ref is not None and abs(r_c) > REF_TOL * _largest_like(system, q_c, int(ref.dof))
+    norm_c = "reference" if moves else "mass"
     scale_c = r_c if norm_c == "reference" else 1.0
     q_c /= scale_c
     omega_c = np.sqrt(max(lam_c, 0.0))

@@ -80,10 +80,17 @@ from jointnet.reduction.ritz import (
     warm_lowest,
 )
 
-__all__ = ["NestedStates", "nested_states", "EIGENSOLVERS", "WARM_SHIFT", "WARM_MIN_SIZE"]
+__all__ = [
+    "NestedStates",
+    "nested_states",
+    "EIGENSOLVERS",
+    "WARM_SHIFT",
+    "WARM_MIN_SIZE",
+]
 
 #: ``eigensolver`` choices of :func:`nested_states`.
 EIGENSOLVERS = ("warm", "dense")
+
 #: Shift of the warm solver, ``sigma = -WARM_SHIFT * lambda_contact``: below the zero
 #: modes by far more than rounding (``~eps |A|``), and small enough that the zero modes
 #: still dominate the shift-inverted spectrum.
@@ -216,6 +223,7 @@ def nested_states(
     """
     if eigensolver not in EIGENSOLVERS:
         raise ValueError(f"eigensolver must be one of {EIGENSOLVERS}, not {eigensolver!r}")
+
     if not isinstance(jm, JointModes) or jm.basis is None:
         model = jm if isinstance(jm, Model) else jm.system.model
         jm = joint_modes(model, mode, n_base=n_base, sides=False, mech_rtol=mech_rtol)
@@ -262,7 +270,7 @@ def nested_states(
         freq[0] = np.sqrt(lam_c) / (2 * np.pi)
         m0 = normalise(float(t @ q_c))
         mstar[0], kstar[0] = m0, lam_c * m0
-        prev = q_c
+        prev = last = q_c
         bound = lam_c
         gc = contact_group(lamx, zc, jm.mode)
         ceiling = top = float(np.max(lamx[gc]))
@@ -280,10 +288,13 @@ def nested_states(
             # the next state releases more: its followed eigenvalue is at most this one
             gi = _followed_group(theta, tr, lam_c, mech_rtol)
             bound, top = _next_bounds(theta, gi, tr, ceiling)
-            G = X[:, gi]
             zeros[s] = int(np.count_nonzero(theta <= mech_rtol * lam_c))
-            mac_con[s] = float((tr.y @ (system.M @ q_c)) ** 2)
-            mac_prev[s] = tr.mac
+            Mq = system.M @ q_c
+            mac_con[s] = float((tr.y @ Mq) ** 2 / (q_c @ Mq))
+            Ml = system.M @ last
+            mac_prev[s] = float((tr.y @ Ml) ** 2 / (last @ Ml))
+            last = tr.y
+
             mstar[s] = normalise(float(t @ tr.y))
             kstar[s] = tr.theta * mstar[s]
             freq[s] = np.sqrt(tr.theta) / (2 * np.pi)
@@ -314,7 +325,7 @@ def nested_states(
             else None
         )
         rng = np.random.default_rng(0)
-        prev = cz
+        prev = last = cz
         bound = lam_c
         grp_c = contact_group(b.lam, b.zero, jm.mode)
         ceiling = top = float(np.max(b.lam[grp_c]))
@@ -375,17 +386,16 @@ def nested_states(
             Zp = Z
             gi = _followed_group(theta, tr, lam_c, mech_rtol)
             bound, top = _next_bounds(theta, gi, tr, ceiling)
-            G = np.zeros((nb.A.shape[0], gi.size))
-            G[:dk_] = Z[:, gi]
             zeros[s] = int(np.count_nonzero(theta <= mech_rtol * lam_c))
             mac_con[s] = float(tr.y @ cz[:dk_]) ** 2
-            mac_prev[s] = tr.mac
+            mac_prev[s] = float(tr.y @ last[:dk_]) ** 2
+            last = np.zeros(nb.A.shape[0])
+            last[:dk_] = tr.y
             mstar[s] = normalise(float(tz[:dk_] @ tr.y))
             kstar[s] = tr.theta * mstar[s]
             freq[s] = np.sqrt(tr.theta) / (2 * np.pi)
             mech[s], floating[s] = tr.mechanism, tr.floating
-            prev = np.zeros(nb.A.shape[0])
-            prev[:dk_] = tr.y
+            prev = last
     return NestedStates(
         order=read_only(jm.joints[order_p]),
         names=tuple(jm.names[p] for p in order_p),

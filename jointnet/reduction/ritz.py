@@ -717,9 +717,11 @@ def track(
        followed and its eigenvalue is capped at the bound (``capped``); the excess is
        at most the pair's split;
     3. above ``top`` it is another mode (one pulled down from above, which took part
-       of the shape): among the clusters at or below the bound, the one with the
-       largest overlap with the followed group (``group``, the subspace of the pair)
-       plus MAC is followed.
+       of the shape): among the elastic clusters at or below the bound, the one with
+       the largest overlap with the followed group (``group``: the subspace of the
+       contact mode's pair) plus MAC is followed (a zero-frequency cluster only when no
+       elastic one is left: a mechanism continues the mode only if it holds most of
+       it, rule 1).
 
     So the followed eigenvalue never exceeds the bound, and never follows a mode
     above the followed group.
@@ -764,7 +766,9 @@ def track(
                     )
                 g = c**2 if group is None else np.asarray(group, float)
                 score = np.bincount(label, weights=g, minlength=n_cl) + weight
-                best = int(np.flatnonzero(ok)[np.argmax(score[ok])])
+                # a mechanism continues the mode only when it holds the most of it
+                cand = ok & ~cl_zero if np.any(ok & ~cl_zero) else ok
+                best = int(np.flatnonzero(cand)[np.argmax(score[cand])])
     sel = label == best
     nc = float(np.linalg.norm(c[sel]))
     if nc == 0.0:
