@@ -11,8 +11,11 @@ alone (its clearance entries floating, stiffness ``k0``; the others in contact):
     \\varepsilon_{ref,j} = \\varepsilon_j \\frac{|\\phi_j(\\mathrm{ref})|}{|\\Delta_j(\\phi_j)|}
 
 with ``theta_j, phi_j`` the mode of the released state that continues the contact mode
-(largest MAC, :func:`jointnet.reduction.ritz.track`) and ``Delta_j`` the relative
-displacement across joint ``j`` in its clearance direction(s). The released states are
+(largest MAC at or below the contact eigenvalue, :func:`jointnet.reduction.ritz.track`)
+and ``Delta_j`` the relative displacement across joint ``j`` in its clearance
+direction(s); when the reference does not move in ``phi_j``, ``eps_ref`` is read in
+the released mode that carries the contact mode's reference motion instead
+(:func:`joint_modes` Notes). The released states are
 solved by Rayleigh-Ritz on ``[Phi, Psi_j]`` (:mod:`jointnet.reduction.basis`), or by
 full re-solves with ``exact=True`` for verification.
 """
@@ -735,22 +738,32 @@ def joint_modes(
     Raises
     ------
     InputError
-        ``mode`` out of range, or no elastic contact mode.
+        ``mode`` out of range, no elastic contact mode, or a reference that moves in
+        the contact mode but in none of a joint's released modes computed.
 
     Notes
     -----
     *Tracking.* The contact mode is ``e_mode`` in the Ritz coordinates; in each released
     state the mode (or cluster of repeated modes) with the largest MAC, computed with the
-    projected mass, continues it, so the same mode is followed when frequencies cross.
+    projected mass, continues it, so the same mode is followed when frequencies cross;
+    never above the contact eigenvalue (interlacing, :func:`jointnet.reduction.ritz.track`:
+    a turned near-degenerate pair keeps the shape with its frequency capped, a mode
+    above the contact pair is never followed).
 
     *Mechanisms.* A release whose state has more zero-frequency modes
     (``theta <= mech_rtol * lambda_contact``) than the contact state sets ``mechanism``;
     if the followed mode is that zero mode, ``floating`` is set and ``f_noncontact = 0``
     (the paper's configuration 1 floats as a rigid rotation). Not an error.
 
-    *eps_ref.* With two translational clearance entries of the same ``eps`` (a pin in a
-    hole) the radial norm of the relative displacement is used; otherwise the most
-    restrictive entry (smallest ``eps_c |phi(ref)| / |Delta_c|``).
+    *eps_ref* ``= eps |psi(ref)| / |Delta(psi)|``, read in the followed shape
+    ``psi = phi_j`` when the reference moves in it; when it does not (the followed mode
+    lives on the other side of the joint: configuration 2 with the reference on the
+    shorter half), in the released mode that carries the largest part of the contact
+    mode's reference displacement, ``|(x_i^T M phi_c) x_i(ref)|`` (docs/joint-modes.md
+    section 4). ``inf`` when the joint does not open in ``psi`` (:data:`OPEN_TOL`). With
+    two translational clearance entries of the same ``eps`` (a pin in a hole) the radial
+    norm of the relative displacement is used; otherwise the most restrictive entry
+    (smallest ``eps_c |psi(ref)| / |Delta_c|``).
 
     *M0 and P* (Eqs. 16-25) come from the contact mode's joint force per unit reference
     amplitude, inertia included. For a joint with a rotational clearance about ``e_k``,

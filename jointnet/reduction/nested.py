@@ -14,7 +14,10 @@ vectors at once,
 
 with the full ``Psi^T K0 Psi`` and ``Psi^T M Psi`` computed once. The mode is followed
 from state to state by MAC (each state against the previous one), so it is the same
-physical mode all along the force law.
+physical mode all along the force law, and at or below the previous state's eigenvalue
+(each state releases more: interlacing, :func:`jointnet.reduction.ritz.track`), so the
+frequencies never rise as joints release; a state whose followed shape has split
+ranks its candidates by their overlap with the contact mode's near-degenerate group.
 
 The states are nested, ``S_1 ⊂ S_2 ⊂ ...``, and with the Ritz vectors ordered state by
 state the basis of state ``s`` is the leading ``d_s`` columns of the largest state's.
