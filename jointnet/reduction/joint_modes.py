@@ -878,7 +878,7 @@ def joint_modes(
     # candidates by the overlap with it when the shape splits (ritz.track).
     grp = contact_group(lam_all, zero_all, mode)
     lam_top = float(np.max(lam_all[grp]))
-    G_c = Xc[:, grp] if exact else None
+    MG_c = np.asarray(system.M @ Xc[:, grp]) if exact else None
     side_rows: list[tuple[sp.csr_matrix, sp.csr_matrix]] = []
     for p, (j, S) in enumerate(zip(jset, entries, strict=True)):
         rel = cs.rel_dof[S]
@@ -888,7 +888,7 @@ def joint_modes(
             K_rel = with_contact(system, mask).K
             theta, X, _ = eig_lowest(K_rel, system.M, n_modes, sig_e)
             c = X.T @ Mq_c / nq_c
-            gw = np.sum((X.T @ (system.M @ G_c)) ** 2, axis=1)
+            gw = np.sum((X.T @ MG_c) ** 2, axis=1)
             tr: Tracked = track(
                 theta, X, c, lam_c, n_zero, mech_rtol, bound=lam_c, top=lam_top, group=gw
             )

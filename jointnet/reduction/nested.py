@@ -277,7 +277,7 @@ def nested_states(
         bound = lam_c
         gc = contact_group(lamx, zc, jm.mode)
         ceiling = top = float(np.max(lamx[gc]))
-        G = Xc[:, gc]
+        MG = np.asarray(system.M @ Xc[:, gc])  # the contact group, times M
         contact = np.ones(cs.k, bool)
         for s in range(1, J + 1):
             contact[jm.entries[order_p[s - 1]]] = False
@@ -286,7 +286,7 @@ def nested_states(
             theta, X, _ = eig_lowest(K, system.M, n_want, sig)
             Mp = system.M @ prev
             c = X.T @ Mp / np.sqrt(prev @ Mp)
-            gw = np.sum((X.T @ (system.M @ G)) ** 2, axis=1)
+            gw = np.sum((X.T @ MG) ** 2, axis=1)
             tr = track(theta, X, c, lam_c, n_zero, mech_rtol, bound=bound, top=top, group=gw)
             # the next state releases more: its followed eigenvalue is at most this one
             gi = _followed_group(theta, tr, lam_c, mech_rtol)

@@ -538,8 +538,8 @@ def warm_lowest(
             theta[:p], X[:, :p], X[:, :p].T @ prev, lam_ref, n_zero_contact, mech_rtol,
             bound=bound, top=top, group=grp,
         )  # fmt: skip
-        top = mech_rtol * lam_ref if tr.floating else tr.theta_mode * (1.0 + 1e-3)
-        k = p if tr.mac <= 0.5 else int(np.count_nonzero(theta[:p] <= top))
+        window = mech_rtol * lam_ref if tr.floating else tr.theta_mode * (1.0 + 1e-3)
+        k = p if tr.mac <= 0.5 else int(np.count_nonzero(theta[:p] <= window))
         kk = min(k + 1, p)
         r = np.linalg.norm(AQ @ S[:, :kk] - X[:, :kk] * theta[:kk], axis=0)
         scale = max(abs(float(theta[max(k, 1) - 1])), lam_ref)
@@ -547,7 +547,7 @@ def warm_lowest(
         # The pair past the window need not converge, only stay out of it: an
         # eigenvalue lies within its residual of its Ritz value (Krylov-Weinstein).
         settled = bool(np.all(r[:k] <= tol)) and (
-            kk == k or float(theta[k] - r[k]) > top * (1.0 + CLUSTER_RTOL)
+            kk == k or float(theta[k] - r[k]) > window * (1.0 + CLUSTER_RTOL)
         )
         if settled:
             return theta[:p], X[:, :p], tr, it
