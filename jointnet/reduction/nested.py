@@ -14,7 +14,10 @@ vectors at once,
 
 with the full ``Psi^T K0 Psi`` and ``Psi^T M Psi`` computed once. The mode is followed
 from state to state by MAC (each state against the previous one), so it is the same
-physical mode all along the force law.
+physical mode all along the force law, and at or below the previous state's eigenvalue
+(each state releases more: interlacing, :func:`jointnet.reduction.ritz.track`), so the
+frequencies never rise as joints release; a state whose followed shape has split
+ranks its candidates by their overlap with the contact mode's near-degenerate group.
 
 The states are nested, ``S_1 ⊂ S_2 ⊂ ...``, and with the Ritz vectors ordered state by
 state the basis of state ``s`` is the leading ``d_s`` columns of the largest state's.
@@ -67,10 +70,12 @@ from jointnet.reduction.joint_modes import (
     REF_TOL,
     JointModes,
     _reference_row,
+    contact_group,
     contact_vector,
     joint_modes,
 )
 from jointnet.reduction.ritz import (
+    group_of,
     lowest_eigh,
     nested_cholesky,
     shift_invert,
@@ -78,10 +83,17 @@ from jointnet.reduction.ritz import (
     warm_lowest,
 )
 
-__all__ = ["NestedStates", "nested_states", "EIGENSOLVERS", "WARM_SHIFT", "WARM_MIN_SIZE"]
+__all__ = [
+    "NestedStates",
+    "nested_states",
+    "EIGENSOLVERS",
+    "WARM_SHIFT",
+    "WARM_MIN_SIZE",
+]
 
 #: ``eigensolver`` choices of :func:`nested_states`.
 EIGENSOLVERS = ("warm", "dense")
+
 #: Shift of the warm solver, ``sigma = -WARM_SHIFT * lambda_contact``: below the zero
 #: modes by far more than rounding (``~eps |A|``), and small enough that the zero modes
 #: still dominate the shift-inverted spectrum.
@@ -129,6 +141,34 @@ class NestedStates:
     floating: np.ndarray
     n_zero: np.ndarray
     exact: bool
+
+
+def _followed_group(theta, tr, lam_c: float, mech_rtol: float) -> np.ndarray:
+    """Indices of the followed mode's group among a state's ascending ``theta``.
+
+    The zero-frequency modes when it floats; else the chain of neighbours within
+    :data:`jointnet.reduction.ritz.PAIR_RTOL` of its eigenvalue.
+    """
+    theta = np.asarray(theta, float)
+    zero = theta <= mech_rtol * lam_c
+    if tr.floating:
+        return np.flatnonzero(zero)
+    i = int(np.argmin(np.abs(theta - tr.theta_mode)))
+    g = group_of(theta, i)
+    return g[~zero[g]]
+
+
+def _next_bounds(theta, gi, tr, ceiling: float) -> tuple[float, float]:
+    """Bound and top (:func:`jointnet.reduction.ritz.track`) for the state after this.
+
+    The bound is this state's followed eigenvalue (as reported, capped or not); the
+    top is its group's highest eigenvalue, never above the contact mode's group
+    (``ceiling``): a turned pair may trade shape up to its partner, no further.
+    """
+    bound = float(tr.theta)
+    if tr.floating or not np.size(gi):
+        return bound, bound
+    return bound, max(bound, min(float(np.max(np.asarray(theta)[gi])), float(ceiling)))
 
 
 def nested_states(
@@ -186,6 +226,7 @@ def nested_states(
     """
     if eigensolver not in EIGENSOLVERS:
         raise ValueError(f"eigensolver must be one of {EIGENSOLVERS}, not {eigensolver!r}")
+
     if not isinstance(jm, JointModes) or jm.basis is None:
         model = jm if isinstance(jm, Model) else jm.system.model
         jm = joint_modes(model, mode, n_base=n_base, sides=False, mech_rtol=mech_rtol)
@@ -232,7 +273,11 @@ def nested_states(
         freq[0] = np.sqrt(lam_c) / (2 * np.pi)
         m0 = normalise(float(t @ q_c))
         mstar[0], kstar[0] = m0, lam_c * m0
-        prev = q_c
+        prev = last = q_c
+        bound = lam_c
+        gc = contact_group(lamx, zc, jm.mode)
+        ceiling = top = float(np.max(lamx[gc]))
+        MG = np.asarray(system.M @ Xc[:, gc])  # the contact group, times M
         contact = np.ones(cs.k, bool)
         for s in range(1, J + 1):
             contact[jm.entries[order_p[s - 1]]] = False
@@ -241,10 +286,18 @@ def nested_states(
             theta, X, _ = eig_lowest(K, system.M, n_want, sig)
             Mp = system.M @ prev
             c = X.T @ Mp / np.sqrt(prev @ Mp)
-            tr = track(theta, X, c, lam_c, n_zero, mech_rtol)
+            gw = np.sum((X.T @ MG) ** 2, axis=1)
+            tr = track(theta, X, c, lam_c, n_zero, mech_rtol, bound=bound, top=top, group=gw)
+            # the next state releases more: its followed eigenvalue is at most this one
+            gi = _followed_group(theta, tr, lam_c, mech_rtol)
+            bound, top = _next_bounds(theta, gi, tr, ceiling)
             zeros[s] = int(np.count_nonzero(theta <= mech_rtol * lam_c))
-            mac_con[s] = float((tr.y @ (system.M @ q_c)) ** 2)
-            mac_prev[s] = tr.mac
+            Mq = system.M @ q_c
+            mac_con[s] = float((tr.y @ Mq) ** 2 / (q_c @ Mq))
+            Ml = system.M @ last
+            mac_prev[s] = float((tr.y @ Ml) ** 2 / (last @ Ml))
+            last = tr.y
+
             mstar[s] = normalise(float(t @ tr.y))
             kstar[s] = tr.theta * mstar[s]
             freq[s] = np.sqrt(tr.theta) / (2 * np.pi)
@@ -275,7 +328,13 @@ def nested_states(
             else None
         )
         rng = np.random.default_rng(0)
-        prev = cz
+        prev = last = cz
+        bound = lam_c
+        grp_c = contact_group(b.lam, b.zero, jm.mode)
+        ceiling = top = float(np.max(b.lam[grp_c]))
+        E = np.zeros((Kv.shape[0], grp_c.size))
+        E[grp_c, np.arange(grp_c.size)] = 1.0
+        G = nb.L.T @ (E[nb.keep] * nb.scale[:, None])  # the contact group's coordinates
         Zp = np.zeros((m, 0))
         ns = 0
         d_full = m
@@ -312,6 +371,9 @@ def nested_states(
                     n_zero,
                     mech_rtol,
                     rng,
+                    bound=bound,
+                    top=top,
+                    prev_group=G[:dk_],
                 )
             if out is not None and np.count_nonzero(out[0] <= mech_rtol * lam_c) <= p - m:
                 theta, Z, tr = out[0], out[1], out[2]
@@ -322,17 +384,21 @@ def nested_states(
                     p = min(dk_, 2 * p)
                     theta, Z = lowest_eigh(A[:dk_, :dk_], p)
                 c = Z.T @ prev[:dk_]
-                tr = track(theta, Z, c, lam_c, n_zero, mech_rtol)
+                gw = np.sum((Z.T @ G[:dk_]) ** 2, axis=1)
+                tr = track(theta, Z, c, lam_c, n_zero, mech_rtol, bound=bound, top=top, group=gw)
             Zp = Z
+            gi = _followed_group(theta, tr, lam_c, mech_rtol)
+            bound, top = _next_bounds(theta, gi, tr, ceiling)
             zeros[s] = int(np.count_nonzero(theta <= mech_rtol * lam_c))
             mac_con[s] = float(tr.y @ cz[:dk_]) ** 2
-            mac_prev[s] = tr.mac
+            mac_prev[s] = float(tr.y @ last[:dk_]) ** 2
+            last = np.zeros(nb.A.shape[0])
+            last[:dk_] = tr.y
             mstar[s] = normalise(float(tz[:dk_] @ tr.y))
             kstar[s] = tr.theta * mstar[s]
             freq[s] = np.sqrt(tr.theta) / (2 * np.pi)
             mech[s], floating[s] = tr.mechanism, tr.floating
-            prev = np.zeros(nb.A.shape[0])
-            prev[:dk_] = tr.y
+            prev = last
     return NestedStates(
         order=read_only(jm.joints[order_p]),
         names=tuple(jm.names[p] for p in order_p),
