@@ -1,0 +1,394 @@
+"""What a sweep computes once, and how one sample's values are applied to it.
+
+:func:`prepare` runs the stages that do not depend on the varied joint parameters once:
+the FE model, its modes and reduced basis and the joint modes with their sides
+(:func:`jointnet.reduction.joint_modes`), the nested release states
+(:func:`jointnet.reduction.nested_states`) and the mode's
+:class:`~jointnet.decay.structure.ModeDecayInput`. :func:`apply_sample` is the one place
+where a sample's values become a decay input:
+
+- **friction ``mu``, restitution ``e``, ``analysis.delta_sl``**: the force law is unchanged;
+  only the affected :class:`~jointnet.decay.structure.JointDecayInput` fields are rebuilt
+  (``dataclasses.replace`` of the friction, gravity and impact mechanisms). The impact
+  mechanism for a new restitution comes from :func:`_impact_for`, kept alone so that the
+  impact law can be swapped there;
+- **clearances**: a joint's ``eps_ref`` scales linearly with its clearance (the contact and
+  noncontact shapes do not change), so the order in which the joints release changes and
+  the nested states are recomputed on the base's reduced basis (no FE assembly, no
+  eigensolve of the full model), cached by release order;
+- **sections and materials**: the FE model is rebuilt from the model file's tables (the mesh
+  is read once) and goes through the reduction (:func:`joint_modes`, Ritz, never a full
+  re-solve per joint), then the joint values are applied to that sample's input.
+
+``analysis.amplitude`` is not part of the decay input: :func:`sample_amplitude` reads it.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+from collections import OrderedDict
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from jointnet.decay.force_law import ForceLaw, force_law
+from jointnet.decay.single import Impact
+from jointnet.decay.structure import (
+    JointDecayInput,
+    ModeDecayInput,
+    decay_input,
+    impact_gradient_ref,
+)
+from jointnet.errors import InputError
+from jointnet.sweep.stepper import Batch, batch_from_inputs
+
+__all__ = ["SweepBase", "prepare", "apply_sample", "apply_batch", "sample_amplitude", "law_from_states"]
+
+#: Release orders whose nested states a base keeps (clearance sweeps), most recent first.
+STATE_CACHE = 64
+
+
+@dataclass
+class SweepBase:
+    """The precomputed stages of one mode, shared by every sample (picklable).
+
+    Attributes
+    ----------
+    mode : int
+    inp : ModeDecayInput
+        The nominal decay input.
+    amplitude : float
+        Nominal initial peak of the reference DOF (m or rad).
+    cycles : int
+    peak_floor : float or None
+    names : tuple of str
+        Joints of ``inp``, in its order.
+    types : tuple of str
+        Each joint's type (the model file's ``[joints.NAME]`` table).
+    jm : JointModes or None
+        The joint modes with their reduced basis (its LU factor dropped: the nested states
+        do not use it), kept when clearances vary.
+    raw : dict or None
+        The model file's TOML data, kept when sections or materials vary; with ``path`` and
+        ``mesh``.
+    """
+
+    mode: int
+    inp: ModeDecayInput
+    amplitude: float
+    cycles: int
+    peak_floor: float | None
+    names: tuple[str, ...]
+    types: tuple[str, ...]
+    jm: Any = None
+    raw: dict | None = None
+    path: Path | None = None
+    mesh: Any = None
+    _states: OrderedDict = field(default_factory=OrderedDict, repr=False)
+
+    def __getstate__(self):
+        d = dict(self.__dict__)
+        d["_states"] = OrderedDict()  # a worker's cache starts empty
+        return d
+
+    @property
+    def index(self) -> dict[str, int]:
+        return {n: j for j, n in enumerate(self.names)}
+
+
+def prepare(
+    model,
+    mode: int | None = None,
+    *,
+    amplitude: float | None = None,
+    cycles: int | None = None,
+    clearance: bool = False,
+    geometry: bool = False,
+    path: str | Path | None = None,
+) -> SweepBase:
+    """Compute the shared stages of a sweep of ``model`` (module notes).
+
+    Parameters
+    ----------
+    model : Model
+    mode : int, optional
+        1-based mode; default the first of ``analysis.decay_modes``.
+    amplitude : float, optional
+        Nominal initial peak (m or rad); default ``analysis.amplitude``.
+    cycles : int, optional
+        Default ``analysis.cycles``.
+    clearance, geometry : bool
+        Keep what clearance and geometry samples need (the basis; the model file).
+    path : str or Path, optional
+        The model file (geometry sweeps); default ``model.source``.
+
+    Returns
+    -------
+    SweepBase
+    """
+    from jointnet.reduction import joint_modes, nested_states
+
+    an = model.analysis
+    mode = int(an.decay_modes[0] if mode is None else mode)
+    amp = an.amplitude if amplitude is None else amplitude
+    if amp is None:
+        raise InputError(
+            "needs the initial peak of the reference DOF",
+            file=str(model.source) if model.source else None,
+            item="analysis.amplitude",
+        )
+    jm = joint_modes(model, mode)
+    ns = nested_states(jm)
+    inp = decay_input(model, jm, mode, states=ns)
+    types = {j.name: j.type for j in model.joints}
+    base = SweepBase(
+        mode=mode,
+        inp=inp,
+        amplitude=float(amp),
+        cycles=int(an.cycles if cycles is None else cycles),
+        peak_floor=an.amplitude_floor,
+        names=inp.names,
+        types=tuple(types[n] for n in inp.names),
+    )
+    if clearance:
+        base.jm = _strip(jm)
+        base._states[tuple(np.asarray(ns.order).tolist())] = ns
+    if geometry:
+        import tomllib
+
+        from jointnet.io.mesh import read_mesh
+        from jointnet.io.model_file import parse_model
+
+        p = Path(path if path is not None else model.source)
+        raw = tomllib.loads(p.read_text(encoding="utf-8"))
+        settings = parse_model(copy.deepcopy(raw), p)
+        base.raw, base.path = raw, p
+        base.mesh = read_mesh(
+            settings.mesh.file,
+            length_scale=settings.mesh.length_scale,
+            tag_field=settings.mesh.tag_field,
+            tag_names=settings.mesh.tags,
+            model_file=str(p),
+        )
+    return base
+
+
+def _strip(jm):
+    """The joint modes without the basis' LU factor (not picklable, unused by the states)."""
+    if jm.basis is None:
+        return jm
+    return dataclasses.replace(jm, basis=dataclasses.replace(jm.basis, lu=None))
+
+
+def law_from_states(ns, m_star_contact: float) -> ForceLaw:
+    """The mode's force law from its nested states, as :func:`decay_input` builds it.
+
+    Segment ``s`` (ascending) has the joints with the largest ``eps_ref`` floating; its
+    slope is ``m*_c (2 pi f_s)^2``.
+    """
+    eps_desc = np.asarray(ns.eps_ref, dtype=float)
+    n_fin = int(np.count_nonzero(np.isfinite(eps_desc)))
+    n_all = eps_desc.size
+    freq = np.asarray(ns.freq_hz, dtype=float)
+    k_seg = m_star_contact * (2.0 * np.pi * freq[n_all - np.arange(n_fin + 1)]) ** 2
+    return force_law(np.sort(eps_desc[np.isfinite(eps_desc)]), k_seg, m_star_contact)
+
+
+def _impact_for(jt: JointDecayInput, restitution: float) -> Impact | None:
+    """The impact mechanism of joint input ``jt`` with restitution ``e`` (-).
+
+    The one place where a sweep builds an impact input: today the same Eq. (28) mechanism
+    with its restitution replaced (its sides, mass ratio and calibration unchanged). The
+    decrement gradient at the joint's clearance is evaluated by
+    :class:`~jointnet.decay.structure.ModeDecayInput` (linear in the clearance).
+    """
+    if jt.impact is None:
+        return None
+    return dataclasses.replace(jt.impact, restitution=float(restitution))
+
+
+def _impact_cref_for(jt: JointDecayInput, restitution: np.ndarray) -> np.ndarray:
+    """``C_ref`` (m/s) of joint input ``jt`` for many restitutions at once (lockstep path).
+
+    The vectorised twin of :func:`_impact_for` (tested equal to what
+    :class:`~jointnet.decay.structure.ModeDecayInput` computes from it): Eq. (28) at the
+    joint's clearance for each ``e``, mapped to the reference coordinate as
+    :func:`jointnet.decay.structure.impact_gradient_ref` does.
+    """
+    e = np.asarray(restitution, dtype=float)
+    imp = jt.impact
+    if imp is None or not np.isfinite(jt.eps_ref) or not jt.impact_share > 0:
+        return np.zeros(e.shape)
+    def grad(eps):
+        return np.asarray(imp.calibration.decrement_gradient(
+            eps, imp.mass_ratio, imp.f_a, imp.f_b, e), dtype=float)  # fmt: skip
+    if jt.impact_psi is None:
+        return jt.impact_share * grad(jt.eps_ref)
+    return np.asarray(impact_gradient_ref(grad(jt.eps), jt.impact_share, jt.impact_psi))
+
+
+def apply_batch(base: SweepBase, values: Mapping[str, np.ndarray], n: int) -> Batch:
+    """Many samples' values applied at once, for samples that keep the base's force law.
+
+    The batch form of :func:`apply_sample` for friction ``mu``, restitution ``e``,
+    ``analysis.delta_sl`` and ``analysis.amplitude`` (``values`` maps the same keys to
+    arrays of length ``n``); its rows equal ``apply_sample``'s inputs (tested).
+    """
+    from jointnet.decay.structure import _small_clearance_c2
+
+    inp = base.inp
+    index = base.index
+    nom = batch_from_inputs([inp], [base.amplitude])
+    J = inp.n_joints
+    c2 = np.repeat(nom.c2, n, axis=0)
+    grav = np.repeat(nom.grav, n, axis=0)
+    cref = np.repeat(nom.cref, n, axis=0)
+    cs = nom.cs
+    if cs is not None:
+        cs = dataclasses.replace(
+            cs, **{k: np.repeat(getattr(cs, k), n, axis=0) for k in cs.__dataclass_fields__
+                   if k not in ("index", "eps_ref")}
+        )  # fmt: skip
+    sc_pos = {int(j): q for q, j in enumerate(nom.sc_index)}
+    cs_pos = {int(j): q for q, j in enumerate(cs.index)} if cs is not None else {}
+    for key, arr in values.items():
+        if not key.startswith("joints."):
+            continue
+        name, _, k = key[7:].rpartition(".")
+        j = index[name]
+        jt = inp.joints[j]
+        arr = np.asarray(arr, dtype=float)
+        if k == "e":
+            cref[:, j] = _impact_cref_for(jt, arr)
+        elif k == "mu":
+            if jt.gravity is not None:
+                gr = jt.gravity
+                grav[:, j] = arr * gr.m * gr.g * gr.d * gr.theta0
+            if j in sc_pos:
+                c2[:, sc_pos[j]] = [
+                    _small_clearance_c2(dataclasses.replace(jt.friction, mu=float(m)))
+                    for m in arr
+                ]
+            elif j in cs_pos:
+                cs.mu[:, cs_pos[j]] = arr
+        else:
+            raise InputError(f"{key} changes the force law: use apply_sample", item=key)
+    xi = np.full(n, inp.xi_sl)
+    if "analysis.delta_sl" in values:
+        xi = 1.0 - (1.0 - np.asarray(values["analysis.delta_sl"], dtype=float)) ** 2
+    amp = np.asarray(values.get("analysis.amplitude", np.full(n, base.amplitude)), dtype=float)
+    del J
+    return Batch(inp.law, nom.eps_ref, nom.sc_index, nom.sc_eps, c2, cs, grav, cref, xi,
+                 amp.reshape(n))  # fmt: skip
+
+
+def sample_amplitude(base: SweepBase, values: Mapping[str, float]) -> float:
+    """The sample's initial peak (m or rad): ``analysis.amplitude`` or the nominal one."""
+    return float(values.get("analysis.amplitude", base.amplitude))
+
+
+def _geometry_base(base: SweepBase, values: Mapping[str, float]) -> SweepBase:
+    """A base for the sample's sections and materials: rebuilt model, then the reduction."""
+    from jointnet.io.load import build_model
+    from jointnet.io.model_file import parse_model
+
+    raw = copy.deepcopy(base.raw)
+    for key, v in values.items():
+        table, _, rest = key.partition(".")
+        if table in ("sections", "materials"):
+            name, _, k = rest.rpartition(".")
+            raw[table][name][k] = float(v)
+            if table == "materials" and k in ("E", "G", "nu"):
+                # the file gives two of E, G, nu: keep the one not varied consistent
+                t = raw[table][name]
+                if "G" in t and "nu" in t:
+                    t.pop("G" if k != "G" else "nu")
+    model = build_model(parse_model(raw, base.path), base.mesh)
+    sub = prepare(model, base.mode, amplitude=base.amplitude, cycles=base.cycles,
+                  clearance=True)  # fmt: skip
+    return sub
+
+
+def _states_for(base: SweepBase, eps_ref_p: np.ndarray):
+    """Nested states of the base's joint modes with the contact points ``eps_ref_p``."""
+    from jointnet.reduction import nested_states
+
+    order = np.asarray(base.jm.joints)[np.argsort(-eps_ref_p, kind="stable")]
+    key = tuple(order.tolist())
+    ns = base._states.get(key)
+    if ns is None:
+        ns = nested_states(dataclasses.replace(base.jm, eps_ref=eps_ref_p))
+        base._states[key] = ns
+        if len(base._states) > STATE_CACHE:
+            base._states.popitem(last=False)
+    else:
+        base._states.move_to_end(key)
+    # the frequencies depend on the order alone; the breakpoints are this sample's
+    return dataclasses.replace(ns, eps_ref=eps_ref_p[np.argsort(-eps_ref_p, kind="stable")])
+
+
+def apply_sample(base: SweepBase, values: Mapping[str, float]) -> ModeDecayInput:
+    """The decay input of one sample: the base's stages with the sample's values applied.
+
+    Parameters
+    ----------
+    base : SweepBase
+    values : mapping of str to float
+        ``joints.JOINT.KEY`` (a joint's name, ``KEY`` in ``mu e clearance``),
+        ``analysis.delta_sl``, ``sections.NAME.KEY``, ``materials.NAME.KEY`` (SI); keys
+        not given keep the base's values (``analysis.amplitude`` is read by
+        :func:`sample_amplitude`).
+
+    Returns
+    -------
+    ModeDecayInput
+        Shares the base's force law (the same object) unless a clearance, section or
+        material varied.
+    """
+    if base.raw is not None and any(k.startswith(("sections.", "materials.")) for k in values):
+        base = _geometry_base(base, values)
+    inp = base.inp
+    per_joint: dict[int, dict[str, float]] = {}
+    index = base.index
+    for key, v in values.items():
+        if key.startswith("joints."):
+            name, _, k = key[7:].rpartition(".")
+            per_joint.setdefault(index[name], {})[k] = float(v)
+    joints = list(inp.joints)
+    new_clearance = False
+    for j, vals in per_joint.items():
+        jt = joints[j]
+        ch: dict[str, Any] = {}
+        if "mu" in vals:
+            if jt.friction is not None:
+                ch["friction"] = dataclasses.replace(jt.friction, mu=vals["mu"])
+            if jt.gravity is not None:
+                ch["gravity"] = dataclasses.replace(jt.gravity, mu=vals["mu"])
+        if "e" in vals and jt.impact is not None:
+            ch["impact"] = _impact_for(jt, vals["e"])
+        if "clearance" in vals and jt.eps > 0:
+            c = vals["clearance"]
+            # eps_ref = eps |phi(ref)| / |Delta|: linear in the joint's own clearance
+            ch["eps"] = c
+            ch["eps_ref"] = jt.eps_ref * (c / jt.eps)
+            new_clearance = True
+        if ch:
+            joints[j] = dataclasses.replace(jt, **ch)
+    law = inp.law
+    if new_clearance:
+        if base.jm is None:
+            raise InputError("clearances vary but the base was prepared without clearance=True",
+                             item="base")  # fmt: skip
+        pos = {n: p for p, n in enumerate(base.jm.names)}
+        eps_ref_p = np.array(base.jm.eps_ref, dtype=float)
+        for j, jt in enumerate(joints):
+            if jt.name in pos:
+                eps_ref_p[pos[jt.name]] = jt.eps_ref
+        ns = _states_for(base, eps_ref_p)
+        law = law_from_states(ns, float(base.jm.m_star_contact))
+    delta_sl = float(values.get("analysis.delta_sl", inp.delta_sl))
+    return ModeDecayInput(law, tuple(joints), delta_sl=delta_sl, mode=inp.mode)

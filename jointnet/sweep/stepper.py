@@ -1,0 +1,449 @@
+r"""Many samples of one mode's decay stepped in lockstep, and the per-sample results.
+
+:func:`step_many` steps samples that share one force law (friction, restitution, damping
+and amplitude samples: the law depends on the clearances and the structure only) together,
+one numpy pass over the samples per cycle. It is
+:func:`jointnet.decay.structure.step_decay` cycle for cycle, with the scalar Python loop
+turned into array operations over the samples still moving:
+
+- period, energy and force of the shared law at every sample's peak (vectorised
+  :mod:`jointnet.decay.force_law`);
+- Eqs. (23)/(25) friction, (37) gravity and the structural loss per sample and joint;
+- the impact drop of Eq. (32) with its per-joint contact fractions ``tau_j`` (the same
+  crossing rule: joints stop adding as the peak falls through their ``eps_ref``);
+- the next peak from ``V(W^i) + D F(\bar W) = (1 - x) V(W)`` by a vectorised safeguarded
+  Newton iteration (the scalar stepper solves the same equation; the roots agree to
+  rounding, tested).
+
+Samples whose inputs use the effective-length closure of Eq. (21) (``k_alpha``) or whose
+laws differ go through :func:`step_decay` one by one (:func:`metrics_from_decay`); both
+paths return the same :class:`Metrics` fields.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from jointnet.decay.force_law import force, peak_for_energy, period, potential_energy
+from jointnet.decay.structure import (
+    Decay,
+    ModeDecayInput,
+    _constricted_loss,
+    _ConstrictedGroup,
+    step_decay,
+)
+
+__all__ = ["Metrics", "Batch", "batch_from_inputs", "step_many", "metrics_from_decay", "lockstep_ok", "STOP_REASONS"]
+
+STOP_REASONS = ("ended", "cycles", "peak_floor", "no_loss", "max_cycles")
+_NEWTON_MAX = 60
+
+
+@dataclass
+class Metrics:
+    """Per-sample results (one entry per sample; ``[s, j]`` arrays per sample and joint).
+
+    Attributes
+    ----------
+    peak0, t50, t10, f_first, f_last, t_end, peak_end : ndarray (n,)
+        m, s, s, Hz, Hz, s, m.
+    n_cycles : ndarray of int (n,)
+    stop : ndarray of int (n,)
+        Index into :data:`STOP_REASONS`.
+    energy : ndarray (n, 4)
+        Energy dissipated by friction, impact, gravity and structural damping (J).
+    eps_ref, switch_t : ndarray (n, J)
+        Contact points (m) and when each joint stops making contact (s, nan: never in
+        contact or still in contact at the end).
+    e_friction, e_impact, e_gravity : ndarray (n, J)
+        Energy each joint dissipated (J).
+    envelope : ndarray (n, G)
+        ``W(t) / W0`` on the sweep's time grid (nan after a cycle-limited end).
+    """
+
+    peak0: np.ndarray
+    t50: np.ndarray
+    t10: np.ndarray
+    f_first: np.ndarray
+    f_last: np.ndarray
+    t_end: np.ndarray
+    peak_end: np.ndarray
+    n_cycles: np.ndarray
+    stop: np.ndarray
+    energy: np.ndarray
+    eps_ref: np.ndarray
+    switch_t: np.ndarray
+    e_friction: np.ndarray
+    e_impact: np.ndarray
+    e_gravity: np.ndarray
+    envelope: np.ndarray
+
+    @staticmethod
+    def concat(parts: list[Metrics]) -> Metrics:
+        return Metrics(
+            **{
+                f: np.concatenate([getattr(p, f) for p in parts])
+                for f in Metrics.__dataclass_fields__
+            }
+        )
+
+
+def lockstep_ok(inps: list[ModeDecayInput]) -> bool:
+    """The inputs can be stepped together: one law object, no Eq. (21) closures."""
+    first = inps[0]
+    return all(
+        i.law is first.law and i._solved[0].size == 0 and np.array_equal(i.eps_ref, first.eps_ref)
+        for i in inps
+    )
+
+
+def _slope(law, x):
+    return law.stiffness[np.searchsorted(law.breakpoints, x, side="left")]
+
+
+def _dead(law) -> float:
+    fb = law.force_at_breakpoints
+    zero = np.flatnonzero(fb == 0.0)
+    return float(law.breakpoints[zero[-1]]) if zero.size else 0.0
+
+
+def _next_peaks(law, dead, w, v, fw, x, dsum):
+    """Vectorised ``V(w2) + dsum F((w + w2)/2) = (1 - x) V(w)`` (see step_decay's _next_peak)."""
+    target = (1.0 - x) * v
+    w2 = np.full(w.size, dead)
+    fbar = np.zeros(w.size)
+    plain = dsum == 0.0
+    ok = plain & (target > 0.0)
+    if ok.any():
+        w2[ok] = peak_for_energy(law, target[ok])
+    imp = np.flatnonzero(~plain)
+    if imp.size:
+        wi, ti, di = w[imp], target[imp], dsum[imp]
+        f_dead = np.atleast_1d(force(law, 0.5 * (wi + dead)))
+        gone = ti - di * f_dead <= 0.0
+        fbar[imp[gone]] = f_dead[gone]
+        live = np.flatnonzero(~gone)
+        if live.size:
+            wi, ti, di = wi[live], ti[live], di[live]
+            e0 = ti - di * np.atleast_1d(force(law, wi))
+            lo = np.full(wi.size, dead)
+            pos = e0 > 0.0
+            if pos.any():
+                lo[pos] = np.maximum(dead, peak_for_energy(law, e0[pos]))
+            hi = wi.copy()
+            cur = lo.copy()
+            todo = np.arange(wi.size)
+            for _ in range(_NEWTON_MAX):
+                if not todo.size:
+                    break
+                c, ww, dd, tt = cur[todo], wi[todo], di[todo], ti[todo]
+                mid = 0.5 * (ww + c)
+                g = (
+                    np.atleast_1d(potential_energy(law, c))
+                    + dd * np.atleast_1d(force(law, mid))
+                    - tt
+                )
+                lo_t = np.where(g < 0.0, c, lo[todo])
+                hi_t = np.where(g > 0.0, c, hi[todo])
+                lo[todo], hi[todo] = lo_t, hi_t
+                slope = np.atleast_1d(force(law, c)) + 0.5 * dd * _slope(law, mid)
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    wn = np.where(slope > 0.0, c - g / slope, np.inf)
+                wn = np.where((lo_t <= wn) & (wn <= hi_t), wn, 0.5 * (lo_t + hi_t))
+                done = (g == 0.0) | (np.abs(wn - c) <= 4e-16 * ww)
+                cur[todo] = np.where(g == 0.0, c, wn)
+                todo = todo[~done]
+            w2[imp[live]] = cur
+            fbar[imp[live]] = np.atleast_1d(force(law, 0.5 * (wi + cur)))
+    return w2, fbar
+
+
+@dataclass
+class Batch:
+    """Samples that share one force law, as arrays (one row per sample).
+
+    ``c2`` (n, J_sc) Eq. (25) loss per overshoot squared (J/m^2); ``cs`` the constricted
+    group with per-sample rows (or None); ``grav`` (n, J) Eq. (37) loss per cycle in
+    contact (J); ``cref`` (n, J) impact decrement gradient in the reference coordinate
+    (m/s); ``xi_sl`` (n,); ``peak0`` (n,) initial peaks (m).
+    """
+
+    law: object
+    eps_ref: np.ndarray
+    sc_index: np.ndarray
+    sc_eps: np.ndarray
+    c2: np.ndarray
+    cs: _ConstrictedGroup | None
+    grav: np.ndarray
+    cref: np.ndarray
+    xi_sl: np.ndarray
+    peak0: np.ndarray
+
+    @property
+    def n(self) -> int:
+        return int(self.peak0.size)
+
+
+def batch_from_inputs(inps: list[ModeDecayInput], peak0) -> Batch:
+    """A :class:`Batch` from decay inputs that pass :func:`lockstep_ok`."""
+    n = len(inps)
+    first = inps[0]
+    J = first.n_joints
+    cs0 = first._cs
+    cs = None
+    if cs0.index.size:
+        cs = _ConstrictedGroup(
+            **{
+                k: (getattr(cs0, k) if k in ("index", "eps_ref")
+                    else np.array([getattr(i._cs, k) for i in inps]))
+                for k in cs0.__dataclass_fields__
+            }
+        )  # fmt: skip
+    return Batch(
+        law=first.law,
+        eps_ref=np.asarray(first.eps_ref, dtype=float),
+        sc_index=first._sc.index,
+        sc_eps=first._sc.eps_ref,
+        c2=np.array([i._sc.c2 for i in inps]).reshape(n, first._sc.index.size),
+        cs=cs,
+        grav=np.array([i.gravity_loss_j for i in inps]).reshape(n, J),
+        cref=np.array([i.impact_gradient_ref for i in inps]).reshape(n, J),
+        xi_sl=np.array([i.xi_sl for i in inps], dtype=float),
+        peak0=np.asarray(peak0, dtype=float).reshape(n),
+    )
+
+
+def step_many(batch: Batch, *, cycles: int, peak_floor: float | None, grid: np.ndarray) -> Metrics:
+    """Step samples sharing one force law in lockstep (module notes); see :class:`Metrics`.
+
+    Parameters
+    ----------
+    batch : Batch
+    cycles : int
+    peak_floor : float or None
+    grid : ndarray (G,)
+        Times of the envelope (s).
+    """
+    n = batch.n
+    law = batch.law
+    eref = batch.eps_ref
+    J = eref.size
+    dead = _dead(law)
+    w_floor = -math.inf if peak_floor is None else float(peak_floor)
+    sc_idx, sc_eps, c2 = batch.sc_index, batch.sc_eps, batch.c2
+    cs = batch.cs
+    cs_idx = cs.index if cs is not None else np.zeros(0, dtype=int)
+    grav = batch.grav
+    g_idx = np.flatnonzero(np.any(grav > 0, axis=0))
+    cref = batch.cref
+    im_idx = np.flatnonzero(np.any(cref > 0, axis=0))
+    im_idx = im_idx[np.argsort(eref[im_idx], kind="stable")]
+    im_eps = eref[im_idx]
+    im_c = cref[:, im_idx]
+    im_cum = np.concatenate([np.zeros((n, 1)), np.cumsum(im_c, axis=1)], axis=1)
+    xi_sl = batch.xi_sl
+    peak0 = batch.peak0
+
+    w = np.asarray(peak0, dtype=float).copy()
+    w0 = w.copy()
+    t = np.zeros(n)
+    e_fr_j = np.zeros((n, J))
+    e_gr_j = np.zeros((n, J))
+    energy = np.zeros((n, 4))
+    stop = np.full(n, STOP_REASONS.index("max_cycles"))
+    n_cyc = np.zeros(n, dtype=int)
+    f_first = np.full(n, np.nan)
+    f_last = np.full(n, np.nan)
+    hist_a: list[np.ndarray] = []
+    hist_t: list[np.ndarray] = []
+    hist_w: list[np.ndarray] = []
+    hist_g: list[np.ndarray] = []
+    cross: list[tuple[np.ndarray, np.ndarray, int, np.ndarray]] = []
+    act = np.arange(n)
+    max_cycles = min(int(cycles), 1_000_000)
+    for i in range(max_cycles):
+        if not act.size:
+            break
+        # all samples moving (the usual case): slices are views, no gathers
+        sel = slice(None) if act.size == n else act
+        wa = w[sel]
+        fw = np.atleast_1d(force(law, wa))
+        v = np.atleast_1d(potential_energy(law, wa))
+        f = 1.0 / np.atleast_1d(period(law, wa))
+        t[sel] += 1.0 / f
+        e_fr = np.zeros(act.size)
+        if sc_idx.size:
+            a = np.maximum(wa[:, None] - sc_eps[None, :], 0.0)
+            efl = c2[sel] * (a * a)
+            e_fr += efl.sum(axis=1)
+            e_fr_j[act[:, None], sc_idx[None, :]] += 4.0 * efl
+        if cs_idx.size:
+            sub = _ConstrictedGroup(
+                **{k: (getattr(cs, k) if k in ("index", "eps_ref") else getattr(cs, k)[sel])
+                   for k in cs.__dataclass_fields__}
+            )  # fmt: skip
+            efl = _constricted_loss(wa[:, None] - cs.eps_ref[None, :], sub)
+            e_fr += efl.sum(axis=1)
+            e_fr_j[act[:, None], cs_idx[None, :]] += 4.0 * efl
+        e_g = np.zeros(act.size)
+        if g_idx.size:
+            cg = (wa[:, None] > eref[None, g_idx]) * grav[sel][:, g_idx]
+            e_g = cg.sum(axis=1)
+            e_gr_j[act[:, None], g_idx[None, :]] += 4.0 * cg
+        x = 4.0 * (e_fr + e_g) / v + xi_sl[sel]
+        dsum = np.zeros(act.size)
+        stop_at = np.full(act.size, -1.0)
+        if im_idx.size:
+            k = np.searchsorted(im_eps, wa, side="left")
+            w_cur = wa.copy()
+            used = np.zeros(act.size)
+            live = k > 0
+            cum = im_cum[sel]
+            while live.any():
+                ii = np.flatnonzero(live)
+                kk = k[ii]
+                rate = cum[ii, kk] / f[ii]
+                e = im_eps[kk - 1]
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    need = (w_cur[ii] - e) / rate
+                done = used[ii] + need >= 1.0
+                d_i = ii[done]
+                w_cur[d_i] -= rate[done] * (1.0 - used[d_i])
+                live[d_i] = False
+                n_i, e_n = ii[~done], e[~done]
+                used[n_i] += need[~done]
+                w_cur[n_i] = e_n
+                stop_at[n_i] = e_n
+                k[n_i] -= 1
+                # joint k of sample n_i was in contact for the fraction used of cycle i
+                cross.append((act[n_i], k[n_i].copy(), i, used[n_i].copy()))
+                live[n_i] = k[n_i] > 0
+            dsum = wa - w_cur
+        w2, fbar = _next_peaks(law, dead, wa, v, fw, x, dsum)
+        w2 = np.minimum(w2, wa)
+        snap = (w2 - stop_at > 0.0) & (w2 - stop_at <= 8.0 * np.spacing(np.abs(stop_at)))
+        w2 = np.where(snap, stop_at, w2)
+        w2 = np.where(w2 - dead <= 8.0 * np.spacing(wa), dead, w2)
+        energy[sel, 0] += 4.0 * e_fr
+        energy[sel, 1] += fbar * dsum
+        energy[sel, 2] += 4.0 * e_g
+        energy[sel, 3] += xi_sl[sel] * v
+        if i == 0:
+            f_first[sel] = f
+        f_last[sel] = f
+        n_cyc[sel] += 1
+        hist_a.append(act)
+        hist_t.append(t[sel].copy())
+        hist_w.append(w2)
+        hist_g.append(fbar / f)
+        w[sel] = w2
+        v2 = np.atleast_1d(potential_energy(law, w2))
+        ended = (w2 <= dead) & (v2 <= 0.0)
+        reason = np.full(act.size, -1)
+        reason[(x == 0.0) & (dsum == 0.0)] = STOP_REASONS.index("no_loss")
+        reason[w2 <= w_floor] = STOP_REASONS.index("peak_floor")
+        if i + 1 == cycles:
+            reason[:] = STOP_REASONS.index("cycles")
+        reason[ended] = STOP_REASONS.index("ended")
+        out = reason >= 0
+        stop[act[out]] = reason[out]
+        act = act[~out]
+
+    # histories per sample: (cycles, n) with nan where a sample had stopped
+    nc = len(hist_a)
+    T = np.full((nc, n), np.nan)
+    W = np.full((nc, n), np.nan)
+    G = np.zeros((nc, n))
+    for c, (a_, t_, w_, g_) in enumerate(zip(hist_a, hist_t, hist_w, hist_g, strict=True)):
+        T[c, a_], W[c, a_], G[c, a_] = t_, w_, g_
+    # Impact energy of joint j: C_j sum_i tau_ij F(W_bar_i)/f_i over its cycles in contact
+    # (the leading cycles: peaks fall), with tau < 1 in the cycle where the drop crosses it.
+    e_im_j = np.zeros((n, J))
+    if im_idx.size:
+        e_s = np.zeros((n, im_idx.size))
+        cg = np.vstack([np.zeros((1, n)), np.cumsum(G, axis=0)])
+        ws = np.vstack([w0[None, :], W[:-1]]) if nc else np.zeros((0, n))
+        for s_ in range(n):
+            m = int(n_cyc[s_])
+            n_in = np.searchsorted(-ws[:m, s_], -im_eps, side="left")
+            e_s[s_] = cg[n_in, s_]
+        for smp, kk, cyc, used in cross:
+            e_s[smp, kk] -= (1.0 - used) * G[cyc, smp]
+        e_im_j[:, im_idx] = e_s * im_c
+    return _finish(w0, T, W, n_cyc, stop, f_first, f_last, energy, eref, e_fr_j, e_im_j,
+                   e_gr_j, grid)  # fmt: skip
+
+
+def _finish(w0, T, W, n_cyc, stop, f_first, f_last, energy, eref, e_fr_j, e_im_j, e_gr_j,
+            grid) -> Metrics:  # fmt: skip
+    n = w0.size
+    J = eref.size
+    t50 = np.full(n, np.nan)
+    t10 = np.full(n, np.nan)
+    switch = np.full((n, J), np.nan)
+    env = np.full((n, grid.size), np.nan)
+    t_end = np.zeros(n)
+    p_end = w0.copy()
+    for s in range(n):
+        m = int(n_cyc[s])
+        ts = np.concatenate(([0.0], T[:m, s]))
+        ys = np.concatenate(([w0[s]], W[:m, s]))
+        t_end[s], p_end[s] = ts[-1], ys[-1]
+        for frac, out in ((0.5, t50), (0.1, t10)):
+            target = frac * w0[s]
+            hit = np.flatnonzero(ys <= target)
+            if hit.size:
+                j = int(hit[0])
+                out[s] = 0.0 if j == 0 else (
+                    ts[j - 1] + (ts[j] - ts[j - 1]) * (ys[j - 1] - target) / (ys[j - 1] - ys[j])
+                )  # fmt: skip
+        if m:
+            we = ys[1:]
+            first = np.searchsorted(-we, -eref, side="left")
+            hit = (eref < w0[s]) & (first < m)
+            i = first[hit]
+            t0 = ts[i]
+            frac = (ys[i] - eref[hit]) / (ys[i] - ys[i + 1])
+            switch[s, hit] = t0 + (ts[i + 1] - t0) * frac
+        right = np.nan if STOP_REASONS[stop[s]] in ("cycles", "max_cycles") else ys[-1] / w0[s]
+        env[s] = np.interp(grid, ts, ys / w0[s], right=right)
+    return Metrics(
+        peak0=w0, t50=t50, t10=t10, f_first=f_first, f_last=f_last, t_end=t_end,
+        peak_end=p_end, n_cycles=n_cyc, stop=stop, energy=energy,
+        eps_ref=np.broadcast_to(eref, (n, J)).copy(), switch_t=switch,
+        e_friction=e_fr_j, e_impact=e_im_j, e_gravity=e_gr_j, envelope=env,
+    )  # fmt: skip
+
+
+def metrics_from_decay(decay: Decay, inp: ModeDecayInput, grid: np.ndarray) -> Metrics:
+    """The :class:`Metrics` of one :func:`step_decay` result (the one-by-one path)."""
+    v = np.asarray(potential_energy(inp.law, decay.peak_start), dtype=float).reshape(-1)
+    mech = decay.xi_mechanism
+    energy = np.array([[float(np.sum(mech[k] * v)) for k in
+                        ("friction", "impact", "gravity", "structural")]])  # fmt: skip
+    reason = decay.stop_reason if decay.stop_reason in STOP_REASONS else "max_cycles"
+    nc = decay.n_cycles
+    ej = decay.energy_joint
+    return _finish(
+        np.array([decay.peak0]), np.asarray(decay.t_s)[:, None], np.asarray(decay.peak_m)[:, None],
+        np.array([nc]), np.array([STOP_REASONS.index(reason)]),
+        np.array([decay.freq_hz[0] if nc else np.nan]),
+        np.array([decay.freq_hz[-1] if nc else np.nan]), energy,
+        np.asarray(inp.eps_ref, dtype=float), np.asarray(ej["friction"])[None, :],
+        np.asarray(ej["impact"])[None, :], np.asarray(ej["gravity"])[None, :], grid,
+    )  # fmt: skip
+
+
+def step_each(inps, peak0, *, cycles, peak_floor, grid) -> Metrics:
+    """Samples one by one through :func:`step_decay`."""
+    return Metrics.concat(
+        [
+            metrics_from_decay(
+                step_decay(inp, float(p), cycles=int(cycles), peak_floor=peak_floor), inp, grid
+            )
+            for inp, p in zip(inps, peak0, strict=True)
+        ]
+    )
