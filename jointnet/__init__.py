@@ -26,6 +26,10 @@ def __getattr__(name: str):
         from jointnet.decay.structure import predict_decay
 
         return predict_decay
+    if name == "sweep":
+        from jointnet.sweep.run import sweep
+
+        return sweep
     if name == "simulate":
         from jointnet.sim.structure import simulate
 

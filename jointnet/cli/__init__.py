@@ -31,6 +31,7 @@ COMMANDS: dict[str, str] = {
     "decay-single": "decay_single",
     "calibrate-impact": "calibrate_impact",
     "example": "example",
+    "sweep": "sweep",
 }
 
 

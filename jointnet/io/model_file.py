@@ -38,6 +38,7 @@ __all__ = [
     "MassSpec",
     "AnalysisSpec",
     "ModelSettings",
+    "SweepSpec",
     "read_model_file",
     "parse_model",
 ]
@@ -72,7 +73,10 @@ LENGTH_KEYS: dict[tuple[str, str], int] = {
     # translation reference are lengths too (handled where the DOF is known).
 }
 
-_TOP_KEYS = ("title", "mesh", "materials", "sections", "supports", "masses", "joints", "analysis")
+_TOP_KEYS = (
+    "title", "mesh", "materials", "sections", "supports", "masses", "joints", "analysis", "sweep",
+)  # fmt: skip
+_SWEEP_KEYS = ("n", "seed", "sampler", "draw", "vary")
 _MESH_KEYS = ("file", "length_unit", "tag_field", "tags")
 _MATERIAL_KEYS = ("E", "nu", "G", "rho")
 _SHAPE_KEYS = {
@@ -227,6 +231,30 @@ class ModelSettings:
     joint_types: dict[str, JointType]
     joint_split: dict[str, str]
     analysis: AnalysisSpec
+    sweep: SweepSpec | None = None
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """``[sweep]``: a tolerance sweep's settings (``docs/sweep.md``), checked for type here;
+    the variations' paths and distributions are checked by :mod:`jointnet.sweep.spec`.
+
+    Attributes
+    ----------
+    n : int or None
+    seed : int or None
+    sampler : str or None
+    draw : str or None
+        ``"per-joint"`` or ``"per-type"``.
+    vary : tuple of (str, str)
+        ``(path, distribution)`` pairs, in file order.
+    """
+
+    n: int | None = None
+    seed: int | None = None
+    sampler: str | None = None
+    draw: str | None = None
+    vary: tuple[tuple[str, str], ...] = ()
 
 
 class _Ctx:
@@ -446,6 +474,7 @@ def parse_model(data: dict[str, Any], path: str | Path) -> ModelSettings:
     masses = _parse_masses(ctx, ctx.table(data.get("masses", {}), "masses"))
     joint_types, split = _parse_joints(ctx, ctx.table(data.get("joints", {}), "joints"), scale)
     analysis = _parse_analysis(ctx, analysis_table, path, scale)
+    sweep = _parse_sweep(ctx, ctx.table(data["sweep"], "sweep")) if "sweep" in data else None
     return ModelSettings(
         path=path,
         title=title,
@@ -457,7 +486,30 @@ def parse_model(data: dict[str, Any], path: str | Path) -> ModelSettings:
         joint_types=joint_types,
         joint_split=split,
         analysis=analysis,
+        sweep=sweep,
     )
+
+
+def _parse_sweep(ctx: _Ctx, t: dict[str, Any]) -> SweepSpec:
+    ctx.check_keys(t, _SWEEP_KEYS, "sweep")
+    n = ctx.integer(t, "n", "sweep", default=None, min_value=1) if "n" in t else None
+    seed = ctx.integer(t, "seed", "sweep", default=None, min_value=0) if "seed" in t else None
+    sampler = ctx.string(t, "sampler", "sweep", default=None) if "sampler" in t else None
+    if sampler is not None and sampler not in ("sobol", "lhs", "random"):
+        raise ctx.error("sweep.sampler", f"must be sobol, lhs or random, got {sampler!r}")
+    draw = ctx.string(t, "draw", "sweep", default=None) if "draw" in t else None
+    if draw is not None and draw not in ("per-joint", "per-type"):
+        raise ctx.error("sweep.draw", f"must be per-joint or per-type, got {draw!r}")
+    vary = ctx.table(t.get("vary", {}), "sweep.vary")
+    pairs = []
+    for key, val in vary.items():
+        if isinstance(val, list):
+            val = "[" + ", ".join(repr(v) for v in val) + "]"
+        if not isinstance(val, str):
+            raise ctx.error(f"sweep.vary.{key}", f"must be a distribution string or a list, "
+                            f"got {_typename(val)}")  # fmt: skip
+        pairs.append((str(key), val))
+    return SweepSpec(n=n, seed=seed, sampler=sampler, draw=draw, vary=tuple(pairs))
 
 
 def _parse_mesh(ctx: _Ctx, t: dict[str, Any], path: Path) -> MeshSettings:
