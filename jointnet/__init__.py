@@ -27,7 +27,7 @@ def __getattr__(name: str):
 
         return predict_decay
     if name == "sweep":
-        from jointnet.sweep.run import sweep
+        from jointnet.sweeps.run import sweep
 
         return sweep
     if name == "simulate":

@@ -63,7 +63,7 @@ def run(args: argparse.Namespace) -> int:
     from jointnet.cli import emit_json
     from jointnet.io import load
     from jointnet.io.model_file import read_model_file
-    from jointnet.sweep.spec import parse_variation, variation
+    from jointnet.sweeps.spec import parse_variation, variation
 
     if not Path(args.model).is_file():
         raise InputError("no such file", file=str(args.model))
@@ -82,8 +82,8 @@ def run(args: argparse.Namespace) -> int:
         raise InputError("exists and is not a folder", item=f"-o {out}")
     model = load(args.model)
     from jointnet.report.sweep_plots import write_plots
-    from jointnet.sweep.run import sweep
-    from jointnet.sweep.tables import write_tables
+    from jointnet.sweeps.run import sweep
+    from jointnet.sweeps.tables import write_tables
 
     bar = None
     if not args.no_progress and not args.json:

@@ -237,7 +237,7 @@ class ModelSettings:
 @dataclass(frozen=True)
 class SweepSpec:
     """``[sweep]``: a tolerance sweep's settings (``docs/sweep.md``), checked for type here;
-    the variations' paths and distributions are checked by :mod:`jointnet.sweep.spec`.
+    the variations' paths and distributions are checked by :mod:`jointnet.sweeps.spec`.
 
     Attributes
     ----------

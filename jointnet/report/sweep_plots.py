@@ -1,4 +1,4 @@
-"""Plots of a sweep (:func:`jointnet.sweep.sweep`) on ``matplotlib.figure.Figure`` objects.
+"""Plots of a sweep (:func:`jointnet.sweeps.sweep`) on ``matplotlib.figure.Figure`` objects.
 
 No pyplot state and no backend change: each function builds a Figure and writes it
 atomically (``docs/sweep.md`` shows and explains each).

@@ -16,9 +16,9 @@ from typing import Any
 import numpy as np
 
 from jointnet.errors import InputError
-from jointnet.sweep.base import SweepBase, apply_batch, apply_sample, prepare, sample_amplitude
-from jointnet.sweep.spec import RANGES, Variation, match_names, parse_variation
-from jointnet.sweep.stepper import (
+from jointnet.sweeps.base import SweepBase, apply_batch, apply_sample, prepare, sample_amplitude
+from jointnet.sweeps.spec import RANGES, Variation, match_names, parse_variation
+from jointnet.sweeps.stepper import (
     Metrics,
     lockstep_ok,
     metrics_from_decay,
@@ -255,7 +255,7 @@ def sweep(
     ----------
     model : Model
     variations : sequence of str or Variation
-        ``PATH=DISTRIBUTION`` (:mod:`jointnet.sweep.spec`).
+        ``PATH=DISTRIBUTION`` (:mod:`jointnet.sweeps.spec`).
     n : int
         Samples, > 0.
     seed : int
@@ -301,7 +301,7 @@ def sweep(
             parts[c] = fut.result()
             if progress:
                 progress(chunks[c][1] - chunks[c][0])
-    from jointnet.sweep.tables import tables
+    from jointnet.sweeps.tables import tables
 
     met = Metrics.concat([p for p in parts if p is not None])
     samples, joints, summ = tables(base, dsg, met, model)

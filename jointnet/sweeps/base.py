@@ -44,7 +44,7 @@ from jointnet.decay.structure import (
     impact_gradient_ref,
 )
 from jointnet.errors import InputError
-from jointnet.sweep.stepper import Batch, batch_from_inputs
+from jointnet.sweeps.stepper import Batch, batch_from_inputs
 
 __all__ = ["SweepBase", "prepare", "apply_sample", "apply_batch", "sample_amplitude", "law_from_states"]
 

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from jointnet.sweep.stepper import STOP_REASONS
+from jointnet.sweeps.stepper import STOP_REASONS
 
 __all__ = ["tables", "QUANTILES", "write_tables"]
 

@@ -1,0 +1,164 @@
+"""Tolerance sweeps: specs, the lockstep stepper against step_decay, serial vs Dask, CLI."""
+
+import json
+import runpy
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import jointnet
+from jointnet.cli import main
+from jointnet.errors import InputError
+from jointnet.examples_data import write_example
+from jointnet.sweeps import apply_batch, apply_sample, prepare
+from jointnet.sweeps.base import law_from_states
+from jointnet.sweeps.run import design, sweep
+from jointnet.sweeps.spec import parse_distribution, parse_variation
+from jointnet.sweeps.stepper import batch_from_inputs, step_each, step_many
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def mast(tmp_path_factory):
+    d = tmp_path_factory.mktemp("mast")
+    path = write_example("mast", d)["model"]
+    model = jointnet.load(path)
+    return path, model, prepare(model, clearance=True)
+
+
+def test_distributions_ppf():
+    u = np.linspace(0, 0.999, 7)
+    assert np.all(np.diff(parse_distribution("uniform(1, 2)").ppf(u)) > 0)
+    vals = parse_distribution("[1e-3, 3e-3, 5e-3]").ppf(u)
+    assert set(vals.tolist()) == {1e-3, 3e-3, 5e-3}
+    x = parse_distribution("normal(0.2, 0.05)").ppf(np.array([1e-9, 0.5]), 0.0, np.inf)
+    assert x[0] >= 0.0  # truncated to mu's range
+    # the truncation at 0 moves the median by sd * 2.5 Phi(-4) / phi(0) ~ 4e-6 (relative 2e-5)
+    assert x[1] == pytest.approx(0.2, rel=1e-4)
+
+
+@pytest.mark.parametrize(
+    "text, words",
+    [
+        ("joints.*.mu=uniform(-0.1, 0.3)", "outside the range"),
+        ("joints.*.clearance=normal(1e-5, 1e-5)", "outside the range"),
+        ("joints.*.mue=uniform(0.1, 0.3)", "did you mean 'joints.*.mu'"),
+        ("analysis.amplitud=[1e-3]", "did you mean 'analysis.amplitude'"),
+        ("joints.*.e=unifrom(0, 1)", "did you mean 'uniform'"),
+        ("joints.*.e=uniform(0.5, 0.1)", "lo < hi"),
+        ("joints.*.e", "PATH=DISTRIBUTION"),
+    ],
+)
+def test_bad_specs_one_line(text, words):
+    with pytest.raises(InputError) as exc:
+        parse_variation(text)
+    assert words in str(exc.value) and "\n" not in str(exc.value)
+
+
+def test_unknown_joint_and_bad_n(mast):
+    _, model, _ = mast
+    with pytest.raises(InputError, match="did you mean"):
+        design(model, ["joints.kne_b0_c0.e=uniform(0, 1)"], 4)
+    with pytest.raises(InputError, match="positive integer"):
+        design(model, ["joints.*.e=uniform(0, 1)"], 0)
+
+
+def test_design_reproducible_and_per_type(mast):
+    _, model, _ = mast
+    a = design(model, ["joints.knee.e=uniform(0, 1)"], 16, seed=3)
+    b = design(model, ["joints.knee.e=uniform(0, 1)"], 16, seed=3)
+    np.testing.assert_array_equal(a.values, b.values)  # same seed, same draws (no arithmetic)
+    assert a.values.shape == (16, 24)  # 24 knee joints, one draw each
+    t = design(model, ["joints.*.e=uniform(0, 1)"], 16, seed=3, per="type")
+    assert len(t.columns) == len(model.joint_types)
+
+
+def test_apply_batch_matches_apply_sample_and_lockstep_matches_step_decay(mast):
+    _, model, base = mast
+    rng = np.random.default_rng(0)
+    n = 6
+    cols = {f"joints.{nm}.e": rng.uniform(0, 0.6, n) for nm in base.names}
+    cols["analysis.amplitude"] = rng.choice([2e-3, 5e-3], n)
+    cols["analysis.delta_sl"] = rng.uniform(0.0, 0.02, n)
+    batch = apply_batch(base, cols, n)
+    inps = [apply_sample(base, {k: float(v[i]) for k, v in cols.items()}) for i in range(n)]
+    ref = batch_from_inputs(inps, cols["analysis.amplitude"])
+    # the same Eq. (28) evaluated through the vectorised twin: rounding only (1e-12)
+    np.testing.assert_allclose(batch.cref, ref.cref, rtol=1e-12, atol=0)
+    np.testing.assert_allclose(batch.xi_sl, ref.xi_sl, rtol=1e-12, atol=0)
+    grid = np.linspace(0, 0.5, 20)
+    a = step_many(batch, cycles=300, peak_floor=None, grid=grid)
+    b = step_each(inps, cols["analysis.amplitude"], cycles=300, peak_floor=None, grid=grid)
+    # the lockstep and the scalar stepper solve the same equations in a different order
+    # (vectorised Newton vs quadratic, sums in another order): measured agreement 1e-13,
+    # 1e-9 leaves room for another BLAS / CPU
+    for f in ("t50", "t10", "f_first", "f_last", "peak_end", "switch_t", "e_impact", "energy",
+              "envelope"):  # fmt: skip
+        np.testing.assert_allclose(getattr(a, f), getattr(b, f), rtol=1e-9, atol=1e-18,
+                                   equal_nan=True, err_msg=f)  # fmt: skip
+    np.testing.assert_array_equal(a.n_cycles, b.n_cycles)
+
+
+def test_clearance_sample_law_matches_decay_input(mast):
+    _, model, base = mast
+    # the nominal clearances through the clearance path give the nominal law (the states
+    # are recomputed on the same basis: identical solves, rounding only)
+    vals = {f"joints.{nm}.clearance": base.inp.joints[j].eps for j, nm in enumerate(base.names)}
+    inp = apply_sample(base, vals)
+    np.testing.assert_allclose(inp.law.stiffness, base.inp.law.stiffness, rtol=1e-9)
+    np.testing.assert_allclose(inp.law.breakpoints, base.inp.law.breakpoints, rtol=1e-12)
+    ns = base._states[next(iter(base._states))]
+    law = law_from_states(ns, float(base.jm.m_star_contact))
+    np.testing.assert_allclose(law.stiffness, base.inp.law.stiffness, rtol=1e-12)
+    # doubling every clearance doubles every eps_ref (linear), same release order
+    vals2 = {k: 2 * v for k, v in vals.items()}
+    inp2 = apply_sample(base, vals2)
+    np.testing.assert_allclose(inp2.eps_ref, 2 * base.inp.eps_ref, rtol=1e-12)
+
+
+def test_serial_equals_dask(mast):
+    distributed = pytest.importorskip("dask.distributed")
+    _, model, base = mast
+    vs = ["joints.*.e=uniform(0.1, 0.4)", "analysis.amplitude=[3e-3, 5e-3]"]
+    serial = sweep(model, vs, 40, seed=2, base=base)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
+                                  dashboard_address=None) as cl, distributed.Client(cl) as c:
+        par = sweep(model, vs, 40, seed=2, client=c, base=base)
+    # identical by construction: the same chunks through the same function; a tolerance
+    # would hide a chunking or ordering bug
+    for k in ("t50_s", "t10_s", "f_last_hz", "last_contact_s", "energy_J"):
+        np.testing.assert_array_equal(serial.samples[k], par.samples[k], err_msg=k)
+    np.testing.assert_array_equal(serial.joints["switch_t_s"], par.joints["switch_t_s"])
+
+
+def test_cli_sweep_and_model_table(mast, tmp_path):
+    path, _, _ = mast
+    text = Path(path).read_text() + (
+        '\n[sweep]\nn = 8\nseed = 1\nsampler = "lhs"\n'
+        '[sweep.vary]\n"joints.*.e" = "uniform(0.1, 0.3)"\n"analysis.amplitude" = [3e-3, 5e-3]\n'
+    )
+    model = Path(path).with_name("swept.toml")
+    model.write_text(text)
+    out = tmp_path / "o"
+    assert main(["sweep", str(model), "-o", str(out), "--csv", "--no-plots", "--no-progress"]) == 0
+    assert (out / "samples.csv").is_file() and (out / "joints.csv").is_file()
+    summ = json.loads((out / "summary.json").read_text())
+    assert summ["n"] == 8 and summ["sampler"] == "lhs"
+    assert abs(sum(summ["p_last_to_rattle"].values()) - 1.0) < 1e-12  # fractions of 8
+
+
+def test_cli_bad_spec_exit_2(mast, tmp_path, capsys):
+    path, _, _ = mast
+    code = main(["sweep", str(path), "-o", str(tmp_path), "--vary", "joints.*.mu=uniform(-1, 1)"])
+    assert code == 2
+    err = capsys.readouterr().err
+    assert "outside the range" in err and err.count("\n") == 1
+
+
+def test_example_script(tmp_path, monkeypatch):
+    monkeypatch.setattr(sys, "argv", ["sweep_mast.py", str(tmp_path), "16"])
+    runpy.run_path(str(ROOT / "examples" / "sweep_mast.py"), run_name="__main__")
+    assert (tmp_path / "summary.json").is_file() and (tmp_path / "tornado.png").is_file()
