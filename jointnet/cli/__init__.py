@@ -38,6 +38,7 @@ COMMANDS: dict[str, str] = {
     "decay-single": "decay_single",
     "calibrate-impact": "calibrate_impact",
     "example": "example",
+    "sweep": "sweep",
 }
 
 
