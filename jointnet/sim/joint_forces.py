@@ -32,9 +32,13 @@ Each clearance entry ``c`` (one joint relative DOF ``r_c``, m or rad) carries, w
   at its surface ``h / 2`` from the axis, so ``gamma = mu h / l``. With gravity and the
   joint's ``d``, the static joint force ``N_g`` (from the gravity preload) presses the
   beam on its seat at lever ``d``: ``L_0 = mu N_g d``. This is a plain Coulomb model of
-  the same contacts, **not** the paper's micro-slip law (Eqs. 13-25, 37). Constricted
-  joints are rigid in the FE model: they have no DOF to slide on, so the reference
-  has no friction for them (reported in the simulation settings).
+  the same contacts, **not** the paper's micro-slip law (Eqs. 13-25, 37);
+- **micro-slip** of a ``constricted`` joint: its bending rotation about the joint axis is
+  a joint DOF of its own (``eps = 0``, no contact spring) that carries the moment of an
+  Iwan element of Jenkins sliders along the joint's contact length
+  (:mod:`jointnet.sim.microslip`, ``JointForces.slip``); the element's slider state is
+  committed after each accepted step (:meth:`JointForces.commit`). These entries are
+  always in contact.
 """
 
 from __future__ import annotations
@@ -45,6 +49,7 @@ import numpy as np
 import scipy.linalg
 
 from jointnet.model import frozen_array
+from jointnet.sim.microslip import SlipElements
 from jointnet.sim.reduced import ReducedModel
 from jointnet.sim.two_cantilever import clipped_dashpot_restitution, penalty_damping_ratio
 
@@ -98,8 +103,11 @@ class JointForces:
         Entries that are the two translations of a pin in a round hole (same joint,
         same ``eps``): their gap is radial, ``delta = |(r_1, r_2)| - eps``, and the
         contact force acts along the radius.
+    slip : SlipElements or None
+        Micro-slip elements of constricted joints on their entries (module notes); they
+        carry no ``k0``, contact spring or dashpot of their own.
     has_friction : bool
-        Any friction limit > 0 (derived).
+        Any friction limit > 0 or any micro-slip element (derived).
     """
 
     eps: np.ndarray
@@ -112,11 +120,24 @@ class JointForces:
     friction_const: np.ndarray
     v_reg: np.ndarray
     pairs: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), int))
+    slip: SlipElements | None = None
     has_friction: bool = field(init=False)
 
     def __post_init__(self) -> None:
         fr = bool(np.any(self.friction_gain > 0) or np.any(self.friction_const > 0))
-        object.__setattr__(self, "has_friction", fr)
+        object.__setattr__(self, "has_friction", fr or self.slip is not None)
+
+    def commit(self, r: np.ndarray) -> None:
+        """Accept the joint DOFs ``r`` of an accepted step (the micro-slip state)."""
+        if self.slip is not None:
+            self.slip.commit(r)
+
+    def slip_stiffness(self, r: np.ndarray) -> np.ndarray:
+        """Tangent stiffness of the micro-slip elements at ``r``, shape (k,), N m/rad."""
+        out = np.zeros(self.eps.size)
+        if self.slip is not None:
+            out[self.slip.entries] = self.slip.moments(r)[1]
+        return out
 
     def force(self, r: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Generalised force on each entry and its contact flag (module notes).
@@ -168,6 +189,10 @@ class JointForces:
         if self.has_friction:
             lim = self.friction_const + self.friction_gain * fn
             f -= lim * np.tanh(v / self.v_reg)
+        if self.slip is not None:
+            e = self.slip.entries
+            f[e] = -self.slip.moments(r)[0]
+            contact[e] = True
         return f, contact
 
     def friction_damping(self, r: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -195,6 +220,8 @@ class JointForces:
         if self.pairs.size:
             a, b = self.pairs[:, 0], self.pairs[:, 1]
             d[a] = d[b] = np.hypot(r[a], r[b]) - self.eps[a]
+        if self.slip is not None:
+            d[self.slip.entries] = 1.0  # a constricted joint is always in contact
         return d
 
     def tangent(self, contact: np.ndarray) -> np.ndarray:

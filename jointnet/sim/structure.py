@@ -40,6 +40,7 @@ last contact time.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 import warnings
@@ -62,10 +63,15 @@ from jointnet.sim.joint_forces import (
     contact_stiffness,
     joint_forces_model,
 )
+from jointnet.sim.microslip import DEFAULT_SEGMENTS, SlipElements, microslip_joint
 from jointnet.sim.reduced import ReducedModel, craig_bampton
 
 __all__ = ["TimeHistory", "simulate", "initial_state", "STOP_REASONS", "DEFAULT_FLOOR"]
 
+#: Ways the reference models a ``constricted`` joint (:func:`simulate`).
+CONSTRICTED_MODELS = ("microslip", "rigid")
+#: Relative DOF of a constricted joint that slides: the bending rotation about the axis e3.
+_SLIP_DOF = 5
 #: Values of :attr:`TimeHistory.stop_reason`.
 STOP_REASONS = ("cycles", "t_end", "peak_floor", "no_loss", "no_crossing", "wall_time")
 #: "auto" integrates implicitly only up to this many joint DOFs: every change of
@@ -318,6 +324,97 @@ def _static_energy(cb, jf, load, p, target) -> tuple[np.ndarray, float]:
     raise InputError("the static initial shape did not converge", item="amplitude")
 
 
+def _with_slip_dofs(model: Model) -> Model:
+    """The model with each constricted joint's bending rotation (about e3) released.
+
+    The released DOF is a clearance entry with ``eps = 0`` and no stiffness of its own:
+    the micro-slip element supplies its moment (:mod:`jointnet.sim.microslip`).
+    """
+    types = dict(model.joint_types)
+    changed = False
+    for name, jt in model.joint_types.items():
+        if jt.kind != "constricted":
+            continue
+        states = list(jt.dof_states)
+        states[_SLIP_DOF] = "clearance"
+        types[name] = dataclasses.replace(
+            jt,
+            dof_states=tuple(states),
+            clearance=np.zeros(6),
+            k0=np.zeros(6),
+            contact_stiffness=None,
+        )
+        changed = True
+    return dataclasses.replace(model, joint_types=types) if changed else model
+
+
+def _slip_elements(cb: ReducedModel, segments: int) -> SlipElements | None:
+    """The micro-slip elements of the reduced model's constricted joints (None if none)."""
+    cs = cb.system.clearance
+    model = cb.system.model
+    entries, joints, names = [], [], []
+    for c in range(cs.k):
+        joint = model.joints[int(cs.joint[c])]
+        jt = model.joint_types[joint.type]
+        if jt.kind != "constricted" or int(cs.rel_dof[c]) != _SLIP_DOF:
+            continue
+        p = jt.params or {}
+        item = f"joints.{jt.name}"
+        for key in ("mu", "b", "h", "n", "E", "l"):
+            if p.get(key) is None:
+                raise InputError(
+                    f"needs '{key}' for the micro-slip reference",
+                    file=str(model.source) if model.source else None,
+                    item=f"{item}.{key}",
+                )
+        el = microslip_joint(
+            float(p["mu"]), float(p["b"]), float(p["h"]), float(p["n"]), float(p["E"]),
+            float(p["l"]), I=None if p.get("I") is None else float(p["I"]),
+            segments=segments, item=item,
+        )  # fmt: skip
+        entries.append(c)
+        joints.append(el)
+        names.append(joint.name)
+    return SlipElements(entries, joints, names) if entries else None
+
+
+def _static_slip(cb, jf, slip: SlipElements, load, p=None, target=None):
+    """:func:`_static` with micro-slip elements loaded monotonically from their virgin state.
+
+    Newton on the elements' monotone backbone: each pass replaces an element by its
+    tangent spring (in ``k0``) and the offset of its moment (in the load), and solves the
+    piecewise-linear static problem; converged when the rotations change by less than
+    ``1e-10`` of themselves (a piecewise-linear backbone converges in a few passes).
+    """
+    e = slip.entries
+    virgin = [np.zeros(el.n_sliders) for el in slip.joints]
+    theta = np.zeros(e.size)
+    base_k0 = np.array(jf.k0, float)
+    kc = np.array(jf.k_contact, float)
+    kc[e] = 0.0
+    z, s = np.zeros(cb.nz), 0.0
+    for _ in range(60):
+        tan = np.empty(e.size)
+        off = np.empty(e.size)
+        for i, el in enumerate(slip.joints):
+            m, _, t = el.response(float(theta[i]), virgin[i])
+            tan[i], off[i] = t, m - t * theta[i]
+        k0 = base_k0.copy()
+        k0[e] += tan
+        jf_lin = dataclasses.replace(jf, k0=k0, k_contact=kc, slip=None)
+        ld = np.array(load, float)
+        ld[e] -= off
+        z, s = _static(cb, jf_lin, ld, p=p, target=target)
+        new = z[e]
+        done = np.all(np.abs(new - theta) <= 1e-10 * np.maximum(np.abs(new), 1e-300))
+        theta = new
+        if done:
+            break
+    else:
+        raise InputError("the static initial shape with micro-slip did not converge", item="model")
+    return z, s
+
+
 def _joint_groups(cb: ReducedModel) -> tuple[tuple[np.ndarray, ...], tuple[str, ...]]:
     cs = cb.system.clearance
     model = cb.system.model
@@ -349,9 +446,18 @@ def _setup(
     f_cut_hz: float | None,
     contact_tol: float,
     hardness: float = CONTACT_HARDNESS,
+    constricted: str = "microslip",
+    segments: int = DEFAULT_SEGMENTS,
 ) -> _Setup:
-    cb = craig_bampton(model, n_modes=n_modes, f_cut_hz=f_cut_hz)
+    if constricted not in CONSTRICTED_MODELS:
+        raise InputError(
+            f"must be one of {', '.join(CONSTRICTED_MODELS)}, got {constricted!r}",
+            item="constricted",
+        )
+    fe_model = _with_slip_dofs(model) if constricted == "microslip" else model
+    cb = craig_bampton(fe_model, n_modes=n_modes, f_cut_hz=f_cut_hz)
     cs = cb.system.clearance
+    slip = _slip_elements(cb, segments) if constricted == "microslip" else None
     if not np.any(cb.ref):
         raise InputError(
             "needs analysis.reference (the DOF whose decay is simulated)",
@@ -366,6 +472,9 @@ def _setup(
             for j in cs.joint
         ]
     )
+    if slip is not None:
+        # the element's stick tangent stands for its entry in the all-contact modes
+        user[slip.entries] = slip.stick_stiffness()
     if mode < 1 or mode > cb.nz:
         raise InputError(f"mode {mode} out of range 1..{cb.nz}", item="mode")
     kc, alpha, ferr = contact_stiffness(
@@ -385,16 +494,38 @@ def _setup(
     # A provisional force model (no friction) for the static solves.
     jf0 = joint_forces_model(cb, k_contact=kc)
     g = np.asarray(cb.gravity)
-    z_grav, _ = _static(cb, jf0, g)
+    p_load = np.asarray(cb.M) @ phi
+    if slip is None:
+        z_grav, _ = _static(cb, jf0, g)
+        z0, _ = _static(cb, jf0, g, p=p_load, target=float(amplitude))
+    else:
+        z_grav, _ = _static_slip(cb, jf0, slip, g)
+        z0, _ = _static_slip(cb, jf0, slip, g, p=p_load, target=float(amplitude))
     w_centre = float(cb.ref @ z_grav)
-    z0, _ = _static(cb, jf0, g, p=np.asarray(cb.M) @ phi, target=float(amplitude))
-    scale = max(float(np.max(np.abs(z0[: cb.n_r]), initial=0.0)), float(np.max(cs.eps, initial=0)))
+    free = np.ones(cs.k, bool)
+    if slip is not None:
+        free[slip.entries] = False
+    scale = max(
+        float(np.max(np.abs(z0[: cb.n_r][free]), initial=0.0)), float(np.max(cs.eps, initial=0))
+    )
     jf = joint_forces_model(
         cb,
         k_contact=kc,
         gravity_normal=_gravity_normal(cb, z_grav),
         v_scale=omega_c * max(scale, 1e-12),
     )
+    if slip is not None:
+        # the released state: every element loaded monotonically from its virgin state
+        slip.commit(z0[: cb.n_r])
+        slip.dissipated = 0.0
+        zero = np.where(free, 1.0, 0.0)
+        jf = dataclasses.replace(
+            jf,
+            k0=frozen_array(jf.k0 * zero),
+            k_contact=frozen_array(jf.k_contact * zero),
+            c_contact=frozen_array(jf.c_contact * zero),
+            slip=slip,
+        )
     delta_sl = float(model.analysis.delta_sl or 0.0)
     if not 0.0 <= delta_sl < 1.0:
         raise InputError(f"must be in [0, 1), got {delta_sl}", item="analysis.delta_sl")
@@ -404,8 +535,10 @@ def _setup(
     m_idx = cb.n_r + np.arange(cb.n_modes)
     C[m_idx, m_idx] = 2.0 * zeta_sl * np.asarray(cb.omega_fixed)
     entries, names = _joint_groups(cb)
-    missing = tuple(
-        jn.name for jn in model.joints if model.joint_types[jn.type].kind == "constricted"
+    missing = (
+        tuple(jn.name for jn in model.joints if model.joint_types[jn.type].kind == "constricted")
+        if slip is None
+        else ()
     )
     return _Setup(
         cb,
@@ -425,6 +558,21 @@ def _setup(
     )
 
 
+def _slip_settings(slip: SlipElements | None) -> list[dict[str, Any]]:
+    """What the micro-slip elements were, and what they dissipated (J) in the run."""
+    if slip is None:
+        return []
+    out = []
+    for name, el in zip(slip.names, slip.joints, strict=True):
+        out.append(
+            {"joint": name, **el.params, "K_Nm_per_rad": el.K,
+             "stick_stiffness_Nm_per_rad": el.stick_stiffness()}
+        )  # fmt: skip
+    if out:
+        out[0]["dissipated_J_all"] = slip.dissipated
+    return out
+
+
 def initial_state(
     model: Model,
     mode: int = 1,
@@ -432,6 +580,7 @@ def initial_state(
     *,
     n_modes: int | None = None,
     contact_tol: float = CONTACT_FREQ_TOL,
+    constricted: str = "microslip",
 ) -> tuple[ReducedModel, np.ndarray]:
     """The reduced model and the released static shape ``z0`` (module notes).
 
@@ -446,6 +595,8 @@ def initial_state(
         Fixed-interface modes kept.
     contact_tol : float
         See :func:`jointnet.sim.joint_forces.contact_stiffness`.
+    constricted : {"microslip", "rigid"}
+        As in :func:`simulate`.
 
     Returns
     -------
@@ -461,7 +612,7 @@ def initial_state(
     (0.015, True)
     """
     amp = _amplitude(model, amplitude)
-    s = _setup(model, int(mode), amp, n_modes, None, contact_tol)
+    s = _setup(model, int(mode), amp, n_modes, None, contact_tol, constricted=constricted)
     return s.cb, s.z0
 
 
@@ -684,6 +835,8 @@ class _Trapezoidal:
                 # The regularised Coulomb law is a steep viscous law near v = 0: its
                 # tangent keeps Newton converging (no caching: it changes every step).
                 A[idx, idx] += (2.0 / h) * jf.friction_damping(r, v_r)
+                if jf.slip is not None:
+                    A[idx, idx] += jf.slip_stiffness(r)
                 return scipy.linalg.lu_factor(A)
             if len(self._lu) > 64:
                 self._lu.clear()
@@ -778,6 +931,8 @@ def simulate(
     method: str = "auto",
     steps_per_cycle: int = 400,
     steps_per_contact: int = 32,
+    constricted: str = "microslip",
+    microslip_segments: int = DEFAULT_SEGMENTS,
 ) -> TimeHistory:
     """Simulate the free decay of one mode of a jointed structure (module notes).
 
@@ -832,6 +987,12 @@ def simulate(
     steps_per_cycle, steps_per_contact : int
         Implicit method: steps per period of the start mode (frequency error about
         ``(2 pi / steps)^2 / 12``), and per contact-local period while in contact.
+    constricted : {"microslip", "rigid"}
+        How ``constricted`` joints are modelled: their bending rotation released and
+        carried by a micro-slip element of Jenkins sliders along the contact length
+        (:mod:`jointnet.sim.microslip`), or rigid as in the FE model (no friction).
+    microslip_segments : int
+        Segments along each constricted joint's contact length (``"microslip"``).
 
     Returns
     -------
@@ -870,7 +1031,10 @@ def simulate(
     if t_end is not None and not t_end > 0:
         raise InputError(f"must be > 0, got {t_end}", item="t_end")
     floor = model.analysis.amplitude_floor if peak_floor is None else peak_floor
-    st = _setup(model, int(mode), amp, n_modes, f_cut_hz, contact_tol, contact_hardness)
+    st = _setup(
+        model, int(mode), amp, n_modes, f_cut_hz, contact_tol, contact_hardness,
+        constricted, int(microslip_segments),
+    )  # fmt: skip
     if floor is None:
         floor = DEFAULT_FLOOR * abs(amp - st.w_centre)
     cb, jf = st.cb, st.jf
@@ -968,6 +1132,7 @@ def simulate(
             raise InputError(f"the integration failed: {solver.message}", item="model")
         t_old_s, t_new = solver.t_old, solver.t
         y = solver.y
+        jf.commit(y[:nr])
         w_new = float(ref @ y[:nz])
         v_new = float(ref @ y[nz:])
         x_new = w_new - st.w_centre
@@ -1075,6 +1240,8 @@ def simulate(
         "friction_gain": jf.friction_gain.tolist(),
         "friction_const": jf.friction_const.tolist(),
         "friction_not_modelled": list(st.friction_missing),
+        "constricted": constricted,
+        "microslip": _slip_settings(jf.slip),
         "zeta_structural": st.zeta_sl,
         "gravity": model.analysis.gravity is not None and bool(np.any(model.analysis.gravity)),
         "rtol": rtol,
