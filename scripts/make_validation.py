@@ -264,6 +264,13 @@ def diagnosis(info: dict) -> list[str]:
             "model, so the paper's micro-slip loss (Eq. 23) has nothing to act on in the "
             "simulation; here the comparison measures that loss's whole size."
         )
+    if s.get("microslip_joints"):
+        lines.append(
+            "The reference models the constricted joints "
+            f"({', '.join(s['microslip_joints'][:4])}) by micro-slip: an Iwan element of "
+            "Jenkins sliders along the contact length on the joint's released bending "
+            "rotation (docs/simulate.md, *Constricted joints*)."
+        )
     fr = m["freq"]
     if fr["max_rel_err"] is not None and fr["max_rel_err"] > 0.02:
         by_a = fr["max_rel_err_by_amplitude"]

@@ -230,6 +230,8 @@ def run_compare(model: Any, args: argparse.Namespace) -> tuple[Any, Any, dict[st
             "integrator": history.settings["integrator"],
             "n_modes": history.settings["n_modes"],
             "friction_not_modelled": history.settings["friction_not_modelled"],
+            "constricted": history.settings.get("constricted"),
+            "microslip_joints": [m["joint"] for m in history.settings.get("microslip", [])],
         },
         "prediction": {
             "n_cycles": decay.n_cycles,
