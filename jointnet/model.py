@@ -259,9 +259,10 @@ class Analysis:
         Path of a calibration file written by ``jointnet calibrate-impact`` (used by
         ``impact_law = "paper"``).
     impact_law : str
-        ``"structure"`` (default): each joint's decrement gradient measured on its own
-        sides by a short exact simulation (:mod:`jointnet.impact`); ``"paper"``:
-        Eq. (28) with the paper's (or the calibration file's) constants.
+        ``"auto"`` (default): the decrement gradient of a joint that is a graph bridge
+        measured on its own sides by short exact simulations (:mod:`jointnet.impact`),
+        Eq. (28) for joints in loops; ``"structure"``: measured for every joint;
+        ``"paper"``: Eq. (28) with the paper's (or the calibration file's) constants.
     lumped_mass : bool
     shear_deformation : bool
     extra : dict
@@ -277,7 +278,7 @@ class Analysis:
     gravity: np.ndarray | None = None
     delta_sl: float = 0.0
     impact_calibration: str | None = None
-    impact_law: str = "structure"
+    impact_law: str = "auto"
     lumped_mass: bool = False
     shear_deformation: bool = False
     extra: dict[str, Any] = field(default_factory=dict)

@@ -100,6 +100,11 @@ __all__ = [
     "impact_gradient_ref",
 ]
 
+#: Values of ``analysis.impact_law`` (docs/theory.md, "Impact"): ``auto`` measures the
+#: drop of joints that are graph bridges on their own sides and uses Eq. (28) for joints
+#: inside loops; ``structure`` measures every joint; ``paper`` is Eq. (28) everywhere.
+IMPACT_LAWS = ("auto", "structure", "paper")
+
 #: Keys of :attr:`Decay.xi_mechanism`.
 MECHANISMS: tuple[str, ...] = ("friction", "impact", "gravity", "structural")
 
@@ -1332,10 +1337,12 @@ def decay_input(
     peak0 : float, optional
         Initial peak of the reference (m): the measured impact tables cover it; default
         ``analysis.amplitude`` (else up to ``jointnet.impact.measure.RHO_MAX``).
-    impact_law : {"structure", "paper"}, optional
+    impact_law : {"auto", "structure", "paper"}, optional
         Default ``analysis.impact_law``. ``"structure"``: every impacting joint's drop per
         cycle measured on its own sides (:func:`jointnet.impact.law.structure_drops`);
-        ``"paper"``: Eq. (28) mapped as described above.
+        ``"paper"``: Eq. (28) mapped as described above; ``"auto"`` (the default): the
+        measured drop for joints that are graph bridges, Eq. (28) for joints in loops
+        (where the sum of the joints measured one by one overstates the loss: docs/theory.md).
     impact_cache : DropCache, optional
         Reused measured tables (:class:`jointnet.impact.law.DropCache`).
 
@@ -1397,8 +1404,10 @@ def decay_input(
     gvec = an.gravity
     g = float(np.linalg.norm(gvec)) if gvec is not None else 0.0
     law_name = an.impact_law if impact_law is None else impact_law
-    if law_name not in ("structure", "paper"):
-        raise InputError(f'must be "structure" or "paper", got {law_name!r}', item="impact_law")
+    if law_name not in IMPACT_LAWS:
+        raise InputError(
+            f"must be one of {', '.join(IMPACT_LAWS)}, got {law_name!r}", item="impact_law"
+        )
     joints: list[JointDecayInput] = []
     m_total = None
     bridges = None
@@ -1445,7 +1454,10 @@ def decay_input(
 
                     bridges = joint_bridges(model)
                 share = float(impact_share(m_a, m_b, psi, m_c, bool(bridges[int(j)])))
-            if psi > 0 and share > 0 and law_name == "structure":
+            measure = law_name == "structure" or (
+                law_name == "auto" and bridges is not None and bool(bridges[int(j)])
+            )
+            if psi > 0 and share > 0 and measure:
                 measured.append(p)
                 measured_e.append(float(jt.params.get("e") or 0.0))
                 psi, share = None, 1.0

@@ -159,9 +159,10 @@ def gap_signature(jg: JointGap, decimals: int = 7) -> str:
 
 
 def release_state(jg: JointGap, w: float) -> np.ndarray | None:
-    """Static shape at the peak ``w`` of the reference: the followed mode's inertia load,
-    the gap pressed on the wall it loads, or floating where the load leaves it inside its
-    clearance (as the reference simulation starts). None if neither is consistent.
+    """Static shape at the peak ``w`` of the reference under the followed mode's inertia
+    load (as the reference simulation starts): the gap free where the load leaves it
+    inside its clearance, else held on the wall it is pushed to (the active set of one
+    gap). None if the load cannot produce the peak (a singular system).
     """
     s = jg.system
     n = s.n
@@ -171,25 +172,6 @@ def release_state(jg: JointGap, w: float) -> np.ndarray | None:
     p = s.M @ phi
     K = s.K
     eps = float(s.eps[0])
-    for sigma in (1.0, -1.0):
-        # unknowns eta (n - 1) and the load factor q: K_ee eta - q p_e = f_e - K_er r,
-        # ref_e eta = w - ref_r r, with r = sigma eps
-        A = np.zeros((n, n))
-        A[: n - 1, : n - 1] = K[1:, 1:]
-        A[: n - 1, n - 1] = -p[1:]
-        A[n - 1, : n - 1] = s.ref[1:]
-        r = sigma * eps
-        b = np.concatenate((s.f[1:] - K[1:, 0] * r, [w - s.ref[0] * r]))
-        try:
-            x = np.linalg.solve(A, b)
-        except np.linalg.LinAlgError:
-            continue
-        z = np.concatenate(([r], x[: n - 1]))
-        q = x[n - 1]
-        mu = float(K[0] @ z - q * p[0] - s.f[0])  # the wall's force on the gap
-        if sigma * mu <= 0.0 and q * np.sign(w) >= 0.0:
-            return z
-    # the load does not press the gap on a wall at this peak: it starts floating
     A = np.zeros((n + 1, n + 1))
     A[:n, :n] = K
     A[:n, n] = -p
@@ -198,7 +180,20 @@ def release_state(jg: JointGap, w: float) -> np.ndarray | None:
         x = np.linalg.solve(A, np.concatenate((s.f, [w])))
     except np.linalg.LinAlgError:
         return None
-    return x[:n] if abs(x[0]) <= eps else None
+    if abs(x[0]) <= eps:
+        return x[:n]
+    # pushed beyond a wall: held on it; unknowns eta (n - 1) and the load factor q
+    r = float(np.sign(x[0])) * eps
+    B = np.zeros((n, n))
+    B[: n - 1, : n - 1] = K[1:, 1:]
+    B[: n - 1, n - 1] = -p[1:]
+    B[n - 1, : n - 1] = s.ref[1:]
+    b = np.concatenate((s.f[1:] - K[1:, 0] * r, [w - s.ref[0] * r]))
+    try:
+        y = np.linalg.solve(B, b)
+    except np.linalg.LinAlgError:
+        return None
+    return np.concatenate(([r], y[: n - 1]))
 
 
 def measure_drop(

@@ -201,7 +201,7 @@ class AnalysisSpec:
     gravity: np.ndarray | None = None
     delta_sl: float = 0.0
     impact_calibration: str | None = None
-    impact_law: str = "structure"
+    impact_law: str = "auto"
     lumped_mass: bool = False
     shear_deformation: bool = False
     extra: dict[str, Any] = field(default_factory=dict)
@@ -964,7 +964,7 @@ def _parse_analysis(ctx: _Ctx, t: dict[str, Any], path: Path, scale: float) -> A
         delta_sl=delta_sl,
         impact_calibration=calibration,
         impact_law=ctx.string(
-            t, "impact_law", item, default="structure", choices=("structure", "paper")
+            t, "impact_law", item, default="auto", choices=("auto", "structure", "paper")
         ),
         lumped_mass=ctx.boolean(t, "lumped_mass", item, False),
         shear_deformation=ctx.boolean(t, "shear_deformation", item, False),

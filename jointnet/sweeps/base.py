@@ -143,7 +143,8 @@ def prepare(
         )
     jm = joint_modes(model, mode)
     ns = nested_states(jm)
-    inp = decay_input(model, jm, mode, states=ns)
+    # the measured impact tables cover the largest start peak a sample may draw
+    inp = decay_input(model, jm, mode, states=ns, peak0=float(amp) * _PEAK_MARGIN)
     types = {j.name: j.type for j in model.joints}
     base = SweepBase(
         mode=mode,
@@ -196,6 +197,10 @@ def law_from_states(ns, m_star_contact: float) -> ForceLaw:
     freq = np.asarray(ns.freq_hz, dtype=float)
     k_seg = m_star_contact * (2.0 * np.pi * freq[n_all - np.arange(n_fin + 1)]) ** 2
     return force_law(np.sort(eps_desc[np.isfinite(eps_desc)]), k_seg, m_star_contact)
+
+
+#: The measured impact tables are built up to this multiple of the base start peak.
+_PEAK_MARGIN = 3.0
 
 
 def _impact_for(jt: JointDecayInput, restitution: float) -> Impact | None:
@@ -368,6 +373,13 @@ def apply_sample(base: SweepBase, values: Mapping[str, float]) -> ModeDecayInput
                 ch["friction"] = dataclasses.replace(jt.friction, mu=vals["mu"])
             if jt.gravity is not None:
                 ch["gravity"] = dataclasses.replace(jt.gravity, mu=vals["mu"])
+        if "e" in vals and jt.impact_drop is not None:
+            raise InputError(
+                "a restitution sweep needs the measured impact law re-simulated per value of "
+                "e, which the sweep does not do yet; set analysis.impact_law = \"paper\" "
+                "(Eq. 28) for it, or vary clearance, friction and amplitude",
+                item=f"joints.{jt.name}.e",
+            )
         if "e" in vals and jt.impact is not None:
             ch["impact"] = _impact_for(jt, vals["e"])
         if "clearance" in vals and jt.eps > 0:

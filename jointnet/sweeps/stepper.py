@@ -92,10 +92,12 @@ class Metrics:
 
 
 def lockstep_ok(inps: list[ModeDecayInput]) -> bool:
-    """The inputs can be stepped together: one law object, no Eq. (21) closures."""
+    """The inputs can be stepped together: one law object, no Eq. (21) closures, and the
+    impact of Eq. (28) (the measured impact tables go through :func:`step_decay`)."""
     first = inps[0]
     return all(
         i.law is first.law and i._solved[0].size == 0 and np.array_equal(i.eps_ref, first.eps_ref)
+        and i._tab.index.size == 0
         for i in inps
     )
 
