@@ -2,7 +2,7 @@
 
 The paper's constants ``kappa = 1.5, alpha = 0.35, beta = 1.3`` were fitted to the
 author's own time simulations (Fig. 11); they depend on the contact model
-(physics.md §1). This module reproduces Fig. 11 with jointnet's event-driven
+(docs/theory.md §R1). This module reproduces Fig. 11 with jointnet's event-driven
 two-cantilever reference (:mod:`jointnet.sim.two_cantilever`): it sweeps the mass
 ratio, the frequency difference, the clearance and the restitution, measures the
 decrement gradient ``C`` of each simulated free decay, and fits the law's constants by

@@ -13,8 +13,8 @@ eigenvalues nearest the shift instead of as garbage. Zero-frequency modes are po
 only when the topology allows (:func:`can_move_freely`); they are then detected by their
 strain energy and named (which body floats, which joint DOF moves) in
 :class:`Mechanism` records. Elastic shapes are scaled so that the reference DOF of
-``model.analysis.reference`` equals 1 (the paper's reference coordinate, physics.md
-§2.1): the modal mass and stiffness are then ``m*`` and ``k*`` of that coordinate.
+``model.analysis.reference`` equals 1 (the paper's reference coordinate, docs/theory.md
+§R2.1): the modal mass and stiffness are then ``m*`` and ``k*`` of that coordinate.
 
 Notes
 -----

@@ -2,7 +2,7 @@
 
 ETS-VIII's large deployable reflector is an assembly of hexagonal modules, each a
 deployable truss backup structure, connected to its neighbours at module connecting
-points (physics.md §4). This builder tiles ``rings`` rings of hexagonal modules around a
+points (docs/theory.md §R4). This builder tiles ``rings`` rings of hexagonal modules around a
 centre module (1 ring: 7 modules, as the half-scale flight experiment; 2 rings: 19).
 
 Each module is a two-layer hexagonal truss of depth ``depth``: a front (reflector side,

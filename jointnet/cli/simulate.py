@@ -66,6 +66,13 @@ def add_common(parser: argparse.ArgumentParser) -> None:
         help="progress bar even when stderr is not a terminal (on a terminal by default)",
     )
     parser.add_argument("--no-plot", action="store_true", help="skip the PNG")
+    parser.add_argument(
+        "--method",
+        choices=("penalty", "exact"),
+        default="penalty",
+        help="penalty contact integrated in time (default), or exact: rigid gaps, each "
+        "contact state solved by its own modes, Newton restitution (docs/simulate.md)",
+    )
 
 
 def add_args(parser: argparse.ArgumentParser) -> None:
@@ -119,6 +126,13 @@ def run_simulation(model: Any, args: argparse.Namespace) -> Any:
         from jointnet.plausibility import check_amplitude
 
         check_amplitude(model, amp, item="--amplitude", unit=model.length_unit)
+    if getattr(args, "method", "penalty") == "exact":
+        from jointnet.sim.exact import simulate_exact
+
+        return simulate_exact(
+            model, mode=mode, amplitude=amp, t_end=args.t_end, cycles=args.cycles,
+            n_modes=args.n_modes, wall_time=args.wall_time, progress=progress_enabled(args),
+        )  # fmt: skip
     return simulate(
         model,
         mode=mode,

@@ -1,4 +1,4 @@
-r"""Restoring-force law of one structural mode with many clearance joints (physics.md §2.4).
+r"""Restoring-force law of one structural mode with many clearance joints (docs/theory.md §R2.4).
 
 One nonlinear mode in the reference coordinate ``w`` (m) has a continuous, odd,
 piecewise-linear restoring force. Its breakpoints are the joints' clearances mapped to
@@ -196,7 +196,7 @@ def _validate(breakpoints: object, stiffness: object, modal_mass: object):
 
 
 def force_law(breakpoints: object, stiffness: object, modal_mass: float) -> ForceLaw:
-    r"""Build the piecewise-linear restoring force of one mode (physics.md §2.4, Eq. 1).
+    r"""Build the piecewise-linear restoring force of one mode (docs/theory.md §R2.4, Eq. 1).
 
     .. math::
 
@@ -277,7 +277,7 @@ def force(law: ForceLaw, w: object) -> np.ndarray | float:
 
 
 def potential_energy(law: ForceLaw, peak: object) -> np.ndarray | float:
-    r"""Potential energy ``V(W) = \int_0^W F\,dw`` at a peak, J (E_I of physics.md §2.5).
+    r"""Potential energy ``V(W) = \int_0^W F\,dw`` at a peak, J (E_I of docs/theory.md §R2.5).
 
     .. math::
 
@@ -310,7 +310,7 @@ def peak_for_energy(law: ForceLaw, energy: object) -> np.ndarray | float:
     r"""Peak ``W >= 0`` whose potential energy is ``energy``: the inverse of ``V``, m.
 
     Used for the next peak of a cycle, ``V(W_next) = (1 - xi) V(W)`` (Eq. 35 generalised,
-    physics.md §2.5). Exact per segment, in the cancellation-free root of the quadratic:
+    docs/theory.md §R2.5). Exact per segment, in the cancellation-free root of the quadratic:
 
     .. math::
 

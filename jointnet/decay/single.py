@@ -534,7 +534,7 @@ def predict_single_joint(
         The energy ``E_I`` the loss factors are fractions of. ``"paper"`` (default,
         Eqs. 33-35): ``k a^2 / 2`` of the overshoot. ``"bilinear"``: the potential of
         Eq. (1)'s bilinear spring at the peak ``w = eps + a``,
-        ``k0 w^2 / 2 + (k - k0) a^2 / 2`` with ``k0 = k (f0/f1)^2`` (physics.md §2.5, the
+        ``k0 w^2 / 2 + (k - k0) a^2 / 2`` with ``k0 = k (f0/f1)^2`` (docs/theory.md §R2.5, the
         reading of :mod:`jointnet.decay.structure`), and the next peak from the energy
         balance ``V(a^i) + (C/f) F(eps + a_mean) = (1 - x) V(a^{i-1})``. The two are the
         same when ``f0 = 0``; when ``f0 > 0`` the paper's ``k a^2 / 2`` leaves out the

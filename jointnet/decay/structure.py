@@ -1,4 +1,4 @@
-r"""Cycle-by-cycle free decay of one structural mode with many joints (physics.md §2.4-2.6).
+r"""Cycle-by-cycle free decay of one structural mode with many joints (docs/theory.md §R2.4-6).
 
 The paper's Sec. II.E generalised from one joint to a whole structure, one nonlinear
 mode at a time, in the mode's reference coordinate ``W`` (the peak of the user's
@@ -9,7 +9,7 @@ reference DOF, m). Cycle ``i`` starts at the peak ``W = W^{i-1}`` (``W^0 = peak0
 2. **Energy.** ``E_I = V(W)``, the potential energy of the force law at the peak (the
    paper's ``k a^2 / 2`` for one joint with ``k0 = 0``).
 3. **Losses of each joint ``j`` in contact** (``W > eps_ref_j``), with its overshoot in
-   the reference coordinate ``a_j = W - eps_ref_j`` (the paper's ``a``, physics.md §1):
+   the reference coordinate ``a_j = W - eps_ref_j`` (the paper's ``a``, docs/theory.md §R1):
 
    - friction, Eq. (23) (constricted) or Eq. (25) (small clearance), with
      ``M0_j = (M0/a)_j a_j`` and ``P_j = (P/a)_j a_j`` from the contact mode;
@@ -846,7 +846,7 @@ def step_decay(
     t_end: float | None = None,
     peak_floor: float | None = None,
 ) -> Decay:
-    r"""Free decay of one mode with many joints, cycle by cycle (physics.md §2.4-2.6).
+    r"""Free decay of one mode with many joints, cycle by cycle (docs/theory.md §R2.4-6).
 
     .. math::
 
@@ -1004,6 +1004,8 @@ def step_decay(
                 w_cur, used, k = w, 0.0, n
                 while k:
                     rate = cum[k]
+                    if rate <= 0.0:
+                        break  # the joints still in contact lose nothing at this peak
                     e = imp_eps_l[k - 1]
                     need = (w_cur - e) / rate
                     if used + need >= 1.0:

@@ -7,7 +7,7 @@ With full slip (Eq. 14) and the stress model of Eq. (15) (point forces ``Q`` at
 faces) the quarter-cycle friction loss has the closed form of Eq. (23); with
 ``n = 0`` (a small-clearance joint) it reduces to Eq. (25).
 
-Typos of the printed text corrected here (physics.md §1): in Eq. (19) "FI" is ``EI``
+Typos of the printed text corrected here (docs/theory.md §R1): in Eq. (19) "FI" is ``EI``
 and "hF" is ``hE``; in Eq. (12b) the lower limit is ``l``.
 """
 

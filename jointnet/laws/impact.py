@@ -3,7 +3,7 @@
 The impact damping of a clearance joint gives a linear free-decay envelope
 ``a = a0 - C t`` (Eq. 27). The decrement gradient ``C`` is the empirical law of
 Eq. (28), whose constants the author fitted to his own time simulations (Fig. 11):
-they are model-dependent (physics.md §1), so they travel as an
+they are model-dependent (docs/theory.md §R1), so they travel as an
 :class:`ImpactCalibration` that can be saved and loaded as JSON.
 """
 
@@ -104,7 +104,7 @@ def decrement_gradient(
         \qquad \rho = m_a / m_b \le 1,\ f_a \le f_b
 
     ``kappa = 1.5, alpha = 0.35, beta = 1.3`` are the paper's values, fitted to its own
-    simulations; they need calibration for another contact model (physics.md §1).
+    simulations; they need calibration for another contact model (docs/theory.md §R1).
     ``f_a`` and ``f_b`` may be given in either order (they are sorted).
 
     Parameters

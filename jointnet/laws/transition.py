@@ -2,7 +2,7 @@
 
 The joint is the bilinear oscillator of Eq. (1): stiffness ``k0`` (frequency ``f0``)
 while floating inside the clearance ``|w| <= eps`` and ``k1`` (frequency ``f1``) in
-contact. Its period depends on the overshoot ``a = w_peak - eps`` (physics.md §1: with
+contact. Its period depends on the overshoot ``a = w_peak - eps`` (docs/theory.md §R1: with
 that reading Eq. 2 is exact).
 """
 

@@ -1,4 +1,4 @@
-"""Per-joint contact / noncontact modes by modal reduction (physics.md §2, items 1-4).
+"""Per-joint contact / noncontact modes by modal reduction (docs/theory.md §R2, items 1-4).
 
 >>> from jointnet.reduction import joint_modes, nested_states
 """

@@ -22,7 +22,7 @@ One static vector per clearance entry ``c``, from one factorisation of
     \\;\\text{(finite: the attachment vector)}
 
 In the rigid-penalty limit ``span[Phi, psi_c]`` is ``span[base modes, K_c^{-1} b_c]`` of
-physics.md §2.2, but it is built without the penalty, so releasing a joint never
+docs/theory.md §R2.2, but it is built without the penalty, so releasing a joint never
 subtracts two numbers of size ``1e8 K_cc`` (the cancellation would cost ~8 digits).
 Each entry also gets ``n_blocks - 1`` Krylov vectors ``(A^{-1} M_ii)^l psi_c``, made
 M-orthogonal to ``Phi``: a released member's own dynamics (a batten floating on a pin)

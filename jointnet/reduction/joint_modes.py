@@ -1,4 +1,4 @@
-"""Contact and noncontact modes of every clearance joint (physics.md §2, items 1-3).
+"""Contact and noncontact modes of every clearance joint (docs/theory.md §R2, items 1-3).
 
 For the contact mode ``mode`` (all joints in contact) and each joint ``j`` released
 alone (its clearance entries floating, stiffness ``k0``; the others in contact):

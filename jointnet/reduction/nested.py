@@ -1,4 +1,5 @@
-"""Nested release states: the slopes of the mode's piecewise-linear force law (physics.md §2.4).
+"""Nested release states: the slopes of the mode's piecewise-linear force law (docs/theory.md
+§R2.4).
 
 Sort the joints by ``eps_ref`` descending. While the reference amplitude lies between
 the s-th and (s+1)-th breakpoint, the ``s`` joints with the largest ``eps_ref`` are

@@ -97,7 +97,7 @@ def _value(R, c, e, o):
 
 
 @njit(cache=True)
-def _root(R, c, lam, o, a, b):
+def _root(R, c, lam, o, a, b, late):
     """Root of ``Re(sum R c e^{lam t}) + o`` in ``[a, b]`` (<= 0 at a, > 0 at b)."""
     nc = c.size
     tol = 8.0 * 2.220446049250313e-16 * max(1.0, abs(b))
@@ -125,7 +125,7 @@ def _root(R, c, lam, o, a, b):
         else:
             a = x
         if b - a <= tol or abs(fx) <= noise:
-            return b
+            return b if (late or fx > 0) else x
         xn = x - fx / d if d != 0 else 0.5 * (a + b)
         if not (a < xn < b):
             xn = 0.5 * (a + b)
@@ -152,7 +152,7 @@ def _energy(z, v, M, K, f):
 
 @njit(cache=True)
 def _kernel(lam, A, a, F, Zs, R, o, lim, at, h, mu, mu_c, M, K, f, minv_g, eps, e, vst,
-            f_tol, z0, v0, q0, w_centre, cycles, max_events, period):  # fmt: skip
+            f_tol, z0, v0, q0, w_centre, cycles, max_events, period, floor):  # fmt: skip
     n = z0.size
     nc = lam.shape[1]
     Z = np.empty(2 * n)
@@ -177,7 +177,7 @@ def _kernel(lam, A, a, F, Zs, R, o, lim, at, h, mu, mu_c, M, K, f, minv_g, eps, 
     imp_loss = 0.0
     damp_loss = 0.0
     E0 = _energy(Z[:n], Z[n:], M, K, f)
-    stop = 0  # 1 cycles, 2 max_events, 3 no_crossing
+    stop = 0  # 1 cycles, 2 max_events, 3 no_crossing, 4 floor
     e_cur = np.empty(nc, np.complex128)
     step = np.empty(nc, np.complex128)
     wd_last = _value(R[q, 1], c, ones, o[q, 1])  # the reference's rate at the start
@@ -229,7 +229,7 @@ def _kernel(lam, A, a, F, Zs, R, o, lim, at, h, mu, mu_c, M, K, f, minv_g, eps, 
                                     lo = xj
                                     ok = True
                                     break
-                        tr = _root(R[q, 2 + r], c, lam[q], off, lo, tau) if ok else tau0
+                        tr = _root(R[q, 2 + r], c, lam[q], off, lo, tau, q != 0) if ok else tau0
                         if tr < best:
                             best = tr
                 ev_tau = best
@@ -240,7 +240,7 @@ def _kernel(lam, A, a, F, Zs, R, o, lim, at, h, mu, mu_c, M, K, f, minv_g, eps, 
             wd = _value(R[q, 1], c, e_cur, o[q, 1])
             x = w - w_centre
             if wd_last > 0 and wd <= 0 and started:
-                tp = _root(-R[q, 1], c, lam[q], -o[q, 1], tau0, tau) if wd < 0 else tau
+                tp = _root(-R[q, 1], c, lam[q], -o[q, 1], tau0, tau, False) if wd < 0 else tau
                 ep = np.empty(nc, np.complex128)
                 for k in range(nc):
                     ep[k] = np.exp(lam[q, k] * tp)
@@ -258,6 +258,8 @@ def _kernel(lam, A, a, F, Zs, R, o, lim, at, h, mu, mu_c, M, K, f, minv_g, eps, 
                         period = peaks_t[n_peaks - 1] - peaks_t[n_peaks - 2]
                     if n_peaks - 1 >= cycles:
                         stop = 1
+                    if max_w - w_centre <= floor:
+                        stop = 4
                 started = True
                 has_max = False
                 max_w = -np.inf
@@ -317,11 +319,13 @@ def _kernel(lam, A, a, F, Zs, R, o, lim, at, h, mu, mu_c, M, K, f, minv_g, eps, 
 
 
 def run_one_gap(sys, arrays: dict, z0, *, cycles: int, period: float, max_events: int,
-                v_stick: float, p_tol: float, f_tol: float, w_centre: float = 0.0):  # fmt: skip
+                v_stick: float, p_tol: float, f_tol: float, w_centre: float = 0.0,
+                floor: float = -math.inf):  # fmt: skip
     """Integrate a one-gap system from rest at ``z0`` (on or inside its clearance).
 
     Returns ``(peak_t, peak_w, n_impacts, n_events, impact_loss, damping_loss, E0, E_end,
-    stop, t_end)``; ``stop`` 1 cycles, 2 max_events, 3 no_crossing.
+    stop, t_end)``; ``stop`` 1 cycles, 2 max_events, 3 no_crossing, 4 a cycle's peak about
+    ``w_centre`` at or below ``floor``.
     """
     z = np.array(z0, dtype=float)
     eps = float(sys.eps[0])
@@ -339,4 +343,5 @@ def run_one_gap(sys, arrays: dict, z0, *, cycles: int, period: float, max_events
         np.ascontiguousarray(sys.M), np.ascontiguousarray(sys.K), np.ascontiguousarray(sys.f),
         minv_g, eps, float(sys.restitution[0]), float(v_stick), float(f_tol), z,
         np.zeros(sys.n), q0, float(w_centre), int(cycles), int(max_events), float(period),
+        float(floor),
     )  # fmt: skip

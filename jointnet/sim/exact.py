@@ -68,6 +68,9 @@ from jointnet.model import frozen_array
 
 __all__ = [
     "GapSystem",
+    "gap_system",
+    "simulate_exact",
+    "MECHANISM_SPRING",
     "ExactRun",
     "integrate_exact",
     "GRID_PER_PERIOD",
@@ -261,11 +264,15 @@ class _State:
         return (self.full @ (c * np.exp(self.lam * tau))).real + self.Zs
 
 
-def _newton_root(B: np.ndarray, Bl: np.ndarray, lam, off: float, a: float, b: float) -> float:
+def _newton_root(
+    B: np.ndarray, Bl: np.ndarray, lam, off: float, a: float, b: float, late: bool = False
+) -> float:
     """Root in ``[a, b]`` of ``Re(B e^{lam t}) + off`` (<= 0 at ``a``, > 0 at ``b``):
     Newton on the exact derivative ``Re(B lam e^{lam t})``, bisection when a step leaves
     the bracket; converged when the step or the bracket is below a few ulps of ``b``, or
-    ``f`` is within the rounding of its terms."""
+    ``f`` is within the rounding of its terms. ``late``: then return the bracket's right
+    end, where ``f > 0`` for sure (a release: the wall force has turned tensile, so the
+    free flight that follows leaves the wall instead of re-impacting on rounding)."""
     tol = 8.0 * np.finfo(float).eps * max(1.0, abs(b))
     # the rounding floor of the sum: below it the sign of f says nothing
     noise = 64.0 * np.finfo(float).eps * (float(np.abs(B).sum()) + abs(off))
@@ -280,7 +287,7 @@ def _newton_root(B: np.ndarray, Bl: np.ndarray, lam, off: float, a: float, b: fl
         else:
             a = x
         if b - a <= tol or abs(fx) <= noise:
-            return b
+            return b if (late or fx > 0) else x
         d = float((Bl @ e).real)
         xn = x - fx / d if d != 0 else 0.5 * (a + b)
         if not a < xn < b:
@@ -544,7 +551,7 @@ def integrate_exact(
                         else:
                             lo = math.nan
                     tr = lo if math.isnan(lo) else _newton_root(
-                        B[row], Bl[row], st.lam, o_r, lo, b_tau
+                        B[row], Bl[row], st.lam, o_r, lo, b_tau, late=bool(st.kind[r] == 1)
                     )
                     if math.isnan(tr):
                         tr = a_tau
@@ -686,3 +693,158 @@ def integrate_exact(
         z_end=frozen_array(z),
         v_end=frozen_array(v),
     )
+
+
+#: Stiffness added to every free gap, relative to the structure's own stiffness on it, so
+#: that a state in which released joints form a mechanism (``k0 = 0``) stays statically
+#: stable: the mechanism's period is then 10^4 times the structure's, far longer than any
+#: decay simulated, so it does not change the motion measurably.
+MECHANISM_SPRING = 1e-8
+
+
+def gap_system(cb, damping: np.ndarray, jf, groups) -> GapSystem:
+    """The :class:`GapSystem` of a Craig-Bampton model: every clearance entry a box gap.
+
+    A pin in a round hole (two translations with one ``eps``) becomes its square: each
+    translation keeps its ``eps`` independently (the exact method needs plane walls).
+    """
+    nr = cb.n_r
+    K = np.array(cb.K, dtype=float)
+    idx = np.arange(nr)
+    K[idx, idx] += np.asarray(jf.k0, dtype=float) + MECHANISM_SPRING * np.diag(K)[:nr]
+    G = np.eye(cb.nz)[:nr]
+    grp = np.zeros(nr, dtype=int)
+    for p, ent in enumerate(groups):
+        grp[np.asarray(ent, int)] = p
+    return GapSystem(
+        np.asarray(cb.M), K, damping, np.asarray(cb.gravity), G, np.asarray(jf.eps),
+        np.asarray(jf.restitution), np.asarray(cb.ref), grp,
+    )  # fmt: skip
+
+
+def simulate_exact(
+    model,
+    mode: int = 1,
+    amplitude: float | None = None,
+    t_end: float | None = None,
+    cycles: int | None = None,
+    n_modes: int | None = None,
+    wall_time: float | None = None,
+    progress: bool = False,
+    *,
+    peak_floor: float | None = None,
+    samples_per_cycle: int = 32,
+    max_samples: int = 200_000,
+    max_events: int = 2_000_000,
+):
+    """Exact event-driven reference of a model whose joints are gaps with rigid contact.
+
+    The same Craig-Bampton model, damping, initial shape and cycle extraction as
+    :func:`jointnet.sim.structure.simulate`, with the penalty contact replaced by rigid
+    walls and Newton restitution (module notes). Friction is not modelled (a
+    small-clearance joint's Coulomb friction, or a constricted joint's micro-slip, make
+    the model refuse the method), nor round holes (box gaps, :func:`gap_system`).
+
+    Parameters
+    ----------
+    model : Model or path
+    mode, amplitude, t_end, cycles, n_modes, wall_time, progress :
+        As :func:`jointnet.sim.structure.simulate`.
+    peak_floor : float, optional
+        Stop below this peak about the centre (m); default ``analysis.amplitude_floor``,
+        else ``DEFAULT_FLOOR`` of the start.
+    samples_per_cycle, max_samples : int
+        Output samples.
+    max_events : int
+        Stop after this many impacts and releases (stop reason ``max_events``).
+
+    Returns
+    -------
+    TimeHistory
+        ``settings["method"] = "exact"``, with the energy balance (``energy0_J``,
+        ``impact_loss_J``, ``damping_loss_J``, ``energy_end_J``, ``balance_error``) and
+        the counts of impacts and events.
+    """
+    from pathlib import Path
+
+    from jointnet.sim.joint_forces import CONTACT_FREQ_TOL
+    from jointnet.sim.structure import DEFAULT_FLOOR, _amplitude, _setup, history_from
+
+    if isinstance(model, str | Path):
+        from jointnet.io import load
+
+        model = load(model)
+    if not isinstance(mode, int | np.integer) or isinstance(mode, bool) or mode < 1:
+        raise InputError(f"must be a positive integer, got {mode!r}", item="mode")
+    amp = _amplitude(model, amplitude)
+    n_cyc = int(model.analysis.cycles if cycles is None else cycles)
+    if n_cyc < 1:
+        raise InputError(f"must be >= 1, got {n_cyc}", item="cycles")
+    t0 = time.perf_counter()
+    st = _setup(model, int(mode), amp, n_modes, None, CONTACT_FREQ_TOL, constricted="rigid")
+    if st.jf.has_friction:
+        raise InputError(
+            "the exact method has no friction (a small_clearance joint's Coulomb friction): "
+            "use the penalty method",
+            file=str(model.source) if model.source else None,
+            item="method",
+        )
+    cb = st.cb
+    if cb.n_r == 0:
+        raise InputError("no clearance joint: nothing to simulate exactly", item="method")
+    gs = gap_system(cb, st.C, st.jf, st.joint_entries)
+    floor = model.analysis.amplitude_floor if peak_floor is None else peak_floor
+    if floor is None:
+        floor = DEFAULT_FLOOR * abs(amp - st.w_centre)
+    period = 2 * math.pi / st.omega_contact
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=n_cyc, unit="cycle", leave=False)
+    setup_s = time.perf_counter() - t0
+    try:
+        run = integrate_exact(
+            gs, st.z0, w_centre=st.w_centre, cycles=n_cyc, t_end=t_end, peak_floor=floor,
+            max_events=max_events, wall_time=wall_time, samples_per_period=samples_per_cycle,
+            max_samples=max_samples, period_hint=period,
+            progress=(lambda k: bar.update(1)) if bar is not None else None,
+        )  # fmt: skip
+    finally:
+        if bar is not None:
+            bar.close()
+    in_contact = np.array(
+        [iv.size > 0 and abs(iv[-1, 1] - run.t_end) <= 1e-12 * max(1.0, run.t_end)
+         for iv in run.intervals], dtype=bool,
+    )  # fmt: skip
+    settings = {
+        "method": "exact",
+        "n_modes": cb.n_modes,
+        "n_joint_dofs": cb.n_r,
+        "nz": cb.nz,
+        "zeta_structural": st.zeta_sl,
+        "restitution": np.asarray(st.jf.restitution).tolist(),
+        "mechanism_spring": MECHANISM_SPRING,
+        "stick_velocity": STICK_VELOCITY,
+        "grid_per_period": GRID_PER_PERIOD,
+        "amplitude": amp,
+        "n_impacts": run.n_impacts,
+        "n_events": run.n_events,
+        "energy0_J": run.energy0,
+        "impact_loss_J": run.impact_loss,
+        "damping_loss_J": run.damping_loss,
+        "energy_end_J": run.energy_end,
+        "balance_error": run.balance_error,
+        "t_final_s": run.t_end,
+        "setup_s": setup_s,
+        "integrator": "exact",
+        "contact_hardness": None,
+        "contact_freq_error": 0.0,
+        "friction_not_modelled": list(st.friction_missing),
+    }
+    reason = {"max_events": "max_events"}.get(run.stop_reason, run.stop_reason)
+    return history_from(
+        int(mode), run.t, run.w, run.peak_t, run.peak_w, st.w_centre, st.joint_names,
+        list(run.intervals), in_contact, st.omega_contact / (2 * math.pi), settings,
+        run.run_time_s, run.n_events, reason == "wall_time", reason,
+    )  # fmt: skip

@@ -1205,26 +1205,7 @@ def simulate(
         iv = list(rec.intervals[p])
         if in_contact_end[p]:
             iv.append([float(rec.open_at[p]), t_final])
-        intervals.append(frozen_array(np.array(iv, float).reshape(-1, 2)))
-    last = np.array([iv[-1, 1] if iv.size else np.nan for iv in intervals])
-    peak_t = np.array(rec.peak_t)
-    peak_w = np.array(rec.peak_w)
-    a = peak_w - st.w_centre
-    dt = np.diff(peak_t)
-    freq = 1.0 / dt if dt.size else np.zeros(0)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        ratio = a[1:] / a[:-1]
-        d_exact = np.where(ratio > 0, -np.log(np.where(ratio > 0, ratio, 1.0)), np.nan)
-    d_paper = 1.0 - ratio
-    n_c = dt.size
-    cc = np.zeros((n_c, n_j), bool)
-    for p, iv in enumerate(intervals):
-        if iv.size and n_c:
-            # A contact [s, e] touches cycle k = (peak_t[k], peak_t[k+1]] when it overlaps it.
-            lo = np.searchsorted(peak_t, iv[:, 0], side="left") - 1
-            hi = np.searchsorted(peak_t, iv[:, 1], side="left") - 1
-            for s_, e_ in zip(np.clip(lo, 0, n_c - 1), np.clip(hi, 0, n_c - 1), strict=True):
-                cc[s_ : e_ + 1, p] = True
+        intervals.append(np.array(iv, float).reshape(-1, 2))
     settings = {
         "n_modes": cb.n_modes,
         "n_joint_dofs": nr,
@@ -1253,23 +1234,61 @@ def simulate(
         "setup_s": setup_s,
         "integrator": method,
     }
+    return history_from(
+        int(mode), rec.t, rec.w, rec.peak_t, rec.peak_w, st.w_centre, st.joint_names,
+        intervals, in_contact_end, f_c_hz, settings, run_s, n_steps, stopped_early, reason,
+    )  # fmt: skip
+
+
+def history_from(
+    mode: int, t, w, peak_t, peak_w, w_centre: float, joint_names: tuple[str, ...],
+    intervals: list, in_contact_end, f_contact_hz: float, settings: dict, run_s: float,
+    n_steps: int, stopped_early: bool, reason: str,
+) -> TimeHistory:
+    """A :class:`TimeHistory` from a run's samples, peaks and closed contact intervals.
+
+    Shared by the penalty integration (:func:`simulate`) and the exact event-driven one
+    (:func:`jointnet.sim.exact.simulate_exact`): frequencies, decrements and the
+    per-cycle contact table are derived here the same way for both.
+    """
+    intervals = [frozen_array(np.asarray(iv, float).reshape(-1, 2)) for iv in intervals]
+    n_j = len(intervals)
+    last = np.array([iv[-1, 1] if iv.size else np.nan for iv in intervals])
+    peak_t = np.asarray(peak_t, dtype=float)
+    peak_w = np.asarray(peak_w, dtype=float)
+    a = peak_w - w_centre
+    dt = np.diff(peak_t)
+    freq = 1.0 / dt if dt.size else np.zeros(0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = a[1:] / a[:-1]
+        d_exact = np.where(ratio > 0, -np.log(np.where(ratio > 0, ratio, 1.0)), np.nan)
+    d_paper = 1.0 - ratio
+    n_c = dt.size
+    cc = np.zeros((n_c, n_j), bool)
+    for p, iv in enumerate(intervals):
+        if iv.size and n_c:
+            # A contact [s, e] touches cycle k = (peak_t[k], peak_t[k+1]] when it overlaps it.
+            lo = np.searchsorted(peak_t, iv[:, 0], side="left") - 1
+            hi = np.searchsorted(peak_t, iv[:, 1], side="left") - 1
+            for s_, e_ in zip(np.clip(lo, 0, n_c - 1), np.clip(hi, 0, n_c - 1), strict=True):
+                cc[s_ : e_ + 1, p] = True
     return TimeHistory(
         mode=int(mode),
-        t=frozen_array(rec.t),
-        w=frozen_array(rec.w),
+        t=frozen_array(t),
+        w=frozen_array(w),
         peak_t=frozen_array(peak_t),
         peak_w=frozen_array(peak_w),
-        w_centre=st.w_centre,
+        w_centre=float(w_centre),
         freq_t=frozen_array(0.5 * (peak_t[1:] + peak_t[:-1])),
         freq_hz=frozen_array(freq),
         delta_exact=frozen_array(d_exact),
         delta_paper=frozen_array(d_paper),
-        joint_names=st.joint_names,
+        joint_names=tuple(joint_names),
         contact_intervals=tuple(intervals),
         last_contact_t=frozen_array(last),
-        in_contact_at_end=frozen_array(in_contact_end, dtype=bool),
+        in_contact_at_end=frozen_array(np.asarray(in_contact_end, bool), dtype=bool),
         contact_cycle=frozen_array(cc, dtype=bool),
-        f_contact_hz=f_c_hz,
+        f_contact_hz=float(f_contact_hz),
         settings=MappingProxyType(settings),
         run_time_s=run_s,
         n_steps=n_steps,
