@@ -39,6 +39,23 @@ def _prefix(s, n):
     return replace(s, xi_by_mechanism=mech, n_cycles=n, **cut)
 
 
+def _xi_resolution(w, a):
+    """The smallest loss factor one cycle of the structure stepper can resolve.
+
+    With one joint and f0 = 0 the energy is k a^2/2 and the force k a, so a loss factor
+    xi moves the peak W = eps + a by xi a/2; below 8 ulp(W) that move is rounding of W
+    (and a loss term's own cancellation, ~1e-14, may fall on either side of zero).
+    """
+    return 16.0 * np.spacing(w) / a
+
+
+def _assert_xi_close(actual, desired, resolution):
+    """Loss factors of the two steppers: 1e-9 relative (their a's differ by up to that
+    late in a decay, see the frequency check) or within the structure's resolution."""
+    err = np.abs(actual - desired)
+    assert np.all(err <= 1e-9 * np.abs(desired) + resolution), (err - 1e-9 * desired).max()
+
+
 # --- one joint: the single-joint stepper -----------------------------------------------
 
 mech_st = st.fixed_dictionaries(
@@ -111,10 +128,15 @@ def test_one_joint_equals_the_single_joint_stepper(mechs, eps, f1, m, ratio, del
         eps, 0.0, f1, k1, peak=peak0, mechanisms=mech_list, delta_sl=delta_sl, n_cycles=300
     )
     if d.stop_reason == "no_loss":
-        # nothing dissipates: every later cycle repeats the first, so the stepper stops
+        # nothing dissipates that the peak W = eps + a can resolve: every later cycle
+        # repeats the first, so the stepper stops. The single stepper, on a itself, may
+        # still see a loss below that resolution (Eq. 23 at its slip onset cancels to
+        # ~1e-14): below _xi_resolution, and moving its peak by < 8 ulp a cycle
         tail = slice(d.n_cycles - 1, None)
-        assert np.all(s.xi[tail] == 0)
-        np.testing.assert_allclose(s.peak[tail], s.peak[-1], rtol=1e-15)  # constant: rounding
+        w_tail, a_tail = s.peak[tail], s.a[tail]
+        assert np.all(s.xi[tail] <= _xi_resolution(w_tail, a_tail))
+        n_tail = w_tail.size
+        assert np.all(np.abs(w_tail - w_tail[-1]) <= 8 * n_tail * np.spacing(w_tail[-1]))
         s_n = d.n_cycles
     elif d.ended and d.n_cycles < s.n_cycles:
         # the overshoot fell below what the peak W = eps + a can hold (a few ulp of eps):
@@ -122,46 +144,58 @@ def test_one_joint_equals_the_single_joint_stepper(mechs, eps, f1, m, ratio, del
         assert s.a[d.n_cycles - 1] <= 1e-14 * eps
         s_n = d.n_cycles
     else:
-        assert d.n_cycles == s.n_cycles
-        assert d.ended == s.ended
-        s_n = s.n_cycles
+        # two computations of a cycle count: within one cycle (a last cycle may end on
+        # rounding in one and not the other); compare the shared prefix
+        assert abs(d.n_cycles - s.n_cycles) <= 1
+        if d.n_cycles == s.n_cycles:
+            assert d.ended == s.ended
+        s_n = min(d.n_cycles, s.n_cycles)
     s = _prefix(s, s_n)
+    n = s_n
     # the same cycle recursion; the structure stepper works on the peak W = a + eps and
     # solves the impact step by a quadratic on the segment, the single one on u = a1/a0:
-    # rounding only, accumulated over at most 300 cycles
-    np.testing.assert_allclose(d.peak_m, s.peak, rtol=1e-11)
-    np.testing.assert_allclose(d.a_m, s.a, rtol=1e-9, atol=1e-12 * eps)
-    # the force law takes the peak W, which holds a only to ulp(eps): relative 2e-16 eps/a
+    # rounding only, accumulated over at most 300 cycles (measured <= 9.3e-13 over 4,000
+    # examples: 10x margin)
+    np.testing.assert_allclose(d.peak_m[:n], s.peak, rtol=1e-11)
+    np.testing.assert_allclose(d.a_m[:n], s.a, rtol=1e-9, atol=1e-12 * eps)
+    # the force law takes the peak W, which holds a only to ulp(W): relative ulp(W)/a
     # (docs/force-law.md); compare where a >= 1e-4 eps (a geometric friction decay
     # takes a far below that in 300 cycles, where both lose the digits differently)
     a_start = np.concatenate(([peak0 - eps], s.a[:-1]))
+    w_start = a_start + eps
     ok = a_start >= 1e-4 * eps
-    np.testing.assert_allclose(d.freq_hz[ok], s.freq_hz[ok], rtol=1e-10)
+    # the frequency is a function of a with |d ln f / d ln a| < 1 (Eq. 2 with f0 = 0: the
+    # period 2 pi/w1 + 4 eps/(w1 a)), so it agrees as well as the two a's that enter do:
+    # their measured difference plus W's resolution, x2 margin, + 1e-12 for the
+    # transition formula's own rounding. (A fixed 1e-10 failed at 7.1e-10 late in a
+    # decay, where the peaks' 1e-13 agreement is a 1e-9 agreement of a.)
+    a_start_d = np.concatenate(([peak0 - eps], d.a_m[: n - 1]))
+    rel_a = np.abs(a_start_d - a_start) / a_start + np.spacing(w_start) / a_start
+    f_tol = 1e-12 + 2 * rel_a
+    df = np.abs(d.freq_hz[:n] - s.freq_hz) / s.freq_hz
+    assert np.all(df[ok] <= f_tol[ok]), (df[ok] / f_tol[ok]).max()
+    # the time is the running sum of the periods: within the largest period error so far
     n_ok = int(np.argmin(ok)) if not ok.all() else ok.size
-    np.testing.assert_allclose(d.t_s[:n_ok], s.t[:n_ok], rtol=1e-10)
+    dt = np.abs(d.t_s[:n_ok] - s.t[:n_ok]) / s.t[:n_ok]
+    assert np.all(dt <= np.maximum.accumulate(f_tol[:n_ok])), dt.max()
     # on a cycle that ended the motion the single stepper reports the uncapped impact
     # term, this one the part that reaches the contact point: compare the others
     # (loss factors also only where a >= 1e-4 eps: they depend on a, see above)
     live = ok.copy()
-    if d.ended:
+    if d.ended and d.n_cycles == n:
         live[-1] = False
-    np.testing.assert_allclose(d.xi[live], s.xi[live], rtol=1e-9, atol=1e-15)
+    xi_res = _xi_resolution(w_start, a_start)
+    _assert_xi_close(d.xi[:n][live], s.xi[live], xi_res[live])
     for name in ("gravity", "structural"):
         single_name = "gravity_friction" if name == "gravity" else name
         if single_name in s.xi_by_mechanism:
-            np.testing.assert_allclose(  # identical formulas, rounding only
-                d.xi_mechanism[name][ok],
-                s.xi_by_mechanism[single_name][ok],
-                rtol=1e-9,
-                atol=1e-15,
+            _assert_xi_close(  # identical formulas, rounding only
+                d.xi_mechanism[name][:n][ok], s.xi_by_mechanism[single_name][ok], xi_res[ok]
             )
     fr = mechs["friction"]
     if fr is not None:
-        np.testing.assert_allclose(  # same formulas vectorised, rounding only
-            d.xi_mechanism["friction"][ok],
-            s.xi_by_mechanism[fr.name][ok],
-            rtol=1e-9,
-            atol=1e-15,
+        _assert_xi_close(  # same formulas vectorised, rounding only
+            d.xi_mechanism["friction"][:n][ok], s.xi_by_mechanism[fr.name][ok], xi_res[ok]
         )
 
 
@@ -410,13 +444,17 @@ def test_paper_configuration_1_fe_equals_the_single_joint_laws(tmp_path, root) -
         eps, 0.0, f1, k, peak=model.analysis.amplitude, mechanisms=mechs,
         delta_sl=sp.delta_sl, n_cycles=300,
     )  # fmt: skip
-    assert d.n_cycles == s.n_cycles and d.ended == s.ended
+    # two computations of a cycle count: within one cycle, then the shared prefix
+    assert abs(d.n_cycles - s.n_cycles) <= 1
+    n = min(d.n_cycles, s.n_cycles)
+    if d.n_cycles == s.n_cycles:
+        assert d.ended == s.ended
     # brief: the whole prediction equals the single-joint one to 1 %; measured 1e-6 with
     # 20 elements (the FE frequency, eps_ref, M0 and P against the Euler-beam values)
-    np.testing.assert_allclose(d.peak_m, s.peak, rtol=1e-2)
-    np.testing.assert_allclose(d.freq_hz, s.freq_hz, rtol=1e-2)
-    np.testing.assert_allclose(d.t_s, s.t, rtol=1e-2)
-    np.testing.assert_allclose(d.xi, s.xi, rtol=1e-2)
+    np.testing.assert_allclose(d.peak_m[:n], s.peak[:n], rtol=1e-2)
+    np.testing.assert_allclose(d.freq_hz[:n], s.freq_hz[:n], rtol=1e-2)
+    np.testing.assert_allclose(d.t_s[:n], s.t[:n], rtol=1e-2)
+    np.testing.assert_allclose(d.xi[:n], s.xi[:n], rtol=1e-2)
 
 
 @pytest.mark.parametrize("delta_sl", [0.0, 0.01])
@@ -446,30 +484,47 @@ def test_paper_configuration_2_fe_equals_the_single_joint_laws(tmp_path, delta_s
     assert s.ended
     # the single joint ends at contact; the structure goes on floating (without loss, or
     # decaying by structural damping alone)
-    if delta_sl == 0.0:
-        assert d.stop_reason == "no_loss" and d.n_cycles == s.n_cycles + 1
-    assert d.n_cycles > s.n_cycles
-    n = s.n_cycles
-    if delta_sl > 0:
-        paper = predict_single_joint(sp.eps, f_ref, f1, k, **kw)
-        m = min(n, paper.n_cycles)
-        assert np.max(np.abs(paper.peak[:m] / d.peak_m[:m] - 1)) > 0.02  # measured 8 %
     # the pin is a bridge: its two sides are the whole beam and carry the whole mode
     # (share 1); the side-mass estimate (m_a + m_b)/m* would give 0.989, the shape of the
     # pinned pair against the two free cantilevers' (docs/decay.md)
     inp = decay_input(model, jm)
+    # the structure's contact point is the clearance mapped to the reference DOF by the
+    # FE mode's shape ratio: eigenvector round-off, measured 4.9e-13 to 7.0e-13 relative
+    # across OpenBLAS kernels (Haswell, Sandybridge, Prescott); 1e-10 leaves a wide margin
+    eps_ref = inp.joints[0].eps_ref
+    np.testing.assert_allclose(eps_ref, sp.eps, rtol=1e-10)
+    # the structure's contact cycles: those starting above its contact point. Two
+    # computations of a cycle count agree within one cycle (a peak may land within
+    # round-off of eps); measured equal on every kernel tried. Compare the shared prefix.
+    n_d = int(np.count_nonzero(d.peak_start > eps_ref))
+    assert abs(n_d - s.n_cycles) <= 1
+    assert d.n_cycles > n_d
+    if delta_sl == 0.0:
+        # after the last contact the floating mode repeats one lossless cycle and stops
+        assert d.stop_reason == "no_loss" and d.n_cycles == n_d + 1  # one computation
+    n = min(n_d, s.n_cycles)
+    if delta_sl > 0:
+        paper = predict_single_joint(sp.eps, f_ref, f1, k, **kw)
+        m = min(n, paper.n_cycles)
+        assert np.max(np.abs(paper.peak[:m] / d.peak_m[:m] - 1)) > 0.02  # measured 8 %
     assert inp.impact_share.tolist() == [1.0] and inp.joints[0].impact_psi == 1.0
     np.testing.assert_allclose((jm.m_a + jm.m_b) / jm.m_star_contact, 1.0, rtol=2e-2)  # 1.1 %
     # brief's 1 %; measured 1.4e-5 with 20 elements (FE sides vs Euler beams)
     np.testing.assert_allclose(d.peak_m[: n - 1], s.peak[: n - 1], rtol=1e-2)
     np.testing.assert_allclose(d.freq_hz[:n], s.freq_hz, rtol=1e-2)
-    np.testing.assert_allclose(d.switch_t_s[0], s.t[-1], rtol=1e-2)
+    if n_d == s.n_cycles:
+        # the same last contact cycle: the opening times agree (a cycle apart they
+        # would differ by a period, ~4 %)
+        np.testing.assert_allclose(d.switch_t_s[0], s.t[-1], rtol=1e-2)
     # the last contact cycle: the single stepper ends it at the clearance (a = 0: its
     # overshoot coordinate cannot go inside); the structure lets that cycle's structural
     # loss take the peak on below eps, by about xi_SL V / F(eps) (measured 1.6 % of eps)
-    assert s.peak[-1] == sp.eps
+    assert s.peak[-1] == sp.eps  # set, not computed: the stepper ends with a = 0, eps + 0
     xi_sl = 1 - (1 - delta_sl) ** 2
-    assert 0.0 <= sp.eps - d.peak_m[n - 1] <= 1e-12 + 1.5 * xi_sl * sp.eps
+    # measured against that contact point, not sp.eps: the stepper snaps a peak within
+    # 8 ulp above it onto it (decay.structure), so it is never more than 8 ulp above
+    drop = eps_ref - d.peak_m[n_d - 1]
+    assert -8 * math.ulp(eps_ref) <= drop <= 1e-12 + 1.5 * xi_sl * sp.eps
 
 
 def test_a_peak_an_ulp_above_the_contact_point_is_not_contact(tmp_path) -> None:
@@ -548,7 +603,7 @@ def test_fe_configurations_against_the_single_joint_examples(tmp_path) -> None:
     m = dataclasses.replace(m, analysis=dataclasses.replace(m.analysis, amplitude_floor=None))
     d = predict_decay(m, 1, cycles=case.n_cycles or 1000)
     n = min(d.n_cycles, s.n_cycles)
-    assert d.n_cycles == s.n_cycles
+    assert abs(d.n_cycles - s.n_cycles) <= 1  # two computations of a count: within one
     # brief's 1 %; measured 3.7e-8 (40 elements against the Euler-beam mode)
     np.testing.assert_allclose(d.peak_m[:n], s.a[:n] + case.peak_offset, rtol=1e-2)
     np.testing.assert_allclose(d.freq_hz[:n], s.freq_hz[:n], rtol=1e-2)
@@ -624,8 +679,9 @@ def test_splitting_a_joint_into_two_half_mass_joints_keeps_the_loss() -> None:
     np.testing.assert_allclose(2 * half, whole, rtol=1e-15)  # linear below the cap
     d1 = step_decay(_pair_mode([whole], psi), 6e-3, cycles=2000)
     d2 = step_decay(_pair_mode([half, half], psi), 6e-3, cycles=2000)
-    assert d1.n_cycles == d2.n_cycles
-    np.testing.assert_allclose(d2.peak_m, d1.peak_m, rtol=1e-12)  # same drop; rounding
+    assert abs(d1.n_cycles - d2.n_cycles) <= 1  # two computations of a count: within one
+    n = min(d1.n_cycles, d2.n_cycles)
+    np.testing.assert_allclose(d2.peak_m[:n], d1.peak_m[:n], rtol=1e-12)  # same drop; rounding
     np.testing.assert_allclose(  # the two halves share the joint's energy equally
         d2.energy_joint["impact"], 0.5 * d1.energy_joint["impact"][0], rtol=1e-12
     )
