@@ -15,7 +15,9 @@ def test_time_to_fraction_interpolates_between_peaks():
     t = np.array([0.0, 1.0, 2.0, 3.0])
     a = np.array([1.0, 0.8, 0.4, 0.1])
     # 0.5 lies 3/4 of the way from 0.8 (t = 1) to 0.4 (t = 2).
-    np.testing.assert_allclose(time_to_fraction(t, a, 0.5), 1.75, rtol=1e-15)  # exact
+    # an interpolation of decimal inputs (0.8, 0.4 are not binary): a few roundings, which
+    # the differences 0.8 - 0.5, 0.8 - 0.4 amplify ~3x; 4e-15 is ~18 ulp
+    np.testing.assert_allclose(time_to_fraction(t, a, 0.5), 1.75, rtol=4e-15)
     assert np.isnan(time_to_fraction(t, a, 0.01))
 
 

@@ -139,7 +139,8 @@ def test_overrides(tmp_path: Path, capsys) -> None:
             "--no-plot",
         ],
     )
-    np.testing.assert_allclose(doc["inputs"]["clearance_m"], 0.005, rtol=1e-15)
+    # a unit conversion and a halving: <= 2 roundings, 4e-15 is ~18 ulp
+    np.testing.assert_allclose(doc["inputs"]["clearance_m"], 0.005, rtol=4e-15)
     doc = _json_run(
         capsys,
         [
@@ -156,7 +157,8 @@ def test_overrides(tmp_path: Path, capsys) -> None:
         ],
     )
     assert doc["inputs"]["parameters"]["impact_calibration"]["source"] == "paper"
-    np.testing.assert_allclose(doc["inputs"]["clearance_m"], 0.5e-3, rtol=1e-15)
+    # a unit conversion and a halving: <= 2 roundings, 4e-15 is ~18 ulp
+    np.testing.assert_allclose(doc["inputs"]["clearance_m"], 0.5e-3, rtol=4e-15)
     doc = _json_run(
         capsys,
         [

@@ -92,7 +92,7 @@ def test_frequency_and_time_follow_step_2() -> None:
         d.freq_hz, transition_frequency(3.0, 15.0, eps, _starts(d)), rtol=1e-13
     )
     np.testing.assert_allclose(d.t, np.cumsum(1 / d.freq_hz), rtol=1e-12)
-    np.testing.assert_allclose(d.peak, d.a + eps, rtol=1e-15)
+    np.testing.assert_allclose(d.peak, d.a + eps, rtol=1e-15)  # the same sum: 1 rounding at most
     # the frequency steps down towards f0 as the amplitude decays
     assert np.all(np.diff(d.freq_hz) < 0)
 
@@ -195,7 +195,9 @@ def test_eq35_eq36_identities_and_mechanism_sum() -> None:
     # the mechanisms add up to Eq. (33); rounding only
     np.testing.assert_allclose(total, d.xi, rtol=1e-13)
     np.testing.assert_allclose(
-        d.xi_by_mechanism["structural"], structural_loss_factor(0.01), rtol=1e-15
+        d.xi_by_mechanism["structural"],
+        structural_loss_factor(0.01),
+        rtol=1e-15,  # same call
     )
 
 

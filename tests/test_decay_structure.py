@@ -545,8 +545,12 @@ def test_a_peak_an_ulp_above_the_contact_point_is_not_contact(tmp_path) -> None:
     # the cycle that ends on eps_ref is the last in contact (eps_ref is eps = 1 mm to the
     # FE eigenvectors' rounding, measured 2e-12)
     np.testing.assert_allclose(d.peak_m[last], 1e-3, rtol=1e-9)
-    assert not d.contact[last + 1 :, 0].any() and np.all(d.peak_m[last + 1 :] == d.peak_m[last])
-    np.testing.assert_allclose(d.switch_t_s[0], d.t_s[last], rtol=1e-15)
+    assert not d.contact[last + 1 :, 0].any()
+    # nothing is lost after it: the energy balance returns the same peak to 8 ulp (the
+    # stepper's own snap width); 4e-15 is 18 ulp
+    np.testing.assert_allclose(d.peak_m[last + 1 :], d.peak_m[last], rtol=4e-15)
+    # the opening time is the end of that cycle: the same sum of periods, to a few ulp of t
+    np.testing.assert_allclose(d.switch_t_s[0], d.t_s[last], rtol=4e-15)
 
 
 def test_impact_drop_stops_at_each_contact_point_within_a_cycle() -> None:
@@ -638,17 +642,22 @@ def test_impact_share_is_the_pairs_kinetic_energy_share_capped_at_one() -> None:
     # (m_a + m_b) psi^2 / m*: 0.3 * 0.25 / 2; capped at 1; a bridge holds the whole mode
     s = impact_share([0.1, 30.0, 0.1, 0.1], [0.2, 30.0, 0.2, 0.2], [0.5, 0.5, 0.0, 0.5],
                      m_star, [False, False, False, True])  # fmt: skip
-    np.testing.assert_allclose(s, [0.0375, 1.0, 0.0, 1.0], rtol=1e-15)  # rounding only
+    # 3 roundings of decimal inputs: 4e-15 is ~18 ulp
+    np.testing.assert_allclose(s, [0.0375, 1.0, 0.0, 1.0], rtol=4e-15)
     assert float(impact_share(np.inf, 1.0, 0.1, m_star)) == 1.0  # a wall on one side
     # sides capped at the structure's mass M: (min(m_a, M) + min(m_b, M)) psi^2 / m*
     np.testing.assert_allclose(  # rounding only
-        impact_share(0.5, 1e5, 0.5, m_star, m_cap=3.0), 3.5 * 0.25 / m_star, rtol=1e-15
+        impact_share(0.5, 1e5, 0.5, m_star, m_cap=3.0),
+        3.5 * 0.25 / m_star,
+        rtol=4e-15,  # ~18 ulp
     )
     # below the cap the energy per cycle is (m_a + m_b) omega^2 u C / f with u = psi A:
     # C_ref = s C / psi = (m_a + m_b) psi C / m*
     c = 3e-3
     np.testing.assert_allclose(  # the same product reordered: rounding only
-        impact_gradient_ref(c, s[0], 0.5), 0.3 * 0.5 * c / m_star, rtol=1e-15
+        impact_gradient_ref(c, s[0], 0.5),
+        0.3 * 0.5 * c / m_star,
+        rtol=4e-15,  # ~18 ulp
     )
 
 
@@ -676,7 +685,7 @@ def test_splitting_a_joint_into_two_half_mass_joints_keeps_the_loss() -> None:
     whole = float(impact_share(0.4, 0.8, psi, m_star))
     half = float(impact_share(0.2, 0.4, psi, m_star))
     assert whole < 1.0
-    np.testing.assert_allclose(2 * half, whole, rtol=1e-15)  # linear below the cap
+    np.testing.assert_allclose(2 * half, whole, rtol=4e-15)  # linear below the cap; ~18 ulp
     d1 = step_decay(_pair_mode([whole], psi), 6e-3, cycles=2000)
     d2 = step_decay(_pair_mode([half, half], psi), 6e-3, cycles=2000)
     assert abs(d1.n_cycles - d2.n_cycles) <= 1  # two computations of a count: within one
@@ -698,7 +707,7 @@ def test_a_pair_with_a_vanishing_share_dissipates_vanishingly_little() -> None:
     c = decrement_gradient(psi * eps_ref, 0.6, 8.0, 14.0, 0.0)
     for m_sides in (1e-3, 1e-6, 1e-9):
         s = float(impact_share(m_sides / 3, 2 * m_sides / 3, psi, m_star))
-        np.testing.assert_allclose(s, m_sides * psi**2 / m_star, rtol=1e-15)  # rounding
+        np.testing.assert_allclose(s, m_sides * psi**2 / m_star, rtol=4e-15)  # rounding: ~18 ulp
         d = step_decay(_pair_mode([s], psi, eps_ref, f1), w0, cycles=5)
         # the first cycle's loss factor is the paper's 2C/(f a) (k0 = 0) times s/psi: the
         # pair's share of the mode, its local drop mapped to the reference; the mean
@@ -828,4 +837,7 @@ def test_constricted_loss_scalar_equals_the_vectorised_one() -> None:
     rows = [tuple(getattr(g, f)[i] for f in fields) for i in range(k)]
     sca = [_constricted_loss_scalar(a[i], rows[i]) for i in range(k)]
     assert np.count_nonzero(vec) > 20 and np.count_nonzero(vec == 0) > 20  # both branches
-    np.testing.assert_allclose(sca, vec, rtol=1e-13, atol=0)  # the same arithmetic
+    # the same arithmetic, measured bit-equal; 1e-13 (450 ulp) leaves room for numpy's
+    # SIMD ufuncs (<= 4 ulp) amplified by Eq. (23)'s cancellation. The zero branches (a < 0
+    # and the slip onset) sit >= 1e-9 from their sign change here, far beyond rounding
+    np.testing.assert_allclose(sca, vec, rtol=1e-13, atol=0)

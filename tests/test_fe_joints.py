@@ -109,7 +109,7 @@ def test_release_is_rank_one_update():
     c = s.clearance
     b = c.B[:, 0].toarray()
     dK = (s.K - with_contact(s, [False]).K).toarray()
-    # exact: the spring sits on one reduced DOF
+    # the spring sits on one reduced DOF: (K + kc) - (K + k0) with K << kc, <= 2 ulp of kc
     np.testing.assert_allclose(dK, (c.k_contact[0] - c.k0[0]) * b @ b.T, rtol=1e-15, atol=0)
     assert c.k_contact[0] == pytest.approx(1e8 * s.K_struct[c.q_index[0], c.q_index[0]], rel=1e-12)
     user = assemble(beam(10, "clearance", kc=1234.0))

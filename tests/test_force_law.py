@@ -399,8 +399,9 @@ def test_no_breakpoints_is_linear_oscillator():
     law = force_law([], [250.0], 0.4)
     w = np.array([0.0, 1e-9, 1e-3, 1.0, 1e6])
     # harmonic arc from 0 to the peak is exactly pi/2 / omega: rounding only
-    np.testing.assert_allclose(period(law, w), TWO_PI * math.sqrt(0.4 / 250.0), rtol=1e-15)
-    assert period_scalar(law, 0.0) == pytest.approx(TWO_PI * math.sqrt(0.4 / 250.0), rel=1e-15)
+    # a few roundings (a sqrt, divisions, the arc's arcsin(1)): 4e-15 is ~18 ulp
+    np.testing.assert_allclose(period(law, w), TWO_PI * math.sqrt(0.4 / 250.0), rtol=4e-15)
+    assert period_scalar(law, 0.0) == pytest.approx(TWO_PI * math.sqrt(0.4 / 250.0), rel=4e-15)
     np.testing.assert_array_equal(contact_count(law, w), 0)
     assert period(force_law([], [0.0], 1.0), 1e-3) == math.inf
 
@@ -451,9 +452,10 @@ def test_mechanism_peak_has_no_turning_point():
 def test_zero_peak_is_small_amplitude_limit():
     law = force_law([1e-3], [300.0, 900.0], 3.0)
     expected = TWO_PI * math.sqrt(3.0 / 300.0)
-    assert period(law, 0.0) == pytest.approx(expected, rel=1e-15)  # pi/2 / omega0, rounding
-    assert period_scalar(law, 0.0) == pytest.approx(expected, rel=1e-15)
-    assert period(law, 1e-300) == pytest.approx(expected, rel=1e-15)
+    # pi/2 / omega0 four times: a few roundings, 4e-15 is ~18 ulp
+    assert period(law, 0.0) == pytest.approx(expected, rel=4e-15)
+    assert period_scalar(law, 0.0) == pytest.approx(expected, rel=4e-15)
+    assert period(law, 1e-300) == pytest.approx(expected, rel=4e-15)
 
 
 @pytest.mark.parametrize(

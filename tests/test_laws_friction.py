@@ -226,9 +226,9 @@ def test_effective_length_no_root() -> None:
 
 def test_gravity_friction_loss_eq37() -> None:
     mu, m, g, d, th = 0.3, 0.8, 9.80665, 0.012, np.array([0.01, 0.02])
-    # a product of five numbers; only rounding
+    # a product of five numbers in another order: 4 roundings each, <= 8 ulp (1.8e-15)
     np.testing.assert_allclose(
-        gravity_friction_loss(mu, m, g, d, th), mu * m * g * d * th, rtol=1e-15
+        gravity_friction_loss(mu, m, g, d, th), mu * m * g * d * th, rtol=4e-15
     )
 
 
