@@ -332,18 +332,23 @@ def test_warm_lowest_matches_the_dense_solve_with_springs():
     out1 = warm_lowest(A, op, np.arange(4), Z_d, p, prev, 10.0, 0, 1e-6, rng)
     assert out1 is not None and out1[3] == 1
     # The Woodbury operator is the inverse of the state's shifted matrix, also on a
-    # leading block (cond(A + I) = 1e6: 1e-9 relative is round-off).
+    # leading block. cond(A + I) = 1e6, so either solve holds the solution to about
+    # cond * eps = 2.2e-10 of its largest entry (normwise, not entry by entry: a small
+    # entry's relative error can be larger, measured 1.6e-9 with the Sandybridge kernel
+    # on 2 threads): 1e-9 relative plus 1e-9 of the largest entry (4.5x that bound)
     X = rng.standard_normal((d, 3))
+    ref_x = np.linalg.solve(A + np.eye(d), X)
     np.testing.assert_allclose(
-        op.apply(d, X, np.arange(4)), np.linalg.solve(A + np.eye(d), X), rtol=1e-9, atol=1e-12
+        op.apply(d, X, np.arange(4)), ref_x, rtol=1e-9, atol=1e-9 * np.abs(ref_x).max()
     )
     dl = 100
     Al = (A0 + (W[:, :2] * dk[:2]) @ W[:, :2].T)[:dl, :dl]
+    ref_l = np.linalg.solve(Al + np.eye(dl), X[:dl])
     np.testing.assert_allclose(
         op.apply(dl, X[:dl], np.arange(2)),
-        np.linalg.solve(Al + np.eye(dl), X[:dl]),
+        ref_l,
         rtol=1e-9,
-        atol=1e-12,
+        atol=1e-9 * np.abs(ref_l).max(),  # the same normwise bound
     )
     # Not settled within maxiter: None, and the caller solves densely.
     assert (
