@@ -35,6 +35,7 @@ import scipy.sparse as sp
 import scipy.sparse.csgraph
 import scipy.sparse.linalg
 
+from jointnet._threads import limits_blas
 from jointnet.errors import InputError
 from jointnet.model import Model, Reference, read_only
 
@@ -517,6 +518,7 @@ def _name_zero_mode(model: Model | None, u: np.ndarray, rel: np.ndarray, mode: i
     return Mechanism(mode, "rigid_body", b, nb, None, None, desc)
 
 
+@limits_blas
 def solve_modes(
     model_or_system: Any,
     n: int | None = None,

@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 import scipy.sparse as sp
 
+from jointnet._threads import limits_blas
 from jointnet.errors import InputError
 from jointnet.fe import assemble, joint_forces, with_contact
 from jointnet.fe.joints import frame6, rigid_link
@@ -569,6 +570,7 @@ def _exact_contact_modes(system, m: int, sigma: float | None):
     return lam, X, zero, shift
 
 
+@limits_blas
 def joint_modes(
     model: Model | Any,
     mode: int = 1,

@@ -59,6 +59,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from jointnet._threads import limits_blas
 from jointnet.fe import with_contact
 from jointnet.model import Model, read_only
 from jointnet.reduction.basis import eig_lowest, zero_modes
@@ -131,6 +132,7 @@ class NestedStates:
     exact: bool
 
 
+@limits_blas
 def nested_states(
     jm: JointModes | Model,
     mode: int = 1,

@@ -53,6 +53,7 @@ import numpy as np
 import scipy.linalg
 from scipy.optimize import brentq
 
+from jointnet._threads import limits_blas
 from jointnet.errors import InputError
 from jointnet.model import Model, frozen_array
 from jointnet.sim.joint_forces import (
@@ -758,6 +759,7 @@ class _Trapezoidal:
         return _DormandPrince.dense_output(self)
 
 
+@limits_blas
 def simulate(
     model: Model | str | Path,
     mode: int = 1,
