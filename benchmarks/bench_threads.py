@@ -20,7 +20,7 @@ Ratios ``policy / one`` <= 1 mean the default is no slower than one thread.
 
 Run::
 
-    python benchmarks/bench_threads.py               # antenna + 200-joint mast, best of 3
+    python benchmarks/bench_threads.py               # antenna + 200-joint mast, best of 5
     python benchmarks/bench_threads.py --quick       # a small mast, best of 1
 
 Writes JSON to ``--out`` (default ``benchmarks/results/bench_threads.json``).
@@ -74,16 +74,21 @@ _INFO = """
 import json, numpy, scipy.linalg
 from threadpoolctl import threadpool_info
 import jointnet.reduction
+import jointnet
 from jointnet._threads import blas_thread_limit
-print(json.dumps({"limit": blas_thread_limit(),
+print(json.dumps({"limit": blas_thread_limit(), "jointnet": jointnet.__file__,
     "pools": [[i.get("architecture"), i["num_threads"]] for i in threadpool_info()
               if i["user_api"] == "blas"]}))
 """
 
 
+ROOT = Path(__file__).resolve().parents[1]  # this checkout: the subprocesses import it
+
+
 def env_for(variant: str) -> dict[str, str]:
     env = {k: v for k, v in os.environ.items() if k not in _CLEAR}
     env.update(VARIANTS[variant])
+    env["PYTHONPATH"] = os.pathsep.join([str(ROOT), *filter(None, [env.get("PYTHONPATH")])])
     return env
 
 
@@ -94,12 +99,12 @@ def run_case(case: dict, variant: str) -> float:
         with tempfile.TemporaryDirectory() as out:
             cmd = [sys.executable, "-m", "jointnet", "run", case["model"], "-o", out, "--no-plots"]
             t0 = time.perf_counter()
-            res = subprocess.run(cmd, env=env, capture_output=True, text=True)
+            res = subprocess.run(cmd, env=env, cwd=ROOT, capture_output=True, text=True)
             if res.returncode:
                 raise SystemExit(f"{case['name']} ({variant}) failed:\n{res.stderr}")
             return time.perf_counter() - t0
     res = subprocess.run(
-        [sys.executable, "-c", case["code"]], env=env, capture_output=True, text=True
+        [sys.executable, "-c", case["code"]], env=env, cwd=ROOT, capture_output=True, text=True
     )
     if res.returncode:
         raise SystemExit(f"{case['name']} ({variant}) failed:\n{res.stderr}")
@@ -108,15 +113,15 @@ def run_case(case: dict, variant: str) -> float:
 
 def pool_info(variant: str) -> dict:
     res = subprocess.run(
-        [sys.executable, "-c", _INFO], env=env_for(variant), check=True, capture_output=True,
-        text=True,
+        [sys.executable, "-c", _INFO], env=env_for(variant), cwd=ROOT, check=True,
+        capture_output=True, text=True,
     )  # fmt: skip
     return json.loads(res.stdout.strip().splitlines()[-1])
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--repeat", type=int, default=3, help="runs per variant (best kept)")
+    ap.add_argument("--repeat", type=int, default=5, help="runs per variant (best kept)")
     ap.add_argument("--bays", type=int, default=100, help="mast bays (2 joints each)")
     ap.add_argument("--n-el", type=int, default=2, help="beam elements per mast member")
     ap.add_argument("--no-antenna", action="store_true")
@@ -132,7 +137,7 @@ def main() -> None:
         if not args.no_antenna:
             subprocess.run(
                 [sys.executable, "-m", "jointnet", "example", "antenna", str(Path(tmp) / "a")],
-                check=True, capture_output=True,
+                env=env_for("policy"), cwd=ROOT, check=True, capture_output=True,
             )  # fmt: skip
             model = str(Path(tmp) / "a" / "antenna.toml")
             cases.append({"name": "antenna: jointnet run", "kind": "cli", "model": model})
@@ -170,6 +175,7 @@ def main() -> None:
         "benchmark": "bench_threads",
         "variants": {k: v or "(nothing set)" for k, v in VARIANTS.items()},
         "blas": info,
+        "jointnet": info["policy"]["jointnet"],
         "repeat": args.repeat,
         "cpu_count": os.cpu_count(),
         "load_average": os.getloadavg() if hasattr(os, "getloadavg") else None,
