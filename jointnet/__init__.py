@@ -26,6 +26,10 @@ def __getattr__(name: str):
         from jointnet.decay.structure import predict_decay
 
         return predict_decay
+    if name == "blas_threads":
+        from jointnet._threads import blas_threads
+
+        return blas_threads
     if name == "simulate":
         from jointnet.sim.structure import simulate
 

@@ -17,6 +17,7 @@ import sys
 from collections.abc import Sequence
 from typing import Any
 
+from jointnet._threads import blas_threads
 from jointnet.errors import InputError, JointnetError
 
 __all__ = ["main", "emit_json", "COMMANDS"]
@@ -74,7 +75,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.print_help()
         return 2
     try:
-        return int(args._handler(args))
+        # the whole command under jointnet's BLAS thread policy (docs/performance.md)
+        with blas_threads():
+            return int(args._handler(args))
     except InputError as exc:
         sys.stderr.write(f"jointnet {args.command}: error: {exc}\n")
         return 2
