@@ -40,7 +40,7 @@ DEFAULT_THREADS = 1
 BLAS_ENV_VARS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS", "BLIS_NUM_THREADS")
 
 _F = TypeVar("_F", bound=Callable[..., Any])
-_state = threading.local()  # depth of jointnet's own limits in this thread
+_state = threading.local()  # depth and limit of jointnet's own blocks in this thread
 
 
 def blas_thread_limit(n: int | None = None) -> int | None:
@@ -124,15 +124,23 @@ def blas_threads(n: int | None = None) -> Iterator[int | None]:
     1
     """
     depth = getattr(_state, "depth", 0)
-    limit = None if (depth and n is None) else blas_thread_limit(n)
+    outer = getattr(_state, "limit", None)
+    if n is not None:
+        limit = blas_thread_limit(n)
+    elif depth:
+        # inside another block: its limit, applied again so that a BLAS library loaded
+        # since (scipy's OpenBLAS, when the CLI's command imports scipy) is limited too
+        limit = outer
+    else:
+        limit = blas_thread_limit()
     limiter = None
     if limit is not None:
         limiter = _controller().limit(limits=limit, user_api="blas")
-    _state.depth = depth + 1
+    _state.depth, _state.limit = depth + 1, limit
     try:
         yield limit
     finally:
-        _state.depth = depth
+        _state.depth, _state.limit = depth, outer
         if limiter is not None:
             limiter.restore_original_limits()
 

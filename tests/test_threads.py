@@ -60,7 +60,13 @@ def test_the_limit_is_restored_and_an_outer_one_is_kept(clean_env) -> None:
     with blas_threads() as n:
         assert n == 1 and set(_blas_threads()) == {1}
         with blas_threads() as inner:  # an entry point inside keeps the outer limit
-            assert inner is None and set(_blas_threads()) == {1}
+            assert inner == 1 and set(_blas_threads()) == {1}
+    with blas_threads(2):
+        with blas_threads() as inner:  # the caller's explicit count stands
+            assert inner == 2 and set(_blas_threads()) == {2}
+    with blas_threads(0):
+        with blas_threads() as inner:  # "leave the pool alone" stands too
+            assert inner is None and _blas_threads() == before
     assert _blas_threads() == before
 
 
@@ -84,3 +90,30 @@ def test_entry_points_run_limited_and_restore(clean_env, monkeypatch) -> None:
     assert np.all(np.isfinite(jm.f_contact))
     assert seen and all(set(s) == {1} for s in seen)
     assert _blas_threads() == before
+
+
+def test_a_library_loaded_inside_a_block_is_limited_by_the_next_entry_point(clean_env) -> None:
+    # the CLI enters its block before the command imports scipy (and scipy's own
+    # OpenBLAS); the entry points inside apply the block's limit again
+    import subprocess
+    import sys
+
+    code = (
+        "import numpy\n"
+        "from jointnet._threads import blas_threads\n"
+        "from threadpoolctl import threadpool_info\n"
+        "with blas_threads():\n"
+        "    import scipy.linalg\n"
+        "    with blas_threads():\n"
+        "        print(sorted({i['num_threads'] for i in threadpool_info()"
+        " if i['user_api'] == 'blas'}))\n"
+    )
+    env = {k: v for k, v in __import__("os").environ.items() if k not in BLAS_ENV_VARS}
+    env.pop(ENV_VAR, None)
+    root = str(__import__("pathlib").Path(__file__).resolve().parents[1])  # this checkout
+    env["PYTHONPATH"] = root
+    out = subprocess.run(
+        [sys.executable, "-c", code], env=env, cwd=root, capture_output=True, text=True
+    )
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "[1]"
