@@ -30,6 +30,10 @@ def __getattr__(name: str):
         from jointnet.sweeps.run import sweep
 
         return sweep
+    if name == "blas_threads":
+        from jointnet._threads import blas_threads
+
+        return blas_threads
     if name == "simulate":
         from jointnet.sim.structure import simulate
 

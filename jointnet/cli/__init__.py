@@ -24,6 +24,7 @@ import warnings
 from collections.abc import Sequence
 from typing import Any
 
+from jointnet._threads import blas_threads
 from jointnet.errors import InputError, JointnetError
 
 __all__ = ["main", "emit_json", "COMMANDS"]
@@ -182,7 +183,9 @@ def _main(argv: Sequence[str] | None) -> int:
         warnings.simplefilter("always")
         _CAUGHT = caught
         try:
-            code = int(args._handler(args))
+            # the whole command under jointnet's BLAS thread policy (docs/performance.md)
+            with blas_threads():
+                code = int(args._handler(args))
         except InputError as exc:
             _flush_warnings()
             _fail(command, "error", str(exc))

@@ -63,6 +63,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from jointnet._threads import limits_blas
 from jointnet.fe import with_contact
 from jointnet.model import Model, read_only
 from jointnet.reduction.basis import eig_lowest, zero_modes
@@ -172,6 +173,7 @@ def _next_bounds(theta, gi, tr, ceiling: float) -> tuple[float, float]:
     return bound, max(bound, min(float(np.max(np.asarray(theta)[gi])), float(ceiling)))
 
 
+@limits_blas
 def nested_states(
     jm: JointModes | Model,
     mode: int = 1,
