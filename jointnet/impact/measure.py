@@ -262,8 +262,11 @@ def measure_drop(
         a = a[1:]
         mean_a = float(np.mean(a[:-1]))
         drop = (a[0] - a[-1]) / (a.size - 1) - delta_sl * mean_a
-        rho_out.append(mean_a / eps_ref)
-        d_out.append(max(drop, 0.0) / eps_ref)
+        if drop > 0.0:
+            # a level whose peaks did not fall (energy lent to the higher modes over the
+            # few cycles measured) says nothing: the neighbours' values are used there
+            rho_out.append(mean_a / eps_ref)
+            d_out.append(drop / eps_ref)
     if not rho_out:
         return ImpactDrop(np.array([1.0]), np.array([0.0]), eps_ref, n_imp, bal)
     o = np.argsort(rho_out)

@@ -97,6 +97,22 @@ def _value(R, c, e, o):
 
 
 @njit(cache=True)
+def _inside(R, c, lam, o, a, b):
+    """A point of ``(a, b)`` with a negative value (``exact._inside_point``), NaN if none."""
+    for j in range(1, 33):
+        x = a + (b - a) * j / 33.0
+        if _value(R, c, np.exp(lam * x), o) < 0:
+            return x
+    for k in range(6, 52):
+        x = a + (b - a) * 2.0 ** (-k)
+        if x <= a:
+            break
+        if _value(R, c, np.exp(lam * x), o) < 0:
+            return x
+    return np.nan
+
+
+@njit(cache=True)
 def _root(R, c, lam, o, a, b, late):
     """Root of ``Re(sum R c e^{lam t}) + o`` in ``[a, b]`` (<= 0 at a, > 0 at b)."""
     nc = c.size
@@ -218,17 +234,9 @@ def _kernel(lam, A, a, F, Zs, R, o, lim, at, h, mu, mu_c, M, K, f, minv_g, eps, 
                         for k in range(nc):
                             fa += (R[q, 2 + r, k] * c[k] * np.exp(lam[q, k] * lo)).real
                         ok = True
-                        if fa > 0:
-                            ok = False
-                            for j in range(1, 33):
-                                xj = tau0 + (tau - tau0) * j / 33.0
-                                fx = off
-                                for k in range(nc):
-                                    fx += (R[q, 2 + r, k] * c[k] * np.exp(lam[q, k] * xj)).real
-                                if fx <= 0:
-                                    lo = xj
-                                    ok = True
-                                    break
+                        if fa >= 0:
+                            lo = _inside(R[q, 2 + r], c, lam[q], off, tau0, tau)
+                            ok = not np.isnan(lo)
                         tr = _root(R[q, 2 + r], c, lam[q], off, lo, tau, q != 0) if ok else tau0
                         if tr < best:
                             best = tr
@@ -289,7 +297,9 @@ def _kernel(lam, A, a, F, Zs, R, o, lim, at, h, mu, mu_c, M, K, f, minv_g, eps, 
             Z[0] = sgn * eps
             vg = Z[n]
             T0 = 0.5 * (Z[n:] @ (M @ Z[n:]))
-            ee = e if abs(vg) >= vst else 0.0
+            # too slow to rebound (the accumulation rule), or not approaching the wall
+            # (reached within rounding): the gap stops on it
+            ee = e if (abs(vg) >= vst and sgn * vg > 0) else 0.0
             for i in range(n):
                 Z[n + i] -= (1.0 + ee) * vg * minv_g[i] / minv_g[0]
             imp_loss += T0 - 0.5 * (Z[n:] @ (M @ Z[n:]))

@@ -264,6 +264,22 @@ class _State:
         return (self.full @ (c * np.exp(self.lam * tau))).real + self.Zs
 
 
+def _inside_point(B: np.ndarray, lam, off: float, a: float, b: float) -> float:
+    """A point of ``(a, b)`` where ``Re(B e^{lam t}) + off < 0`` (the gap inside its wall,
+    the wall still pressing): 32 equal steps, then ``a + (b - a) 2^-k`` down to rounding
+    (a rebound whose excursion is shorter than a grid step). NaN if there is none."""
+    for x in np.linspace(a, b, 34)[1:-1]:
+        if float((B @ np.exp(lam * x)).real) + off < 0:
+            return float(x)
+    for k in range(6, 52):
+        x = a + (b - a) * 2.0**-k
+        if x <= a:
+            break
+        if float((B @ np.exp(lam * x)).real) + off < 0:
+            return float(x)
+    return math.nan
+
+
 def _newton_root(
     B: np.ndarray, Bl: np.ndarray, lam, off: float, a: float, b: float, late: bool = False
 ) -> float:
@@ -541,15 +557,10 @@ def integrate_exact(
                     lo = a_tau
                     o_r = off[row] - st.root_at[r]
                     fa = float((B[row] @ np.exp(st.lam * lo)).real) + o_r
-                    if fa > 0:
+                    if fa >= 0:
                         # at the state's start on the wall (released, or just stuck):
                         # the first point of (a, b) inside is the bracket's left end
-                        for x in np.linspace(lo, b_tau, 34)[1:-1]:
-                            if float((B[row] @ np.exp(st.lam * x)).real) + o_r <= 0:
-                                lo = float(x)
-                                break
-                        else:
-                            lo = math.nan
+                        lo = _inside_point(B[row], st.lam, o_r, lo, b_tau)
                     tr = lo if math.isnan(lo) else _newton_root(
                         B[row], Bl[row], st.lam, o_r, lo, b_tau, late=bool(st.kind[r] == 1)
                     )
@@ -642,7 +653,10 @@ def integrate_exact(
             z = z + gk * ((s_ * sys.eps[k] - gk @ z) / (gk @ gk))
             T0 = 0.5 * v @ sys.M @ v
             e_k = float(sys.restitution[k])
-            if abs(float(gk @ v)) < vst[k]:
+            vk = float(gk @ v)
+            if abs(vk) < vst[k] or s_ * vk <= 0.0:
+                # too slow to rebound (the accumulation rule), or not approaching the wall
+                # at all (a wall reached within rounding): the gap stops on it
                 e_k = 0.0
             v, held = _impulse(sys, v, sorted(active), k, e_k)
             imp_loss += T0 - 0.5 * v @ sys.M @ v

@@ -1,0 +1,124 @@
+"""The impact law measured on a joint's own sides (jointnet.impact)."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+import jointnet
+from jointnet.errors import InputError
+from jointnet.examples_data import write_example
+from jointnet.impact.law import levels_for
+from jointnet.impact.measure import ImpactDrop, gap_signature, measure_drop, release_state
+from jointnet.impact.sides import JointGap, joint_gap
+from jointnet.sim._gap1 import one_gap_arrays, run_one_gap
+from jointnet.sim.exact import FORCE_TOL, POS_TOL, STICK_VELOCITY, GapSystem, integrate_exact
+from jointnet.sim.reduced import craig_bampton, modal_damping
+
+
+@pytest.fixture(scope="module")
+def config2(tmp_path_factory):
+    files = write_example("paper-config2", tmp_path_factory.mktemp("c2"))
+    return jointnet.load(files["model"])
+
+
+@pytest.fixture(scope="module")
+def pin_gap(config2):
+    cb = craig_bampton(config2)
+    C = modal_damping(cb, config2.analysis.delta_sl)
+    return joint_gap(cb, C, np.array([0]), np.array([1.0]), 0, 0.0)
+
+
+def test_drop_table_interpolates_and_is_zero_below_contact():
+    d = ImpactDrop(np.array([1.5, 10.0]), np.array([0.1, 0.3]), 1e-3)
+    # linear in rho between levels (m per cycle), constant above, 0 at or below eps_ref
+    assert d(5e-3) == pytest.approx(1e-3 * (0.1 + 0.2 * (5 - 1.5) / 8.5), rel=1e-14)
+    assert d(50e-3) == pytest.approx(0.3e-3, rel=1e-14)
+    assert d(1e-3) == 0.0 and d(0.5e-3) == 0.0
+    # the dimensionless table scales with the contact point (scale invariance)
+    assert d.scaled(2e-3)(10e-3) == pytest.approx(2 * d(5e-3), rel=1e-14)
+
+
+def test_drop_table_refuses_bad_levels():
+    with pytest.raises(InputError, match="ascending"):
+        ImpactDrop(np.array([2.0, 1.5]), np.array([0.1, 0.1]), 1e-3)
+    with pytest.raises(InputError, match=">= 0"):
+        ImpactDrop(np.array([1.5]), np.array([-0.1]), 1e-3)
+
+
+def test_levels_cover_the_start_on_a_shared_grid():
+    assert levels_for(1.2) == [1.5]
+    lv = levels_for(20.0)
+    assert lv[:3] == [1.5, 4.5, 13.5] and lv[-1] >= 20.0
+    # joints of one signature with nearby starts share the top level (1.25 grid)
+    assert levels_for(19.0)[-1] == levels_for(20.0)[-1]
+    assert levels_for(1e6)[-1] == 40.0
+
+
+def test_signature_ignores_the_sign_of_the_gap_coordinate(pin_gap):
+    s = pin_gap.system
+    F = np.ones(s.n)
+    F[0] = -1.0
+    flipped = GapSystem(
+        F[:, None] * s.M * F[None, :], F[:, None] * s.K * F[None, :],
+        F[:, None] * s.C * F[None, :], s.f * F, s.G * F[None, :], s.eps, s.restitution,
+        s.ref * F, s.group,
+    )  # fmt: skip
+    assert gap_signature(JointGap(flipped, 0, pin_gap.eps)) == gap_signature(pin_gap)
+    other = dataclasses.replace(pin_gap, mode_index=1)
+    assert gap_signature(other) != gap_signature(pin_gap)
+
+
+@pytest.mark.parametrize("e", [0.0, 0.3])
+def test_compiled_kernel_follows_the_python_event_loop(pin_gap, e):
+    # the same states, grid and rules: the peaks agree until the chaotic impact sequence
+    # amplifies the recurrence's rounding (measured 1e-4 relative after six cycles)
+    jg = dataclasses.replace(pin_gap, system=dataclasses.replace(pin_gap.system))
+    s = GapSystem(jg.system.M, jg.system.K, jg.system.C, jg.system.f, jg.system.G,
+                  jg.system.eps, [e], jg.system.ref, jg.system.group)  # fmt: skip
+    jg = JointGap(s, 0, jg.eps)
+    period = 1 / 10.2
+    eps = float(s.eps[0])
+    p_tol, f_tol = POS_TOL * eps, FORCE_TOL * float(s.K[0, 0]) * eps
+    vst = STICK_VELOCITY * 2 * math.pi / period * eps
+    z0 = release_state(jg, 4.5e-3)
+    run = integrate_exact(s, z0, cycles=3, period_hint=period, samples_per_period=0, v_stick=vst)
+    out = run_one_gap(s, one_gap_arrays(s, p_tol, f_tol), z0, cycles=3, period=period,
+                      max_events=100_000, v_stick=vst, p_tol=p_tol, f_tol=f_tol)  # fmt: skip
+    np.testing.assert_allclose(out[1], run.peak_w, rtol=1e-3)
+    balance = abs(out[6] - (out[7] + out[4] + out[5])) / out[6]
+    assert balance < 1e-10  # projections onto the walls: rounding only (measured 1e-14)
+
+
+def test_measured_drop_on_the_paper_pin(pin_gap, config2):
+    # configuration 2's pin: a drop of 0.05-0.3 eps per cycle over rho 3-20 (the exact
+    # whole-beam solution gives about 0.19 on average, docs/theory.md R5); Eq. (28) with
+    # the paper's constants gives 0.86
+    d = measure_drop(pin_gap, 1e-3, np.array([4.5, 13.5]), config2.analysis.delta_sl, 1 / 10.2)
+    assert d.rho.size == 2
+    assert np.all((d.drop > 0.05) & (d.drop < 0.3))
+    assert d.balance_error < 1e-9
+
+
+def test_prediction_meets_the_exact_reference_on_configuration_2(config2):
+    # docs/validation-exact.md: t50 within 15 % of the exact reference (+13 % measured
+    # with delta_sl = 0.01); Eq. (28) with the paper's constants is -69 % here
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "scripts" / "make_exact_validation.py"
+    spec = importlib.util.spec_from_file_location("mev", path)
+    mev = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mev)
+    amp = float(config2.analysis.amplitude)
+    tx, ax, _, _, bal = mev.exact_reference(config2, amp, float(config2.analysis.amplitude_floor))
+    d = jointnet.predict_decay(config2, 1)
+    tp = np.r_[0.0, d.t_s]
+    ap = np.r_[d.peak0, d.peak_m]
+    t50_exact = mev._t_frac(tx, ax, 0.5)
+    t50_pred = mev._t_frac(tp, ap, 0.5)
+    assert bal < 1e-9
+    assert abs(t50_pred - t50_exact) / t50_exact < 0.15
