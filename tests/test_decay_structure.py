@@ -469,7 +469,8 @@ def test_paper_configuration_2_fe_equals_the_single_joint_laws(tmp_path, delta_s
     # floating half stores (checked below: it is off by several %)
     model = _paper_model(tmp_path, "paper-config2", delta_sl=delta_sl)
     sp = Config2Spec()
-    d = predict_decay(model, 1)
+    # Eq. (28) through the whole FE path against the single-joint stepper's Eq. (28)
+    d = predict_decay(model, 1, impact_law="paper")
     A, I = sp.width * sp.thickness, sp.width * sp.thickness**3 / 12  # noqa: E741
     L_ref = sp.pin_position * sp.length
     f_ref = cantilever_frequency(sp.E, I, sp.rho, A, L_ref)  # floating: the reference half
@@ -487,7 +488,7 @@ def test_paper_configuration_2_fe_equals_the_single_joint_laws(tmp_path, delta_s
     # the pin is a bridge: its two sides are the whole beam and carry the whole mode
     # (share 1); the side-mass estimate (m_a + m_b)/m* would give 0.989, the shape of the
     # pinned pair against the two free cantilevers' (docs/decay.md)
-    inp = decay_input(model, jm)
+    inp = decay_input(model, jm, impact_law="paper")
     # the structure's contact point is the clearance mapped to the reference DOF by the
     # FE mode's shape ratio: eigenvector round-off, measured 4.9e-13 to 7.0e-13 relative
     # across OpenBLAS kernels (Haswell, Sandybridge, Prescott); 1e-10 leaves a wide margin
@@ -605,7 +606,7 @@ def test_fe_configurations_against_the_single_joint_examples(tmp_path) -> None:
     files = write_example("paper-config1-small-clearance", tmp_path / "c1")
     m = jointnet.load(files["model"])
     m = dataclasses.replace(m, analysis=dataclasses.replace(m.analysis, amplitude_floor=None))
-    d = predict_decay(m, 1, cycles=case.n_cycles or 1000)
+    d = predict_decay(m, 1, cycles=case.n_cycles or 1000, impact_law="paper")
     n = min(d.n_cycles, s.n_cycles)
     assert abs(d.n_cycles - s.n_cycles) <= 1  # two computations of a count: within one
     # brief's 1 %; measured 3.7e-8 (40 elements against the Euler-beam mode)
@@ -621,7 +622,7 @@ def test_fe_configurations_against_the_single_joint_examples(tmp_path) -> None:
     m = dataclasses.replace(
         m, analysis=dataclasses.replace(m.analysis, delta_sl=0.0, amplitude_floor=None)
     )
-    d = predict_decay(m, 1, calibration=case.mechanisms[0].calibration)
+    d = predict_decay(m, 1, calibration=case.mechanisms[0].calibration, impact_law="paper")
     tw = np.concatenate(([0.0], d.t_s))
     ww = np.concatenate(([d.peak0], d.peak_m))
     live = ww > 1.5 * case.clearance

@@ -64,9 +64,11 @@ def test_configuration_2_pin_left_of_mid_span_switches_at_its_clearance(tmp_path
 def test_configuration_2_mirror_images_predict_the_same_decay(tmp_path) -> None:
     # 0.45 with the reference on the shorter half is 0.55 mirrored with the reference
     # on the other pin node (same contact motion): the same prediction. Measured
-    # peaks within 2e-12 of each other (the eps_ref differ by rounding, 3e-12).
-    left = predict_decay(_config2(tmp_path, 0.45, elements=20), 1)
-    right = predict_decay(_config2(tmp_path, 0.55, elements=20), 1)
+    # peaks within 2e-12 of each other (the eps_ref differ by rounding, 3e-12). With
+    # Eq. (28): the measured impact law simulates a chaotic impact sequence, which
+    # rounding differences between the two meshes send apart (docs/theory.md §4b).
+    left = predict_decay(_config2(tmp_path, 0.45, elements=20), 1, impact_law="paper")
+    right = predict_decay(_config2(tmp_path, 0.55, elements=20), 1, impact_law="paper")
     assert left.n_cycles == right.n_cycles
     np.testing.assert_allclose(left.peak_m, right.peak_m, rtol=1e-9)
     np.testing.assert_allclose(left.freq_hz, right.freq_hz, rtol=1e-9)

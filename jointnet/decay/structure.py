@@ -1559,8 +1559,10 @@ def predict_decay(
     >>> from jointnet.examples_data import write_example
     >>> files = write_example("paper-config2", tempfile.mkdtemp(), options={"elements": 20})
     >>> d = predict_decay(jointnet.load(files["model"]), 1)
-    >>> d.stop_reason, round(float(d.switch_t_s[0]), 2)  # the pin opens at 2.03 s
-    ('peak_floor', 2.03)
+    >>> # the pin keeps impacting for several seconds (measured impact law; the chaotic
+    >>> # impact sequence makes the exact time depend on rounding, docs/theory.md §4b)
+    >>> d.stop_reason, bool(d.switch_t_s[0] > 5.0)
+    ('peak_floor', True)
     """
     from jointnet.decay.prediction import predict_mode
 

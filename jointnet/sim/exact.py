@@ -663,6 +663,9 @@ def integrate_exact(
             n_imp += 1
             active = list(held)
             if e_k == 0.0:
+                # the stopped gap's velocity exactly 0 (the impulse leaves rounding)
+                mg = sys.Minv @ gk
+                v = v - mg * (float(gk @ v) / float(gk @ mg))
                 trial = sorted([*active, (k, s_)])
                 if wall_force(trial, z, v)[trial.index((k, s_))] <= f_tol[k]:
                     active = trial
