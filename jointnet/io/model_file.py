@@ -79,6 +79,10 @@ _TOP_KEYS = (
 _SWEEP_KEYS = ("n", "seed", "sampler", "draw", "vary")
 _MESH_KEYS = ("file", "length_unit", "tag_field", "tags")
 _MATERIAL_KEYS = ("E", "nu", "G", "rho")
+#: Beyond these no material exists (diamond: E = 1.2e12 Pa; osmium: 22,600 kg/m^3) and the
+#: FE matrices' products would leave the double range: an error, not a warning.
+_MODULUS_MAX = 1e20
+_DENSITY_MAX = 1e9
 _SHAPE_KEYS = {
     "tube": ("outer_diameter", "wall", "inner_diameter"),
     "circle": ("diameter",),
@@ -562,6 +566,15 @@ def _parse_materials(ctx: _Ctx, t: dict[str, Any]) -> dict[str, Material]:
             G = E / (2.0 * (1.0 + nu))
         else:
             G = ctx.number(m, "G", item, min_value=0.0, min_inclusive=False)
+        for key, val, limit in (("E", E, _MODULUS_MAX), ("G", G, _MODULUS_MAX),
+                                ("rho", rho, _DENSITY_MAX)):  # fmt: skip
+            if val > limit:
+                unit = "kg/m^3" if key == "rho" else "Pa"
+                raise ctx.error(
+                    f"{item}.{key}",
+                    f"{val:g} {unit} is no material's value (over {limit:g} {unit}): the "
+                    "FE matrices would overflow; give it in SI units",
+                )
         out[name] = Material(name=name, E=E, G=G, rho=rho)
     return out
 
