@@ -338,13 +338,24 @@ def run_sweeps(
     max_cycles: int = 60,
     stop_fraction: float = 0.4,
     workers: int = 1,
+    progress=None,
 ) -> tuple[SweepPoint, ...]:
-    """Measure ``C`` for every system of ``sweeps`` (in parallel with ``workers > 1``)."""
+    """Measure ``C`` for every system of ``sweeps`` (in parallel with ``workers > 1``);
+    ``progress(done, total)`` after each simulation."""
     jobs = [(name, s, x0, max_cycles, stop_fraction) for name, s in sweeps]
+    out = []
     if workers > 1 and len(jobs) > 1:
         with ProcessPoolExecutor(max_workers=workers) as pool:
-            return tuple(pool.map(_measure_one, jobs))
-    return tuple(_measure_one(j) for j in jobs)
+            for pt in pool.map(_measure_one, jobs):
+                out.append(pt)
+                if progress is not None:
+                    progress(len(out), len(jobs))
+        return tuple(out)
+    for j in jobs:
+        out.append(_measure_one(j))
+        if progress is not None:
+            progress(len(out), len(jobs))
+    return tuple(out)
 
 
 def _law(params: np.ndarray, args: np.ndarray, e_knee: float) -> np.ndarray:
@@ -436,7 +447,9 @@ def fit_impact_law(
     )
 
 
-def calibrate(quick: bool = False, *, workers: int = 1, x0: float = 0.02) -> CalibrationResult:
+def calibrate(
+    quick: bool = False, *, workers: int = 1, x0: float = 0.02, progress=None
+) -> CalibrationResult:
     """Run the Fig. 11 sweeps and fit Eq. (28): the ``calibrate-impact`` command's work.
 
     Quick mode: two points per sweep, at most 12 cycles, fit down to 0.7 x0 -- a few
@@ -444,7 +457,10 @@ def calibrate(quick: bool = False, *, workers: int = 1, x0: float = 0.02) -> Cal
     """
     max_cycles, stop = (12, 0.7) if quick else (60, 0.4)
     sweeps = default_sweeps(quick)
-    points = run_sweeps(sweeps, x0, max_cycles=max_cycles, stop_fraction=stop, workers=workers)
+    points = run_sweeps(
+        sweeps, x0, max_cycles=max_cycles, stop_fraction=stop, workers=workers,
+        progress=progress,
+    )  # fmt: skip
     mode = "quick" if quick else "full"
     source = (
         f"jointnet calibrate-impact ({mode}): {len(points)} event-driven two-cantilever "

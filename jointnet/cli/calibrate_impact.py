@@ -22,6 +22,9 @@ HELP = "fit the impact law Eq. (28) to two-cantilever time simulations (Fig. 11)
 def add_args(parser: argparse.ArgumentParser) -> None:
     """Add the subcommand's options."""
     parser.add_argument(
+        "--progress", action="store_true", help="progress bar even when stderr is not a terminal"
+    )
+    parser.add_argument(
         "-o",
         "--output",
         required=True,
@@ -53,8 +56,12 @@ def run(args: argparse.Namespace) -> int:
 
     if args.workers < 1:
         raise InputError("must be >= 1", item="--workers")
+    from jointnet.cli._common import progress_bar
+
     t0 = time.perf_counter()
-    result = calibrate(quick=args.quick, workers=args.workers)
+    with progress_bar(args) as bar:
+        cb = (lambda d, n: bar("simulations", d, n)) if bar is not None else None
+        result = calibrate(quick=args.quick, workers=args.workers, progress=cb)
     path = save_impact_calibration(result.calibration, args.output)
     plots = [str(p) for p in plot_sweeps(result, args.plots)] if args.plots else []
     elapsed = time.perf_counter() - t0

@@ -213,7 +213,10 @@ def predict_mode(
         raise InputError(f"must be a finite number > 0, got {amplitude}", item="amplitude")
     if progress is not None:
         progress("joint modes", 0, 1)
-    jm = joint_modes(model, mode, exact=exact)
+    def stage(name: str):
+        return (lambda d, n: progress(name, d, n)) if progress is not None else None
+
+    jm = joint_modes(model, mode, exact=exact, progress=stage("joint sides"))
     if jm.normalisation_contact != "reference":
         reference_moves(model, mode)  # raises, naming the modes where the reference moves
         raise InputError(
@@ -236,7 +239,7 @@ def predict_mode(
         check_amplitude(model, float(amplitude), item="amplitude", unit=model.length_unit)
     inp = decay_input(
         model, jm, mode, calibration=calibration, peak0=float(amp), impact_law=impact_law,
-        impact_cache=impact_cache,
+        impact_cache=impact_cache, progress=stage("nested states"),
     )  # fmt: skip
     decay = step_decay(inp, float(amp), cycles=n_cyc, peak_floor=an.amplitude_floor)
     if progress is not None:

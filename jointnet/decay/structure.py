@@ -1284,7 +1284,7 @@ def _constricted_m0_p(model, jm, joints: np.ndarray) -> tuple[np.ndarray, np.nda
 
 def decay_input(
     model, jm, mode: int | None = None, *, states=None, calibration=None, peak0=None,
-    impact_law: str | None = None, impact_cache=None,
+    impact_law: str | None = None, impact_cache=None, progress=None,
 ) -> ModeDecayInput:
     r"""Map one mode's joint modes and the model's joint parameters to a :class:`ModeDecayInput`.
 
@@ -1347,6 +1347,8 @@ def decay_input(
         (where the sum of the joints measured one by one overstates the loss: docs/theory.md).
     impact_cache : DropCache, optional
         Reused measured tables (:class:`jointnet.impact.law.DropCache`).
+    progress : callable, optional
+        ``progress(done, total)`` over the nested release states.
 
     Returns
     -------
@@ -1390,7 +1392,7 @@ def decay_input(
         cal = load_impact_calibration(an.impact_calibration)
     else:
         cal = PAPER_IMPACT
-    ns = nested_states(jm) if states is None else states
+    ns = nested_states(jm, progress=progress) if states is None else states
     m_c = float(jm.m_star_contact)
     eps_desc = np.asarray(ns.eps_ref, dtype=float)
     n_fin = int(np.count_nonzero(np.isfinite(eps_desc)))

@@ -683,6 +683,7 @@ def joint_modes(
     joints=None,
     side_krylov: int = 1,
     basis: ReducedBasis | None = None,
+    progress=None,
 ) -> JointModes:
     """Contact mode and the noncontact mode of every clearance joint (module notes).
 
@@ -726,6 +727,8 @@ def joint_modes(
         (:func:`jointnet.reduction.basis.reduced_basis`); ``n_base``, ``sigma`` and
         ``n_blocks`` are then its own.
 
+    progress : callable, optional
+        ``progress(done, total)`` over the joints' reduced sides (a bar on large models).
     Returns
     -------
     JointModes
@@ -972,6 +975,8 @@ def joint_modes(
         # the reduced sides, after the loop: their back-substitutions many joints at once
         vecs = _side_vectors(basis, side_rows, side_krylov)
         for p, (S, (ga, gb), v) in enumerate(zip(entries, side_rows, vecs, strict=True)):
+            if progress is not None:
+                progress(p, len(side_rows))
             res = _sides_reduced(
                 basis, S, ga, gb, lam_c, mech_rtol, lam_band, side_krylov, vectors=v
             )

@@ -182,6 +182,7 @@ def nested_states(
     n_base: int | None = None,
     mech_rtol: float = MECHANISM_RTOL,
     eigensolver: str = "warm",
+    progress=None,
 ) -> NestedStates:
     """Each nested release state's tracked frequency and modal stiffness (module notes).
 
@@ -201,6 +202,8 @@ def nested_states(
     n_base : int, optional
         Passed to :func:`joint_modes` when ``jm`` is a model.
     mech_rtol : float
+    progress : callable, optional
+        ``progress(done, total)`` before each release state (a bar on large models).
     eigensolver : {"warm", "dense"}
         Reduced states' eigensolver: ``"warm"`` (default) iterates from the previous
         state (:func:`jointnet.reduction.ritz.warm_lowest`, dense where it does not
@@ -283,6 +286,8 @@ def nested_states(
         MG = np.asarray(system.M @ Xc[:, gc])  # the contact group, times M
         contact = np.ones(cs.k, bool)
         for s in range(1, J + 1):
+            if progress is not None:
+                progress(s - 1, J)
             contact[jm.entries[order_p[s - 1]]] = False
             K = with_contact(system, contact).K
             n_want = min(b.m + int(n_zero_red[s]), system.n - 2)
@@ -342,6 +347,8 @@ def nested_states(
         ns = 0
         d_full = m
         for s in range(1, J + 1):
+            if progress is not None:
+                progress(s - 1, J)
             new = np.arange(ns, ns + jm.entries[order_p[s - 1]].size)
             ns += new.size
             d_full += new.size * b.n_blocks
