@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from jointnet._threads import limits_blas
 from jointnet.impact.measure import RHO_MAX, ImpactDrop, gap_signature, measure_drop
 from jointnet.impact.sides import joint_gap
 
@@ -79,6 +80,7 @@ def _mode_index(cb, jm) -> int:
     return int(np.argmax(num / np.where(den > 0, den, np.inf)))
 
 
+@limits_blas
 def structure_drops(
     model, jm, peak0: float | None, joints: list[int], restitution: list[float],
     *, cache: DropCache | None = None, n_modes: int | None = None,
