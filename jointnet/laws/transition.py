@@ -56,7 +56,7 @@ def transition_frequency(
     -------
     float or ndarray
         Frequency ``f`` (Hz), the broadcast shape. ``f0`` where ``a = 0`` (no contact),
-        ``f1`` where ``f0 == f1``.
+        ``f1`` where ``f0 == f1`` or the clearance is 0.
 
     Examples
     --------
@@ -84,7 +84,9 @@ def transition_frequency(
         )
         f = 1.0 / (4.0 * (t_contact + t_float))
     f = np.where(a == 0, f0a, f)
-    f = np.where(f0a == f1a, f1a, f)
+    # no clearance (eps = 0), or no change of stiffness: the linear spring of f1 (without
+    # this, an overshoot whose square underflows gives 0/0 in the contact time)
+    f = np.where((f0a == f1a) | (eps == 0), f1a, f)
     return _out(f)
 
 
