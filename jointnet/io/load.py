@@ -226,6 +226,10 @@ def build_model(settings: ModelSettings, mesh: MeshData) -> Model:
     for name in node_joint_types:
         for p in mesh.point_sets[name].tolist():
             joint_node_of.setdefault(int(p), name)
+    # the two end nodes of each joint cell (a two-node joint element) too
+    for li in np.flatnonzero(joint_of_line >= 0).tolist():
+        for p in mesh.lines[li].tolist():
+            joint_node_of.setdefault(int(p), jt_names[int(joint_of_line[li])])
     for k, s in enumerate(settings.supports):
         nodes = support_nodes[k]
         hit = [int(p) for p in nodes.tolist() if int(p) in joint_node_of]
