@@ -51,7 +51,7 @@ def exact_reference(model, amplitude: float, floor: float, max_cycles: int = 500
     p_tol, f_tol = POS_TOL * eps, FORCE_TOL * abs(float(gs.K[0, 0])) * eps
     arrays = one_gap_arrays(gs, p_tol, f_tol)
     z0 = np.array(st.z0, dtype=float)
-    peak_t, peak_w, n_imp, n_ev, imp, damp, e0, e1, stop, t_end = run_one_gap(
+    peak_t, peak_w, n_imp, n_ev, imp, damp, e0, e1, stop, t_end, _ = run_one_gap(
         gs, arrays, z0, cycles=max_cycles, period=period, max_events=5_000_000,
         v_stick=STICK_VELOCITY * 2 * math.pi / period * eps, p_tol=p_tol, f_tol=f_tol,
         w_centre=st.w_centre, floor=floor,

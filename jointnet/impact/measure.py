@@ -242,7 +242,7 @@ def measure_drop(
         if z0 is None:
             continue
         if arrays is not None:
-            peak_t, peak_w, ni, _, imp, damp, e0, e1, _, _ = run_one_gap(
+            peak_t, peak_w, ni, _, imp, damp, e0, e1, _, _, e_cross = run_one_gap(
                 s, arrays, z0, cycles=cycles, period=period_s,
                 max_events=_EVENTS_PER_CYCLE * cycles, v_stick=v_stick, p_tol=p_tol,
                 f_tol=f_tol,

@@ -177,6 +177,9 @@ def _kernel(lam, A, a, F, Zs, R, o, lim, at, h, mu, mu_c, M, K, f, minv_g, eps, 
     q = q0
     peaks_t = np.zeros(cycles + 1)
     peaks_w = np.zeros(cycles + 1)
+    cross_E = np.zeros(cycles + 2)
+    n_cross = 0
+    Zx = np.empty(2 * n)
     ones = np.ones(nc, np.complex128)
     c = np.empty(nc, np.complex128)
     _coef(A[q], a[q], Z, c)
@@ -258,6 +261,15 @@ def _kernel(lam, A, a, F, Zs, R, o, lim, at, h, mu, mu_c, M, K, f, minv_g, eps, 
                     max_w = wp
                     max_t = t + tp
             if x_last < 0 and x >= 0:
+                # the energy at each up-crossing of the centre (a cycle boundary)
+                if n_cross < cross_E.size:
+                    for i in range(2 * n):
+                        acc = 0.0
+                        for k in range(nc):
+                            acc += (F[q, i, k] * c[k] * e_cur[k]).real
+                        Zx[i] = acc + Zs[q, i]
+                    cross_E[n_cross] = _energy(Zx[:n], Zx[n:], M, K, f)
+                    n_cross += 1
                 if started and has_max:
                     peaks_t[n_peaks] = max_t
                     peaks_w[n_peaks] = max_w
@@ -325,7 +337,7 @@ def _kernel(lam, A, a, F, Zs, R, o, lim, at, h, mu, mu_c, M, K, f, minv_g, eps, 
             stop = 2
     E_end = _energy(Z[:n], Z[n:], M, K, f)
     pt, pw = peaks_t[:n_peaks], peaks_w[:n_peaks]
-    return pt, pw, n_imp, n_ev, imp_loss, damp_loss, E0, E_end, stop, t
+    return pt, pw, n_imp, n_ev, imp_loss, damp_loss, E0, E_end, stop, t, cross_E[:n_cross]
 
 
 def run_one_gap(sys, arrays: dict, z0, *, cycles: int, period: float, max_events: int,
@@ -334,7 +346,8 @@ def run_one_gap(sys, arrays: dict, z0, *, cycles: int, period: float, max_events
     """Integrate a one-gap system from rest at ``z0`` (on or inside its clearance).
 
     Returns ``(peak_t, peak_w, n_impacts, n_events, impact_loss, damping_loss, E0, E_end,
-    stop, t_end)``; ``stop`` 1 cycles, 2 max_events, 3 no_crossing, 4 a cycle's peak about
+    stop, t_end, E_cross)`` (``E_cross``: the energy ``T + V`` at each up-crossing of the
+    centre, J); ``stop`` 1 cycles, 2 max_events, 3 no_crossing, 4 a cycle's peak about
     ``w_centre`` at or below ``floor``.
     """
     z = np.array(z0, dtype=float)
