@@ -13,7 +13,13 @@ import numpy as np
 
 from jointnet._atomic import save_figure
 
-__all__ = ["plot_histograms", "plot_tornado", "plot_envelope_band", "plot_switch_first", "write_plots"]
+__all__ = [
+    "plot_histograms",
+    "plot_tornado",
+    "plot_envelope_band",
+    "plot_switch_first",
+    "write_plots",
+]
 
 
 def _fig(w=8.0, h=4.5):

@@ -46,7 +46,14 @@ from jointnet.decay.structure import (
 from jointnet.errors import InputError
 from jointnet.sweeps.stepper import Batch, batch_from_inputs
 
-__all__ = ["SweepBase", "prepare", "apply_sample", "apply_batch", "sample_amplitude", "law_from_states"]
+__all__ = [
+    "SweepBase",
+    "prepare",
+    "apply_sample",
+    "apply_batch",
+    "sample_amplitude",
+    "law_from_states",
+]
 
 #: Release orders whose nested states a base keeps (clearance sweeps), most recent first.
 STATE_CACHE = 64
@@ -228,9 +235,11 @@ def _impact_cref_for(jt: JointDecayInput, restitution: np.ndarray) -> np.ndarray
     imp = jt.impact
     if imp is None or not np.isfinite(jt.eps_ref) or not jt.impact_share > 0:
         return np.zeros(e.shape)
+
     def grad(eps):
         return np.asarray(imp.calibration.decrement_gradient(
             eps, imp.mass_ratio, imp.f_a, imp.f_b, e), dtype=float)  # fmt: skip
+
     if jt.impact_psi is None:
         return jt.impact_share * grad(jt.eps_ref)
     return np.asarray(impact_gradient_ref(grad(jt.eps), jt.impact_share, jt.impact_psi))
@@ -275,8 +284,7 @@ def apply_batch(base: SweepBase, values: Mapping[str, np.ndarray], n: int) -> Ba
                 grav[:, j] = arr * gr.m * gr.g * gr.d * gr.theta0
             if j in sc_pos:
                 c2[:, sc_pos[j]] = [
-                    _small_clearance_c2(dataclasses.replace(jt.friction, mu=float(m)))
-                    for m in arr
+                    _small_clearance_c2(dataclasses.replace(jt.friction, mu=float(m))) for m in arr
                 ]
             elif j in cs_pos:
                 cs.mu[:, cs_pos[j]] = arr
@@ -376,7 +384,7 @@ def apply_sample(base: SweepBase, values: Mapping[str, float]) -> ModeDecayInput
         if "e" in vals and jt.impact_drop is not None:
             raise InputError(
                 "a restitution sweep needs the measured impact law re-simulated per value of "
-                "e, which the sweep does not do yet; set analysis.impact_law = \"paper\" "
+                'e, which the sweep does not do yet; set analysis.impact_law = "paper" '
                 "(Eq. 28) for it, or vary clearance, friction and amplitude",
                 item=f"joints.{jt.name}.e",
             )
@@ -397,7 +405,7 @@ def apply_sample(base: SweepBase, values: Mapping[str, float]) -> ModeDecayInput
                              item="base")  # fmt: skip
         pos = {n: p for p, n in enumerate(base.jm.names)}
         eps_ref_p = np.array(base.jm.eps_ref, dtype=float)
-        for j, jt in enumerate(joints):
+        for jt in joints:
             if jt.name in pos:
                 eps_ref_p[pos[jt.name]] = jt.eps_ref
         ns = _states_for(base, eps_ref_p)

@@ -36,7 +36,15 @@ from jointnet.decay.structure import (
     step_decay,
 )
 
-__all__ = ["Metrics", "Batch", "batch_from_inputs", "step_many", "metrics_from_decay", "lockstep_ok", "STOP_REASONS"]
+__all__ = [
+    "Metrics",
+    "Batch",
+    "batch_from_inputs",
+    "step_many",
+    "metrics_from_decay",
+    "lockstep_ok",
+    "STOP_REASONS",
+]
 
 STOP_REASONS = ("ended", "cycles", "peak_floor", "no_loss", "max_cycles")
 _NEWTON_MAX = 60
@@ -96,7 +104,9 @@ def lockstep_ok(inps: list[ModeDecayInput]) -> bool:
     impact of Eq. (28) (the measured impact tables go through :func:`step_decay`)."""
     first = inps[0]
     return all(
-        i.law is first.law and i._solved[0].size == 0 and np.array_equal(i.eps_ref, first.eps_ref)
+        i.law is first.law
+        and i._solved[0].size == 0
+        and np.array_equal(i.eps_ref, first.eps_ref)
         and i._tab.index.size == 0
         for i in inps
     )

@@ -83,8 +83,8 @@ def _q(x: np.ndarray) -> dict[str, float | None] | None:
     x = x[np.isfinite(x)]
     if not x.size:
         return None
-    return {f"p{int(round(100 * q))}": float(v) for q, v in zip(QUANTILES, np.quantile(x, QUANTILES),
-                                                                strict=True)}  # fmt: skip
+    qs = np.quantile(x, QUANTILES)
+    return {f"p{int(round(100 * q))}": float(v) for q, v in zip(QUANTILES, qs, strict=True)}
 
 
 def _spearman(x: np.ndarray, y: np.ndarray) -> float | None:
@@ -134,16 +134,23 @@ def summary(base, dsg, met, samples, j_last) -> dict[str, Any]:
         "draw": f"per-{dsg.per}",
         "mode": base.mode,
         "kind": dsg.kind,
-        "variations": sorted({c.variation.path + "=" + c.variation.dist.text
-                              for c in dsg.columns}),  # fmt: skip
+        "variations": sorted(
+            {c.variation.path + "=" + c.variation.dist.text for c in dsg.columns}
+        ),  # fmt: skip
         "columns": len(dsg.columns),
         "quantiles": {
             k: _q(samples[k])
             for k in ("t50_s", "t10_s", "f_first_hz", "f_last_hz", "f_drop_hz", "last_contact_s")
         },
-        "not_reached": {"t50_s": int(np.isnan(met.t50).sum()), "t10_s": int(np.isnan(met.t10).sum())},
-        "stop_reasons": {r: int((met.stop == k).sum()) for k, r in enumerate(STOP_REASONS)
-                         if (met.stop == k).any()},  # fmt: skip
+        "not_reached": {
+            "t50_s": int(np.isnan(met.t50).sum()),
+            "t10_s": int(np.isnan(met.t10).sum()),
+        },
+        "stop_reasons": {
+            r: int((met.stop == k).sum())
+            for k, r in enumerate(STOP_REASONS)
+            if (met.stop == k).any()
+        },  # fmt: skip
         "p_last_to_rattle": p_last,
         "p_first_to_switch": {names[j]: float(cf[j] / n) for j in np.argsort(-cf) if cf[j]},
         "spearman": corr,
