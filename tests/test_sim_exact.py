@@ -121,3 +121,24 @@ def test_bad_gap_systems_are_refused():
     with pytest.raises(InputError, match="restitution"):
         GapSystem(np.eye(1), np.eye(1), np.zeros((1, 1)), np.zeros(1), np.eye(1), [1e-3],
                   [1.5], [1.0], [0])  # fmt: skip
+
+
+def test_simulate_exact_on_the_paper_configuration_2(tmp_path):
+    # the model-level exact reference: the same Craig-Bampton model and start as the
+    # penalty reference, a TimeHistory with its cycles, contacts and energy balance
+    import jointnet
+    from jointnet.examples_data import write_example
+    from jointnet.sim.exact import simulate_exact
+
+    files = write_example("paper-config2", tmp_path, options={"elements": 20})
+    model = jointnet.load(files["model"])
+    h = simulate_exact(model, cycles=3, n_modes=6)
+    assert h.n_cycles == 3 and h.stop_reason == "cycles"
+    assert h.settings["method"] == "exact" and h.settings["n_impacts"] > 0
+    assert h.settings["balance_error"] < 1e-9  # projections onto the walls: rounding only
+    # the pin impacts from the start and the peaks fall (impact and structural damping)
+    assert h.contact_intervals[0].shape[0] >= 1
+    assert np.all(np.diff(h.peak_w) < 0)
+    # about 10 Hz (the paper's 10.2 Hz in contact, lower while floating): 5 % bounds
+    # the 20-element mesh's and the floating part's share
+    assert 9.0 < float(np.median(h.freq_hz)) < 10.5
