@@ -124,3 +124,20 @@ def test_prediction_meets_the_exact_reference_on_configuration_2(config2):
     t50_pred = mev._t_frac(tp, ap, 0.5)
     assert bal < 1e-9
     assert abs(t50_pred - t50_exact) / t50_exact < 0.45
+
+
+def test_the_example_script_runs(tmp_path):
+    # examples/impact_measured.py on a coarse beam and a few cycles: every law reports
+    # finite numbers, and the measured law decays more slowly than Eq. (28) (docs/
+    # validation-exact.md: Eq. (28) is 4-10x too lossy on this beam)
+    import runpy
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "examples" / "impact_measured.py"
+    mod = runpy.run_path(str(path))
+    res = mod["main"](tmp_path / "out", elements=20, cycles=30)
+    assert (tmp_path / "out" / "results.json").is_file()
+    assert res["exact"]["cycles"] == 30 and res["exact"]["balance_error"] < 1e-9
+    # 30 cycles: Eq. (28) reaches 50 % within them, the measured law does not
+    assert np.isfinite(res["paper"]["t50_s"])
+    assert not np.isfinite(res["auto"]["t50_s"]) or res["auto"]["t50_s"] > res["paper"]["t50_s"]
