@@ -16,7 +16,6 @@ Writes ``OUT/results.json``.
 
 from __future__ import annotations
 
-import json
 import sys
 import tempfile
 from pathlib import Path
