@@ -178,7 +178,7 @@ def predict_mode(
         Full re-solves instead of the Ritz reduction (verification).
     calibration : ImpactCalibration, optional
         Constants of Eq. (28), overriding ``analysis.impact_calibration``.
-    impact_law : {"structure", "paper"}, optional
+    impact_law : {"auto", "structure", "paper"}, optional
         Default ``analysis.impact_law`` (:func:`jointnet.decay.structure.decay_input`).
     impact_cache : DropCache, optional
         Measured impact tables to reuse (:class:`jointnet.impact.law.DropCache`).

@@ -27,12 +27,11 @@ is stored in that form (:class:`ImpactDrop`); joints whose reduced systems are t
 clearance changed in a tolerance study needs no new simulation. With gravity the
 invariance does not hold and the joint is simulated at its own clearance.
 
-Which settings, and why (docs/theory.md, "Impact: the decrement gradient of a joint's
-own sides"): ``CYCLES_PER_LEVEL = 4`` cycles from each level (three measured): on the
-paper's configuration 2 the measured drop per cycle scatters by about 30 % from cycle to
-cycle (the impact sequence of a ringing beam), so three cycles are averaged; levels at
-``rho = 1.5, sqrt(1.5 rho_0), rho_0`` with ``rho_0 = W_0 / eps_ref`` (capped at
-``RHO_MAX``): the envelope's ends and its middle on a logarithmic scale.
+Which settings, and why (docs/theory.md §4b): ``CYCLES_PER_LEVEL = 12`` cycles from each
+level (eleven measured): on the paper's configuration 2 the measured drop per cycle
+scatters by about 30 % from cycle to cycle (the impact sequence of a ringing beam), so
+eleven are averaged. The levels themselves are chosen by
+:func:`jointnet.impact.law.levels_for` (up to ``RHO_MAX``).
 """
 
 from __future__ import annotations
@@ -51,7 +50,6 @@ from jointnet.sim.exact import integrate_exact
 __all__ = [
     "ImpactDrop",
     "measure_drop",
-    "drop_levels",
     "gap_signature",
     "release_state",
     "CYCLES_PER_LEVEL",
@@ -121,14 +119,6 @@ class ImpactDrop:
         d = np.interp(x, self.rho, self.drop) * self.eps_ref
         d = np.where(x > 1.0, d, 0.0)
         return float(d) if np.ndim(d) == 0 else d
-
-
-def drop_levels(rho0: float) -> np.ndarray:
-    """The levels ``rho`` simulated for a decay starting at ``rho0 = W0 / eps_ref`` (-)."""
-    hi = min(max(float(rho0), 1.5), RHO_MAX)
-    if hi <= 2.0:
-        return np.array([hi])
-    return np.unique(np.array([1.5, math.sqrt(1.5 * hi), hi]))
 
 
 def gap_signature(jg: JointGap, decimals: int = 7) -> str:

@@ -443,12 +443,14 @@ def integrate_exact(
 
     Examples
     --------
-    A mass on a spring in a gap of +-1 mm, released from 5 mm with a plastic stop
-    (``e = 0``): the first impact takes all the speed, and the mass stays on the wall.
+    Two masses on springs, the second in a gap of +-1 mm with a plastic stop (``e = 0``),
+    started at the centre at 0.1 m/s: it reaches the wall, and the impact takes its
+    speed.
 
     >>> s = GapSystem(np.eye(2), np.array([[2.0, -1.0], [-1.0, 1.0]]), np.zeros((2, 2)),
     ...               np.zeros(2), np.array([[0.0, 1.0]]), [1e-3], [0.0], [0.0, 1.0], [0])
-    >>> run = integrate_exact(s, np.array([0.0, 5e-3]), t_end=2.0, samples_per_period=0)
+    >>> run = integrate_exact(s, np.zeros(2), np.array([0.0, 0.1]), t_end=2.0,
+    ...                       samples_per_period=0)
     >>> run.n_impacts >= 1, run.balance_error < 1e-12
     (True, True)
     """
@@ -859,7 +861,7 @@ def simulate_exact(
         "contact_freq_error": 0.0,
         "friction_not_modelled": list(st.friction_missing),
     }
-    reason = {"max_events": "max_events"}.get(run.stop_reason, run.stop_reason)
+    reason = run.stop_reason
     return history_from(
         int(mode), run.t, run.w, run.peak_t, run.peak_w, st.w_centre, st.joint_names,
         list(run.intervals), in_contact, st.omega_contact / (2 * math.pi), settings,
