@@ -98,7 +98,10 @@ def _value(R, c, e, o):
 
 @njit(cache=True)
 def _inside(R, c, lam, o, a, b):
-    """A point of ``(a, b)`` with a negative value (``exact._inside_point``), NaN if none."""
+    """A point of ``(a, b)`` where ``Re(sum R c e^{lam t}) + o < 0`` (the gap inside its
+    wall, the wall still pressing): 32 equal steps, then ``a + (b - a) 2^-k`` down to
+    rounding (a rebound whose excursion is shorter than a grid step). NaN if none.
+    Shared by this kernel and :func:`jointnet.sim.exact.integrate_exact`."""
     for j in range(1, 33):
         x = a + (b - a) * j / 33.0
         if _value(R, c, np.exp(lam * x), o) < 0:
@@ -114,7 +117,15 @@ def _inside(R, c, lam, o, a, b):
 
 @njit(cache=True)
 def _root(R, c, lam, o, a, b, late):
-    """Root of ``Re(sum R c e^{lam t}) + o`` in ``[a, b]`` (<= 0 at a, > 0 at b)."""
+    """Root of ``f = Re(sum R c e^{lam t}) + o`` in ``[a, b]`` (<= 0 at a, > 0 at b).
+
+    Newton on the exact derivative, bisection when a step leaves the bracket; converged
+    when the step or the bracket is below a few ulps of ``b``, or ``f`` is within the
+    rounding of its terms. ``late``: then return the bracket's right end, where ``f > 0``
+    for sure (a release: the wall force has turned tensile, so the free flight that
+    follows leaves the wall instead of re-impacting on rounding). Shared by this kernel
+    and :func:`jointnet.sim.exact.integrate_exact` (with ``c = 1``).
+    """
     nc = c.size
     tol = 8.0 * 2.220446049250313e-16 * max(1.0, abs(b))
     noise = 0.0

@@ -65,6 +65,7 @@ import scipy.linalg
 
 from jointnet.errors import InputError
 from jointnet.model import frozen_array
+from jointnet.sim._gap1 import _inside, _root
 
 __all__ = [
     "GapSystem",
@@ -262,56 +263,6 @@ class _State:
 
     def state(self, c: np.ndarray, tau: float) -> np.ndarray:
         return (self.full @ (c * np.exp(self.lam * tau))).real + self.Zs
-
-
-def _inside_point(B: np.ndarray, lam, off: float, a: float, b: float) -> float:
-    """A point of ``(a, b)`` where ``Re(B e^{lam t}) + off < 0`` (the gap inside its wall,
-    the wall still pressing): 32 equal steps, then ``a + (b - a) 2^-k`` down to rounding
-    (a rebound whose excursion is shorter than a grid step). NaN if there is none."""
-    for x in np.linspace(a, b, 34)[1:-1]:
-        if float((B @ np.exp(lam * x)).real) + off < 0:
-            return float(x)
-    for k in range(6, 52):
-        x = a + (b - a) * 2.0**-k
-        if x <= a:
-            break
-        if float((B @ np.exp(lam * x)).real) + off < 0:
-            return float(x)
-    return math.nan
-
-
-def _newton_root(
-    B: np.ndarray, Bl: np.ndarray, lam, off: float, a: float, b: float, late: bool = False
-) -> float:
-    """Root in ``[a, b]`` of ``Re(B e^{lam t}) + off`` (<= 0 at ``a``, > 0 at ``b``):
-    Newton on the exact derivative ``Re(B lam e^{lam t})``, bisection when a step leaves
-    the bracket; converged when the step or the bracket is below a few ulps of ``b``, or
-    ``f`` is within the rounding of its terms. ``late``: then return the bracket's right
-    end, where ``f > 0`` for sure (a release: the wall force has turned tensile, so the
-    free flight that follows leaves the wall instead of re-impacting on rounding)."""
-    tol = 8.0 * np.finfo(float).eps * max(1.0, abs(b))
-    # the rounding floor of the sum: below it the sign of f says nothing
-    noise = 64.0 * np.finfo(float).eps * (float(np.abs(B).sum()) + abs(off))
-    fa = float((B @ np.exp(lam * a)).real) + off
-    fb = float((B @ np.exp(lam * b)).real) + off
-    x = a + (b - a) * (-fa / (fb - fa)) if fb > fa else 0.5 * (a + b)
-    for _ in range(80):
-        e = np.exp(lam * x)
-        fx = float((B @ e).real) + off
-        if fx > 0:
-            b = x
-        else:
-            a = x
-        if b - a <= tol or abs(fx) <= noise:
-            return b if (late or fx > 0) else x
-        d = float((Bl @ e).real)
-        xn = x - fx / d if d != 0 else 0.5 * (a + b)
-        if not a < xn < b:
-            xn = 0.5 * (a + b)
-        if abs(xn - x) <= tol:
-            return xn
-        x = xn
-    return b
 
 
 @dataclass(frozen=True)
@@ -534,7 +485,7 @@ def integrate_exact(
         st = state_of(active)
         c = st.coefficients(z, v)
         B = st.RV * c[None, :]
-        Bl = B * st.lam[None, :]
+        ones = np.ones(c.size, dtype=complex)
         off = st.o_s
         E_phase = sys.energy(z, v)
         h = min(st.h, h_cap)
@@ -562,9 +513,9 @@ def integrate_exact(
                     if fa >= 0:
                         # at the state's start on the wall (released, or just stuck):
                         # the first point of (a, b) inside is the bracket's left end
-                        lo = _inside_point(B[row], st.lam, o_r, lo, b_tau)
-                    tr = lo if math.isnan(lo) else _newton_root(
-                        B[row], Bl[row], st.lam, o_r, lo, b_tau, late=bool(st.kind[r] == 1)
+                        lo = _inside(B[row], ones, st.lam, o_r, lo, b_tau)
+                    tr = lo if math.isnan(lo) else _root(
+                        B[row], ones, st.lam, o_r, lo, b_tau, bool(st.kind[r] == 1)
                     )
                     if math.isnan(tr):
                         tr = a_tau
@@ -595,8 +546,9 @@ def integrate_exact(
                         cand = max(x_all[i], x_all[i + 1]) + w_centre
                         if cur_max is not None and cand < cur_max[1] - 1e-3 * abs(cand - w_centre):
                             continue
-                        tp = _newton_root(-B[1], -Bl[1], st.lam, -off[1], tl[i], tl[i + 1]) \
-                            if wd_all[i + 1] < 0 else tl[i + 1]
+                        tp = _root(
+                            -B[1], ones, st.lam, -off[1], float(tl[i]), float(tl[i + 1]), False
+                        ) if wd_all[i + 1] < 0 else tl[i + 1]
                         wp = float((B[0] @ np.exp(st.lam * tp)).real) + off[0]
                         if cur_max is None or wp > cur_max[1]:
                             cur_max = (t + tp, wp)
