@@ -21,7 +21,14 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from jointnet._threads import limits_blas
-from jointnet.impact.measure import RHO_MAX, ImpactDrop, gap_signature, measure_drop
+from jointnet.impact.measure import (
+    RHO_MAX,
+    ImpactDrop,
+    LevelDrop,
+    drop_table,
+    gap_signature,
+    measure_levels,
+)
 from jointnet.impact.sides import joint_gap
 
 __all__ = ["structure_drops", "levels_for", "DropCache", "LEVEL_BASE", "LEVEL_RATIO"]
@@ -35,13 +42,13 @@ _FINE = 1.25
 
 @dataclass
 class DropCache:
-    """Measured levels per joint signature: ``{signature: {level: (rho, d, n_impacts, err)}}``.
+    """Measured levels per joint signature: ``{signature: {level: LevelDrop}}``.
 
     Pass one to :func:`structure_drops` (or ``predict_decay(..., impact_cache=)``) to reuse
     the simulations across calls; it holds plain data and may be pickled.
     """
 
-    levels: dict[str, dict[float, tuple[float, float, int, float]]] = field(default_factory=dict)
+    levels: dict[str, dict[float, LevelDrop]] = field(default_factory=dict)
     n_simulated: int = 0
     n_reused: int = 0
 
@@ -135,22 +142,10 @@ def structure_drops(
         rho0 = math.inf if peak0 is None else abs(float(peak0)) / eps_ref
         want = [lv for lv in levels_for(rho0) if lv not in have]
         if want:
-            drop = measure_drop(jg, eps_ref, np.array(want), delta_sl, period)
-            # one point per wanted level, matched by order (levels that gave no cycle: 0)
-            got = list(zip(drop.rho.tolist(), drop.drop.tolist(), strict=True))
-            for lv in want:
-                near = [g for g in got if abs(math.log(g[0] / lv)) < math.log(LEVEL_RATIO) / 2]
-                r_, d_ = near[0] if near else (lv, 0.0)
-                have[lv] = (r_, d_, drop.n_impacts, drop.balance_error)
+            points = measure_levels(jg, eps_ref, np.array(want), delta_sl, period)
+            have.update(zip(want, points, strict=True))
             cache.n_simulated += 1
         else:
             cache.n_reused += 1
-        pts = sorted({v[0]: v for v in have.values()}.values())
-        rho = np.array([v[0] for v in pts])
-        dd = np.array([v[1] for v in pts])
-        keep = np.concatenate(([True], np.diff(rho) > 0))
-        out[p] = ImpactDrop(
-            rho[keep], dd[keep], eps_ref, int(sum(v[2] for v in pts)),
-            float(max(v[3] for v in pts)),
-        )  # fmt: skip
+        out[p] = drop_table(list(have.values()), eps_ref)
     return out

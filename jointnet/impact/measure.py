@@ -39,6 +39,7 @@ from __future__ import annotations
 import hashlib
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -50,6 +51,9 @@ from jointnet.sim.exact import integrate_exact
 __all__ = [
     "ImpactDrop",
     "measure_drop",
+    "measure_levels",
+    "drop_table",
+    "LevelDrop",
     "gap_signature",
     "release_state",
     "CYCLES_PER_LEVEL",
@@ -186,7 +190,26 @@ def release_state(jg: JointGap, w: float) -> np.ndarray | None:
     return np.concatenate(([r], y[: n - 1]))
 
 
-def measure_drop(
+class LevelDrop(NamedTuple):
+    """One level's measurement (:func:`measure_levels`).
+
+    ``rho`` is the mean ``W / eps_ref`` of the measured cycles and ``drop`` the impact
+    drop per cycle over ``eps_ref``, both NaN where the level says nothing (no
+    consistent start, fewer than two measured cycles, or peaks that did not fall);
+    ``n_impacts`` and ``balance_error`` are the run's.
+    """
+
+    rho: float
+    drop: float
+    n_impacts: int
+    balance_error: float
+
+    @property
+    def measured(self) -> bool:
+        return math.isfinite(self.drop)
+
+
+def measure_levels(
     jg: JointGap,
     eps_ref: float,
     levels: np.ndarray,
@@ -194,8 +217,8 @@ def measure_drop(
     period_s: float,
     *,
     cycles: int = CYCLES_PER_LEVEL,
-) -> ImpactDrop:
-    """Measure a joint's :class:`ImpactDrop` at ``rho = levels`` (module notes).
+) -> list[LevelDrop]:
+    """Measure a joint's impact drop from each of ``rho = levels`` (module notes).
 
     Parameters
     ----------
@@ -213,14 +236,13 @@ def measure_drop(
 
     Returns
     -------
-    ImpactDrop
+    list of LevelDrop
+        One per level, in the order of ``levels``.
     """
     from jointnet.sim._gap1 import HAVE_NUMBA, one_gap_arrays, run_one_gap
     from jointnet.sim.exact import FORCE_TOL, POS_TOL, STICK_VELOCITY
 
-    rho_out, d_out = [], []
-    n_imp = 0
-    bal = 0.0
+    out: list[LevelDrop] = []
     s = jg.system
     eps = float(s.eps[0])
     p_tol = POS_TOL * eps
@@ -230,6 +252,7 @@ def measure_drop(
     for rho in np.asarray(levels, dtype=float):
         z0 = release_state(jg, float(rho) * eps_ref)
         if z0 is None:
+            out.append(LevelDrop(math.nan, math.nan, 0, 0.0))
             continue
         if arrays is not None:
             peak_t, peak_w, ni, _, imp, damp, e0, e1, _, _, e_cross = run_one_gap(
@@ -244,23 +267,42 @@ def measure_drop(
                 max_events=_EVENTS_PER_CYCLE * cycles, samples_per_period=0,
             )  # fmt: skip
             peak_w, ni, err = run.peak_w, run.n_impacts, run.balance_error
-        n_imp += int(ni)
-        bal = max(bal, float(err))
-        a = np.asarray(peak_w, dtype=float)
-        if a.size < 3:
-            continue
-        a = a[1:]
-        mean_a = float(np.mean(a[:-1]))
-        drop = (a[0] - a[-1]) / (a.size - 1) - delta_sl * mean_a
-        if drop > 0.0:
-            # a level whose peaks did not fall (energy lent to the higher modes over the
-            # few cycles measured) says nothing: the neighbours' values are used there
-            rho_out.append(mean_a / eps_ref)
-            d_out.append(drop / eps_ref)
-    if not rho_out:
+        a = np.asarray(peak_w, dtype=float)[1:]
+        rho_m = d = math.nan
+        if a.size >= 2:
+            mean_a = float(np.mean(a[:-1]))
+            drop = (a[0] - a[-1]) / (a.size - 1) - delta_sl * mean_a
+            if drop > 0.0:
+                # a level whose peaks did not fall (energy lent to the higher modes over
+                # the cycles measured) says nothing: the neighbours' values are used there
+                rho_m, d = mean_a / eps_ref, drop / eps_ref
+        out.append(LevelDrop(rho_m, d, int(ni), float(err)))
+    return out
+
+
+def drop_table(points: list[LevelDrop], eps_ref: float) -> ImpactDrop:
+    """The :class:`ImpactDrop` of a joint's measured levels (unmeasured ones left out)."""
+    got = sorted((p.rho, p.drop) for p in points if p.measured)
+    n_imp = sum(p.n_impacts for p in points)
+    bal = max((p.balance_error for p in points), default=0.0)
+    if not got:
         return ImpactDrop(np.array([1.0]), np.array([0.0]), eps_ref, n_imp, bal)
-    o = np.argsort(rho_out)
-    rho_a = np.array(rho_out)[o]
-    d_a = np.array(d_out)[o]
-    keep = np.concatenate(([True], np.diff(rho_a) > 0))
-    return ImpactDrop(rho_a[keep], d_a[keep], eps_ref, n_imp, bal)
+    rho = np.array([g[0] for g in got])
+    drop = np.array([g[1] for g in got])
+    keep = np.concatenate(([True], np.diff(rho) > 0))
+    return ImpactDrop(rho[keep], drop[keep], eps_ref, n_imp, bal)
+
+
+def measure_drop(
+    jg: JointGap,
+    eps_ref: float,
+    levels: np.ndarray,
+    delta_sl: float,
+    period_s: float,
+    *,
+    cycles: int = CYCLES_PER_LEVEL,
+) -> ImpactDrop:
+    """A joint's :class:`ImpactDrop` from the levels ``rho = levels``
+    (:func:`measure_levels`, then :func:`drop_table`)."""
+    points = measure_levels(jg, eps_ref, levels, delta_sl, period_s, cycles=cycles)
+    return drop_table(points, eps_ref)
