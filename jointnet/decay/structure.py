@@ -392,7 +392,7 @@ class _DropTables:
     eps_ref: np.ndarray  # (t,)
 
     @classmethod
-    def of(cls, tables: list[tuple[int, ImpactDrop]], n_joints: int) -> _DropTables:
+    def of(cls, tables: list[tuple[int, ImpactDrop]]) -> _DropTables:
         if not tables:
             z = np.zeros((0, 1))
             return cls(np.zeros(0, int), z, z, np.zeros(0))
@@ -594,7 +594,7 @@ class ModeDecayInput:
         set_(self, "impact_gradient_ref", frozen_array(cref))
         set_(self, "impact_share", frozen_array(shares))
         set_(self, "xi_sl", 1.0 - (1.0 - d) ** 2)
-        set_(self, "_tab", _DropTables.of(tables, len(joints)))
+        set_(self, "_tab", _DropTables.of(tables))
         set_(self, "_sc", sc)
         set_(self, "_cs", cs)
         set_(self, "_solved", (np.array(solved_i, dtype=int), eps_ref[solved_i], solved_fn))
