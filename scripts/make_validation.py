@@ -78,7 +78,7 @@ CASES = [
 #: Wall-time limits of the simulations, s, where they differ from ``--wall-time``: long
 #: enough for the reference to reach (or nearly reach) its 10 % time, so that the
 #: comparison and the run-time ratio cover the decay a user would simulate.
-WALL_TIME = {"paper-config1-small-clearance": 1200.0, "mast": 2700.0, "antenna": 2700.0}
+WALL_TIME = {"paper-config1-small-clearance": 1200.0, "mast": 3600.0, "antenna": 3600.0}
 
 
 def _ns(model_path: Path, wall_time: float) -> argparse.Namespace:

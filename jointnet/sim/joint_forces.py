@@ -388,9 +388,15 @@ def joint_forces_model(
         tr = np.flatnonzero((cs.joint == j) & (cs.rel_dof < 3))
         if tr.size == 2 and cs.eps[tr[0]] == cs.eps[tr[1]]:
             pairs.append(tr)
-    # One stiffness and dashpot per pin: the softer entry's (the radial direction varies).
+    # One stiffness and dashpot per pin (the radial direction varies). The stiffness is
+    # the stiffer entry's: each entry's value is the least that keeps the all-contact
+    # frequency within ``tol`` (contact_stiffness), so the softer one would let the pin
+    # give along the other direction; on the antenna's rib hinges (Schur stiffness 170
+    # N/m across the rib, 1e7 along it) it made two spurious modes below the first one
+    # (6.9 and 7.3 Hz against 9.65 Hz), and on the masts the first mode 2-3 % low.
+    # The dashpot's mass is the lighter entry's.
     for a, b in pairs:
-        kc[a] = kc[b] = min(kc[a], kc[b])
+        kc[a] = kc[b] = max(kc[a], kc[b])
         m_eff[a] = m_eff[b] = min(m_eff[a], m_eff[b])
     cc = 2.0 * zeta * np.sqrt(kc * m_eff)
     return JointForces(
