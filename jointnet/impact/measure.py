@@ -11,11 +11,10 @@ cycle,
 
 .. math::
 
-    D(W) = -\frac{d a_k}{d k} - \delta_{SL}\, \overline{a_k}
+    D(W) = \overline{a_k - a_{k+1}} - \delta_{SL}\, \overline{a_k}
     \qquad (k = 1 \ldots n-1,\ a_k \text{ the peaks about the centre})
 
-(the least-squares slope of the peaks against the cycle count) is the impact's share
-of it: the structural part (a fraction ``delta_SL`` of the peak
+is the impact's share of it: the structural part (a fraction ``delta_SL`` of the peak
 per cycle) is taken out, since the decay stepper adds ``xi_SL`` itself. The first cycle
 after release is left out (it carries the release transient). ``D`` per cycle is the
 paper's ``C / f`` in the reference coordinate (Eq. 29).
@@ -272,30 +271,13 @@ def measure_levels(
         rho_m = d = math.nan
         if a.size >= 2:
             mean_a = float(np.mean(a[:-1]))
-            drop = -_slope(a) - delta_sl * mean_a
+            drop = (a[0] - a[-1]) / (a.size - 1) - delta_sl * mean_a
             if drop > 0.0:
                 # a level whose peaks did not fall (energy lent to the higher modes over
                 # the cycles measured) says nothing: the neighbours' values are used there
                 rho_m, d = mean_a / eps_ref, drop / eps_ref
         out.append(LevelDrop(rho_m, d, int(ni), float(err)))
     return out
-
-
-def _slope(a: np.ndarray) -> float:
-    """Least-squares slope of the peaks ``a_k`` against ``k`` (per cycle).
-
-    Every peak counts, where the end points' difference ``(a_0 - a_n)/n`` rests on two:
-    a peak scatters by the higher modes ringing at that instant, and with ``N`` peaks
-    of independent scatter the slope's variance is ``6 (N - 1) / (N (N + 1))`` of the
-    two-point estimate's (0.45 for the eleven measured). What remains is the spread
-    between chaotic realizations of the impact sequence (docs/theory.md §4b).
-
-    >>> round(_slope(np.array([1.0, 0.9, 0.85, 0.7])), 6)
-    -0.095
-    """
-    k = np.arange(a.size, dtype=float)
-    k -= k.mean()
-    return float(k @ (a - a.mean()) / (k @ k))
 
 
 def drop_table(points: list[LevelDrop], eps_ref: float) -> ImpactDrop:
