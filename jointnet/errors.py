@@ -71,3 +71,12 @@ class PlausibilityWarning(JointnetWarning):
     The CLI prints each one as a line beginning ``warning:`` on stderr and lists them
     under ``warnings`` in ``--json`` output.
     """
+
+
+class JointnetDeprecationWarning(JointnetWarning, DeprecationWarning):
+    """A name that still works for one release and will then be removed.
+
+    A :class:`DeprecationWarning` (hidden by Python's default filters outside
+    ``__main__`` and shown by pytest), and a :class:`JointnetWarning`, so the CLI prints it
+    as a ``warning:`` line.
+    """
