@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 import jointnet
-from jointnet.examples_data import write_example
+from jointnet.catalogue import write_structure_files
 from jointnet.sim.exact import simulate_exact
 
 
@@ -36,7 +36,7 @@ def t_fraction(t: np.ndarray, a: np.ndarray, frac: float) -> float:
 def main(out: Path, elements: int | None = None, cycles: int | None = None) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         options = {"elements": elements} if elements else {}
-        model = jointnet.load(write_example("paper-config2", tmp, options=options)["model"])
+        model = jointnet.load(write_structure_files("paper-config2", tmp, options=options)["model"])
     result = {}
     for law in ("auto", "paper"):
         d = jointnet.predict_decay(model, 1, impact_law=law, cycles=cycles)

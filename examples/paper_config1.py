@@ -2,7 +2,7 @@
 
 Runs the four cases of the paper -- the constricted joint at n = 0.75 and 1.25 N/mm^2
 (Eqs. 3, 17, 23) and the small-clearance joint at theta0 = 0.02 and 0.01 rad
-(Eqs. 3, 17, 25, 37) -- with the dimensions of :mod:`jointnet.examples.paper` (ours:
+(Eqs. 3, 17, 25, 37) -- with the dimensions of :mod:`jointnet.paper` (ours:
 Fig. 13 of the paper is missing), and checks the frequency of every predicted cycle
 against the bilinear oscillator of Eq. (1) run at the predicted amplitude. That
 reference has no friction: it checks the frequency law, not the envelope.
@@ -22,8 +22,8 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from jointnet._atomic import write_json
-from jointnet.cli.decay_single import _json_safe, compute, summary, write_outputs
-from jointnet.examples.paper import Config1, config1_case
+from jointnet.paper import Config1, config1_case
+from jointnet.validation import json_safe, run_case, summary, write_run
 
 CASES: dict[str, Config1] = {
     "constricted_n0.75": Config1(root="constricted", n=0.75e6),
@@ -39,8 +39,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     out = Path(args[0]) if args else Path("out") / "paper_config1"
     results = {}
     for label, cfg in CASES.items():
-        run = compute(config1_case(cfg), reference=True)
-        write_outputs(run, out / label)
+        run = run_case(config1_case(cfg), reference=True)
+        write_run(run, out / label)
         s = summary(run)
         results[label] = s
         r = s["reference"]
@@ -49,7 +49,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             f"f {s['freq_first_hz']:.4g} -> {s['freq_last_hz']:.4g} Hz, "
             f"frequency vs Eq. (1): max rel. error {r['max_freq_error']:.2e}"
         )
-    write_json(out / "results.json", _json_safe(results))
+    write_json(out / "results.json", json_safe(results))
     print(f"wrote {out}")
     return 0
 

@@ -31,15 +31,9 @@ from dataclasses import replace
 from pathlib import Path
 
 from jointnet._atomic import write_json
-from jointnet.cli.decay_single import _json_safe, compute, summary, write_outputs
-from jointnet.examples.paper import (
-    Config2,
-    compare_curves,
-    config2_case,
-    predict_case,
-    prediction_curves,
-)
 from jointnet.laws import PAPER_IMPACT
+from jointnet.paper import Config2, config2_case, predict_case, prediction_curves
+from jointnet.validation import compare_curves, json_safe, run_case, summary, write_run
 
 CASES: dict[str, Config2] = {
     "eps1.0": Config2(eps=1.0e-3, amplitude_law=True),
@@ -80,13 +74,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     results = {}
     for label, cfg in CASES.items():
         case = config2_case(cfg)
-        run = compute(case, reference=True)
+        run = run_case(case, reference=True)
         case_p = config2_case(cfg, calibration=PAPER_IMPACT)
         paper = prediction_curves(case_p, predict_case(case_p), "prediction, paper's constants")
         case_c = config2_case(replace(cfg, amplitude_law=False))
         const = prediction_curves(case_c, predict_case(case_c), "prediction, constant C (Eq. 28)")
         run = replace(run, extra=(paper, const))
-        write_outputs(run, out / label)
+        write_run(run, out / label)
         s = summary(run)
         s["investigation"] = investigate(cfg, run)
         results[label] = s
@@ -98,7 +92,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             f"{r['max_freq_error']:.4f}; C calibrated {inv['C_calibrated_m_s']:.4g}, "
             f"simulated {inv['C_simulation_undamped_m_s']:.4g}, paper {inv['C_paper_m_s']:.4g} m/s"
         )
-    write_json(out / "results.json", _json_safe(results))
+    write_json(out / "results.json", json_safe(results))
     print(f"wrote {out}")
     return 0
 

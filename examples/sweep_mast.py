@@ -9,13 +9,13 @@ import tempfile
 from pathlib import Path
 
 import jointnet
-from jointnet.examples_data import write_example
+from jointnet.catalogue import write_structure_files
 from jointnet.report.sweep_plots import write_plots
 from jointnet.sweeps.tables import write_tables
 
 
 def main(out: Path, n: int = 64) -> dict:
-    files = write_example("mast", out / "model", force=True)
+    files = write_structure_files("mast", out / "model", force=True)
     model = jointnet.load(files["model"])
     res = jointnet.sweep(
         model,

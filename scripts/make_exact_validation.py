@@ -77,7 +77,7 @@ def predict(model, law: str):
 
 
 def main() -> int:
-    from jointnet.examples_data import write_example
+    from jointnet.catalogue import write_structure_files
     from jointnet.io import load
 
     rows = []
@@ -85,7 +85,9 @@ def main() -> int:
         for e in (0.0, 0.3):
             for dsl in (0.0, 0.01):
                 with tempfile.TemporaryDirectory() as tmp:
-                    files = write_example("paper-config2", tmp, force=True, options={"eps": eps})
+                    files = write_structure_files(
+                        "paper-config2", tmp, force=True, options={"eps": eps}
+                    )
                     model = load(files["model"])
                 jt = {k: dataclasses.replace(v, params={**v.params, "e": e})
                       for k, v in model.joint_types.items()}  # fmt: skip

@@ -1,15 +1,15 @@
-"""Pictures and first frequencies of the example structures, for docs/examples/structures.md.
+"""Pictures and first frequencies of the bundled structures, for docs/structures.md.
 
 Run from the repository root:
 
     python scripts/make_structure_docs.py
 
-For every example of :data:`jointnet.examples_data.EXAMPLES` (default options) it writes
+For every example of :data:`jointnet.catalogue.STRUCTURES` (default options) it writes
 the model into a temporary folder, loads it, solves the first modes, and
 
-- draws the structure (members grey, joints red) into ``docs/examples/img/<name>.png``;
+- draws the structure (members grey, joints red) into ``docs/img/structures/<name>.png``;
 - puts a table of the first frequencies between the ``<!-- frequencies -->`` markers of
-  ``docs/examples/structures.md``.
+  ``docs/structures.md``.
 """
 
 from __future__ import annotations
@@ -22,8 +22,8 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-DOC = ROOT / "docs" / "examples" / "structures.md"
-IMG = ROOT / "docs" / "examples" / "img"
+DOC = ROOT / "docs" / "structures.md"
+IMG = ROOT / "docs" / "img" / "structures"
 BEGIN, END = "<!-- frequencies -->", "<!-- /frequencies -->"
 N_MODES = 4
 
@@ -65,7 +65,7 @@ def draw(path: Path, model, title: str) -> None:
 def main() -> int:
     import jointnet
     from jointnet._atomic import write_text
-    from jointnet.examples_data import EXAMPLES, write_example
+    from jointnet.catalogue import STRUCTURES, write_structure_files
     from jointnet.graph import summary
 
     rows = [
@@ -75,8 +75,8 @@ def main() -> int:
         "|---|---|---|---|---|" + "---|" * N_MODES + "---|",
     ]
     with tempfile.TemporaryDirectory() as tmp:
-        for name in EXAMPLES:
-            files = write_example(name, Path(tmp) / name)
+        for name in STRUCTURES:
+            files = write_structure_files(name, Path(tmp) / name)
             model = jointnet.load(files["model"])
             t0 = time.perf_counter()
             modes = jointnet.solve_modes(model, N_MODES)

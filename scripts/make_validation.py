@@ -1,4 +1,5 @@
-"""Run ``jointnet compare`` on every example and write docs/validation.md from the numbers.
+"""Compare prediction and simulation (as ``jointnet compare``) on every bundled structure
+and write docs/validation.md from the numbers.
 
 Usage::
 
@@ -81,35 +82,23 @@ CASES = [
 WALL_TIME = {"paper-config1-small-clearance": 1200.0, "mast": 2700.0, "antenna": 2700.0}
 
 
-def _ns(model_path: Path, wall_time: float) -> argparse.Namespace:
-    return argparse.Namespace(
-        model=model_path,
-        out=None,
-        mode=None,
-        amplitude=None,
-        cycles=None,
-        t_end=None,
-        n_modes=None,
-        wall_time=wall_time,
-        progress=False,
-        no_plot=False,
-        json=False,
-    )
-
-
 def run_case(case: str, example: str, options: dict, wall_time: float) -> dict:
-    from jointnet.cli.compare import run_compare
-    from jointnet.examples_data import write_example
+    from jointnet.catalogue import write_structure_files
     from jointnet.io import load
     from jointnet.report.compare_plots import plot_compare
+    from jointnet.sim.structure import simulate
+    from jointnet.validation import compare_structure
 
     with tempfile.TemporaryDirectory() as tmp:
-        files = write_example(example, tmp, force=True, options=options)
+        files = write_structure_files(example, tmp, force=True, options=options)
         model = load(files["model"])
+        mode = int(model.analysis.decay_modes[0])
         t0 = time.perf_counter()
-        decay, history, info = run_compare(model, _ns(files["model"], wall_time))
+        decay, history, info = compare_structure(
+            model, mode, lambda: simulate(model, mode=mode, wall_time=wall_time, progress=False)
+        )
         info["wall_s"] = time.perf_counter() - t0
-    info["model"] = example
+    info = {"model": example, **info}
     info["options"] = options
     info["n_joints"] = len(history.joint_names)
     info["n_joint_dofs"] = int(history.settings["n_joint_dofs"])
@@ -147,10 +136,10 @@ def repredict(case: str, example: str, options: dict) -> dict | None:
     import pickle
 
     from jointnet._atomic import write_json
-    from jointnet.cli.compare import compare_metrics, time_prediction
-    from jointnet.examples_data import write_example
+    from jointnet.catalogue import write_structure_files
     from jointnet.io import load
     from jointnet.report.compare_plots import plot_compare
+    from jointnet.validation import compare_metrics, time_prediction
 
     path = OUT / case / "history.pkl"
     if not path.exists():
@@ -159,7 +148,7 @@ def repredict(case: str, example: str, options: dict) -> dict | None:
     with path.open("rb") as fh:
         history = pickle.load(fh)  # written by this script
     with tempfile.TemporaryDirectory() as tmp:
-        model = load(write_example(example, tmp, force=True, options=options)["model"])
+        model = load(write_structure_files(example, tmp, force=True, options=options)["model"])
         decay, first_s, pred_s = time_prediction(model, info["mode"], amplitude=info["amplitude"])
     info["metrics"] = compare_metrics(history, decay)
     # The simulation was timed in an earlier run: the ratio is marked as not of one run.
@@ -197,12 +186,12 @@ def loss_share(decay) -> dict:
 
 def refresh_share(case: str, example: str, options: dict, info: dict) -> dict:
     """Recompute the loss shares of a saved case (the prediction only)."""
+    from jointnet.catalogue import write_structure_files
     from jointnet.decay.structure import predict_decay
-    from jointnet.examples_data import write_example
     from jointnet.io import load
 
     with tempfile.TemporaryDirectory() as tmp:
-        model = load(write_example(example, tmp, force=True, options=options)["model"])
+        model = load(write_structure_files(example, tmp, force=True, options=options)["model"])
         info["prediction"]["loss_share"] = loss_share(predict_decay(model, info["mode"]))
     info["prediction"]["loss_share_over"] = "cycles to 50 %"
     from jointnet._atomic import write_json

@@ -19,8 +19,8 @@ from pathlib import Path
 
 import pytest
 
+from jointnet.catalogue import write_structure_files
 from jointnet.cli import main
-from jointnet.examples_data import write_example
 
 # --- the corpus ------------------------------------------------------------------------
 
@@ -154,7 +154,7 @@ def test_the_corpus_is_large_enough():
 @pytest.fixture(scope="module")
 def example(tmp_path_factory) -> Path:
     d = tmp_path_factory.mktemp("config2")
-    files = write_example("paper-config2", d, options={"elements": 20})
+    files = write_structure_files("paper-config2", d, options={"elements": 20})
     return Path(files["model"])
 
 

@@ -13,15 +13,9 @@ from jointnet.builders._write import line_mesh, msh41_text, spread, subdivide, t
 from jointnet.builders.antenna import AntennaSpec, antenna, module_centres, write_antenna
 from jointnet.builders.hinged_mast import HingedMastSpec, hinged_mast, mast_mass, write_hinged_mast
 from jointnet.builders.mast import Tube
-from jointnet.builders.paper import (
-    Config1Spec,
-    Config2Spec,
-    configuration_1,
-    write_configuration_1,
-    write_configuration_2,
-)
 from jointnet.errors import InputError
 from jointnet.graph import summary
+from jointnet.paper import Config1, Config2, RectBeam, write_fe_model
 
 
 def tube_area(t: Tube) -> float:
@@ -264,15 +258,16 @@ def test_antenna_modes_and_scale(antenna_model):
 
 
 def test_configuration_1_contact_frequency_is_the_cantilevers(tmp_path):
-    spec = Config1Spec(root="small_clearance", elements=40)
-    path, _ = write_configuration_1(spec, tmp_path, "c1")
+    spec = Config1(root="small_clearance")
+    path, _ = write_fe_model(spec, tmp_path, elements=40, name="c1")
     model = jointnet.load(path)
     assert len(model.joints) == 1 and model.joint_types["root"].kind == "small_clearance"
     joint_nodes_used_on_both_sides(model)
     modes = jointnet.solve_modes(model, 2)
-    I = spec.width * spec.thickness**3 / 12  # noqa: E741
-    A = spec.width * spec.thickness
-    f1 = 1.875104068711961**2 / (2 * np.pi) * np.sqrt(spec.E * I / (spec.rho * A * spec.length**4))
+    b = spec.beam
+    I = b.width * b.thickness**3 / 12  # noqa: E741
+    A = b.width * b.thickness
+    f1 = 1.875104068711961**2 / (2 * np.pi) * np.sqrt(b.E * I / (b.rho * A * b.length**4))
     # 40 cubic Euler-Bernoulli elements: discretisation error O(h^4) ~ 1e-9
     np.testing.assert_allclose(modes.freq_hz[0], f1, rtol=1e-6)
     jt = model.joint_types["root"]
@@ -283,27 +278,29 @@ def test_configuration_1_contact_frequency_is_the_cantilevers(tmp_path):
 def test_configuration_1_floats_as_a_pendulum_with_eps_ref_theta0_l(tmp_path):
     from jointnet.reduction import joint_modes
 
-    spec = Config1Spec(root="small_clearance", elements=20, theta0=0.01)
-    path, _ = write_configuration_1(spec, tmp_path, "c1")
+    spec = Config1(root="small_clearance", theta0=0.01)
+    path, _ = write_fe_model(spec, tmp_path, elements=20, name="c1")
     jm = joint_modes(jointnet.load(path))
     assert bool(jm.floating[0]) and jm.f_noncontact[0] == 0.0
     # physics.md §2.3: eps_ref = theta0 L for a rigid rotation about the root; the
     # reduced solve gives the rigid rotation to the eigensolver's accuracy (2e-9 measured)
-    np.testing.assert_allclose(jm.eps_ref[0], spec.theta0 * spec.length, rtol=1e-7)
+    np.testing.assert_allclose(jm.eps_ref[0], spec.theta0 * spec.beam.length, rtol=1e-7)
 
 
 def test_configuration_1_constricted_has_its_prestress(tmp_path):
-    path, _ = write_configuration_1(Config1Spec(root="constricted", n=1.25e6), tmp_path, "c1")
+    path, _ = write_fe_model(Config1(root="constricted", n=1.25e6), tmp_path, name="c1")
     model = jointnet.load(path)
     jt = model.joint_types["root"]
     assert jt.kind == "constricted" and jt.params["n"] == 1.25e6
     with pytest.raises(InputError, match="root"):
-        configuration_1(Config1Spec(root="glued"))
+        Config1(root="glued")
+    with pytest.raises(InputError, match="elements"):
+        write_fe_model(Config2(), tmp_path, elements=1)
 
 
 def test_configuration_2_unequal_halves(tmp_path):
-    spec = Config2Spec(eps=0.5e-3, elements=40)
-    path, _ = write_configuration_2(spec, tmp_path, "c2")
+    spec = Config2(eps=0.5e-3)
+    path, _ = write_fe_model(spec, tmp_path, elements=40, name="c2")
     model = jointnet.load(path)
     (joint,) = model.joints
     jt = model.joint_types[joint.type]
@@ -323,8 +320,8 @@ def test_configuration_2_unequal_halves(tmp_path):
 def test_configuration_2_sides_are_the_two_cantilevers(tmp_path):
     from jointnet.reduction import joint_modes
 
-    spec = Config2Spec(elements=40)
-    path, _ = write_configuration_2(spec, tmp_path, "c2")
+    spec = Config2()
+    path, _ = write_fe_model(spec, tmp_path, elements=40, name="c2")
     jm = joint_modes(jointnet.load(path))
     I = spec.width * spec.thickness**3 / 12  # noqa: E741
     A = spec.width * spec.thickness
@@ -347,17 +344,22 @@ def test_antenna_bad_spec_and_larger_antenna():
     assert toml.count("[joints.rib_") == 19 * 12
 
 
-@pytest.mark.parametrize("root", ["small_clearance", "constricted"])
-def test_paper_specs_equal_the_single_joint_examples(root):
-    from jointnet.builders.paper import from_single_joint
-    from jointnet.examples.paper import Config1, Config2, case_from_config
+def test_deprecated_paper_builders_still_build_the_same_model(tmp_path):
+    """jointnet.builders.paper (0.1) warns and writes what jointnet.paper.fe_model writes."""
+    from jointnet.errors import JointnetDeprecationWarning
+    from jointnet.paper import fe_model
 
-    cfg = Config1(root=root)
-    assert from_single_joint(cfg) == Config1Spec(root=root)
-    # the same initial peak of the tip (exact: the same arithmetic)
-    assert Config1Spec(root=root).peak() == case_from_config(cfg).peak0
-    assert from_single_joint(Config2()) == Config2Spec()
-    assert from_single_joint(Config2(eps=0.5e-3), elements=12).elements == 12
+    with pytest.warns(JointnetDeprecationWarning):
+        from jointnet.builders.paper import Config1Spec, Config2Spec, configuration_1
+
+        old = Config1Spec(root="constricted", elements=6, length=0.4, amplitude=0.01)
+        mesh_old, toml_old = configuration_1(old, "c1")
+        spec2 = Config2Spec(eps=0.5e-3)
+    cfg = Config1(root="constricted", beam=RectBeam(0.4, 0.02, 0.002), peak=0.01)
+    mesh_new, toml_new = fe_model(cfg, elements=6, name="c1")
+    assert toml_old == toml_new and old.length == 0.4 and old.amplitude == 0.01
+    np.testing.assert_array_equal(mesh_old.points, mesh_new.points)
+    assert spec2.config == Config2(eps=0.5e-3) and spec2.elements == 40
 
 
 def test_mast_hinge_options(tmp_path):

@@ -8,7 +8,7 @@ import types
 import numpy as np
 
 from jointnet.cli import main
-from jointnet.cli.compare import compare_metrics, time_to_fraction
+from jointnet.validation import compare_metrics, time_to_fraction
 
 
 def test_time_to_fraction_interpolates_between_peaks():
@@ -65,9 +65,9 @@ def test_compare_metrics_on_known_numbers():
 
 
 def test_compare_cli_writes_json_with_metrics_and_timing(tmp_path, capsys):
-    from jointnet.examples_data import write_example
+    from jointnet.catalogue import write_structure_files
 
-    model = write_example("paper-config2", tmp_path, options={"elements": 10})["model"]
+    model = write_structure_files("paper-config2", tmp_path, options={"elements": 10})["model"]
     out = tmp_path / "cmp"
     args = ["compare", str(model), "-o", str(out), "--n-modes", "2", "--cycles", "3", "--json"]
     assert main(args) == 0

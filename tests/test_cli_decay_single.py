@@ -35,7 +35,7 @@ def _json_run(capsys, argv: list[str]) -> dict:
 
 def test_config2_writes_files(tmp_path: Path, capsys) -> None:
     out = tmp_path / "config2"
-    assert main(["decay-single", "--example", "config2", "-o", str(out)]) == 0
+    assert main(["decay-single", "--example", "paper-config2", "-o", str(out)]) == 0
     text = capsys.readouterr().out
     assert "time to 50 %" in text and "frequency: first" in text
     names = sorted(p.name for p in out.iterdir())
@@ -58,7 +58,7 @@ def test_config2_writes_files(tmp_path: Path, capsys) -> None:
 
 def test_json_output_is_consistent(tmp_path: Path, capsys) -> None:
     doc = _json_run(
-        capsys, ["decay-single", "--example", "config2", "-o", str(tmp_path), "--no-plot"]
+        capsys, ["decay-single", "--example", "paper-config2", "-o", str(tmp_path), "--no-plot"]
     )
     cyc = doc["cycles"]
     n = doc["n_cycles"]
@@ -81,7 +81,7 @@ def test_impact_only_slope_is_c(tmp_path: Path, capsys) -> None:
         [
             "decay-single",
             "--example",
-            "config2",
+            "paper-config2",
             "--delta-sl",
             "0",
             "-o",
@@ -132,7 +132,7 @@ def test_overrides(tmp_path: Path, capsys) -> None:
         [
             "decay-single",
             "--example",
-            "config1-small-clearance",
+            "paper-config1-small-clearance",
             "--theta0",
             "0.01",
             "-o",
@@ -147,7 +147,7 @@ def test_overrides(tmp_path: Path, capsys) -> None:
         [
             "decay-single",
             "--example",
-            "config2",
+            "paper-config2",
             "--eps",
             "0.5e-3",
             "--impact-constants",
@@ -165,7 +165,7 @@ def test_overrides(tmp_path: Path, capsys) -> None:
         [
             "decay-single",
             "--example",
-            "config1-constricted",
+            "paper-config1-constricted",
             "--sigma",
             "0.75e6",
             "--cycles",
@@ -184,7 +184,7 @@ def test_reference_config1(tmp_path: Path, capsys) -> None:
         [
             "decay-single",
             "--example",
-            "config1-small-clearance",
+            "paper-config1-small-clearance",
             "--reference",
             "-o",
             str(tmp_path),
@@ -200,13 +200,13 @@ def test_reference_config1(tmp_path: Path, capsys) -> None:
     "argv",
     [
         [],
-        ["--example", "config2", "--theta0", "0.01"],
-        ["--example", "config2", "--f1", "10"],
-        ["--example", "config1-constricted", "--peak", "-1"],
+        ["--example", "paper-config2", "--theta0", "0.01"],
+        ["--example", "paper-config2", "--f1", "10"],
+        ["--example", "paper-config1-constricted", "--peak", "-1"],
         ["--f0", "0", "--f1", "10", "--clearance", "1e-3"],
         ["--f0", "0", "--f1", "10", "--clearance", "1e-3", "--peak", "5e-4"],
         ["--f0", "0", "--f1", "10", "--clearance", "1e-3", "--peak", "5e-3", "--fa", "10"],
-        ["--example", "config2", "--delta-sl", "nan"],
+        ["--example", "paper-config2", "--delta-sl", "nan"],
     ],
 )
 def test_bad_input_exit_code_2(argv: list[str], tmp_path: Path, capsys) -> None:
@@ -224,7 +224,7 @@ def test_subprocess_exit_code(tmp_path: Path) -> None:
             "jointnet",
             "decay-single",
             "--example",
-            "config2",
+            "paper-config2",
             "--restitution",
             "2",
             "-o",
@@ -248,7 +248,7 @@ def test_amplitude_law_meets_config2_criterion_from_the_cli(tmp_path, capsys):
             [
                 "decay-single",
                 "--example",
-                "config2",
+                "paper-config2",
                 "--amplitude-law",
                 "--reference",
                 "--no-plot",
@@ -270,8 +270,18 @@ def test_amplitude_law_meets_config2_criterion_from_the_cli(tmp_path, capsys):
 def test_amplitude_law_only_for_config2(tmp_path, capsys):
     from jointnet.cli import main
 
-    code = main(
-        ["decay-single", "--example", "config1-constricted", "--amplitude-law", "-o", str(tmp_path)]
-    )
+    argv = ["--example", "paper-config1-constricted", "--amplitude-law", "-o", str(tmp_path)]
+    code = main(["decay-single", *argv])
     assert code == 2
     assert "--amplitude-law" in capsys.readouterr().err
+
+
+def test_old_example_names_work_with_a_warning_line(tmp_path, capsys):
+    """``--example config2`` (0.1's name) runs paper-config2 and says so on stderr."""
+    out = tmp_path / "old"
+    assert main(["decay-single", "--example", "config2", "-o", str(out), "--no-plot"]) == 0
+    err = capsys.readouterr().err
+    assert "warning: example name 'config2' is deprecated" in err and "'paper-config2'" in err
+    assert json.loads((out / "summary.json").read_text())["name"] == "paper-config2"
+    assert main(["decay-single", "--example", "config3", "-o", str(tmp_path / "bad")]) == 2
+    assert "--example: unknown configuration 'config3'" in capsys.readouterr().err

@@ -7,29 +7,29 @@ import json
 import pytest
 
 import jointnet
+from jointnet.catalogue import STRUCTURES, build_structure
 from jointnet.cli import main
-from jointnet.examples_data import EXAMPLES, build_example
 
 
 def test_list_names_every_example(capsys):
     assert main(["example", "--list"]) == 0
     out = capsys.readouterr().out.splitlines()
-    assert len(out) == len(EXAMPLES)
-    for name, line in zip(EXAMPLES, out, strict=True):
+    assert len(out) == len(STRUCTURES)
+    for name, line in zip(STRUCTURES, out, strict=True):
         assert line.startswith(name + " ")
     for required in ("mast", "antenna", "paper-config1-small-clearance",
                      "paper-config1-constricted", "paper-config2"):  # fmt: skip
-        assert required in EXAMPLES
+        assert required in STRUCTURES
 
 
 def test_list_json(capsys):
     assert main(["example", "--list", "--json"]) == 0
     items = json.loads(capsys.readouterr().out)
-    assert [i["name"] for i in items] == list(EXAMPLES)
+    assert [i["name"] for i in items] == list(STRUCTURES)
     assert all(i["description"] for i in items)
 
 
-@pytest.mark.parametrize("name", list(EXAMPLES))
+@pytest.mark.parametrize("name", list(STRUCTURES))
 def test_every_example_builds_and_loads(name, tmp_path):
     opts = {"bays": 2, "elements_per_member": 1} if name.startswith("mast") else {}
     if name.startswith("antenna"):
@@ -81,7 +81,7 @@ def test_bad_input_exits_2(tmp_path, capsys):
 
 
 def test_modules_option_sets_rings():
-    _, toml = build_example("antenna", rings=None, elements_per_member=1)
+    _, toml = build_structure("antenna", rings=None, elements_per_member=1)
     assert "7 modules" in toml
     argv_ok = main(["example", "antenna", "--list"])  # --list ignores the rest
     assert argv_ok == 0
@@ -92,11 +92,11 @@ def test_modules_option_sets_rings():
 
 
 def test_options_reach_the_structure():
-    _, toml = build_example("paper-config2", eps=0.5e-3)
+    _, toml = build_structure("paper-config2", eps=0.5e-3)
     assert "pin_diameter = 0.007" in toml
-    _, toml = build_example("paper-config1-small-clearance", theta0=0.01)
+    _, toml = build_structure("paper-config1-small-clearance", theta0=0.01)
     assert "theta0 = 0.01" in toml
-    _, toml = build_example("mast-triangular", bays=2)
+    _, toml = build_structure("mast-triangular", bays=2)
     assert "triangular" in toml
 
 

@@ -394,9 +394,9 @@ def _paper_model(tmp_path, name, **spec_changes):
     import dataclasses
 
     import jointnet
-    from jointnet.examples_data import write_example
+    from jointnet.catalogue import write_structure_files
 
-    files = write_example(name, tmp_path / name, options={"elements": 20})
+    files = write_structure_files(name, tmp_path / name, options={"elements": 20})
     model = jointnet.load(files["model"])
     # the comparison runs both steppers to their own end: no amplitude floor
     changes = {"amplitude_floor": None, **spec_changes}
@@ -405,7 +405,8 @@ def _paper_model(tmp_path, name, **spec_changes):
 
 def _cantilever_mode(sp, L):
     """Analytic first mode of a clamped-free beam, tip-normalised: m*, f1, M0, P at the root."""
-    from jointnet.builders.paper import BETA1, cantilever_frequency
+    from jointnet.paper import BETA1L as BETA1
+    from jointnet.paper import cantilever_frequency
 
     A = sp.width * sp.thickness
     I = sp.width * sp.thickness**3 / 12  # noqa: E741
@@ -421,14 +422,14 @@ def _cantilever_mode(sp, L):
 
 @pytest.mark.parametrize("root", ["small_clearance", "constricted"])
 def test_paper_configuration_1_fe_equals_the_single_joint_laws(tmp_path, root) -> None:
-    from jointnet.builders.paper import Config1Spec
     from jointnet.decay.structure import predict_decay
+    from jointnet.paper import Config1
 
     name = f"paper-config1-{root.replace('_', '-')}"
     model = _paper_model(tmp_path, name)
-    sp = Config1Spec(root=root)
+    sp = Config1(root=root)
     d = predict_decay(model, 1, cycles=300)
-    m_star, f1, M0, P = _cantilever_mode(sp, sp.length)
+    m_star, f1, M0, P = _cantilever_mode(sp.beam, sp.beam.length)
     k = m_star * (2 * np.pi * f1) ** 2
     I_joint = sp.b * sp.h**3 / 12
     if root == "small_clearance":
@@ -436,7 +437,7 @@ def test_paper_configuration_1_fe_equals_the_single_joint_laws(tmp_path, root) -
             SmallClearanceFriction(sp.mu, sp.h, sp.joint_E, I_joint, sp.l, M0, P),
             GravityFriction(sp.mu, 4 * m_star, sp.gravity, sp.d, sp.theta0),
         ]
-        eps = sp.theta0 * sp.length  # physics.md §2.3: eps_ref = theta0 L
+        eps = sp.theta0 * sp.beam.length  # physics.md §2.3: eps_ref = theta0 L
     else:
         mechs = [ConstrictedFriction(sp.mu, sp.b, sp.h, sp.n, sp.joint_E, I_joint, M0, P, l=sp.l)]
         eps = 0.0
@@ -459,8 +460,8 @@ def test_paper_configuration_1_fe_equals_the_single_joint_laws(tmp_path, root) -
 
 @pytest.mark.parametrize("delta_sl", [0.0, 0.01])
 def test_paper_configuration_2_fe_equals_the_single_joint_laws(tmp_path, delta_sl) -> None:
-    from jointnet.builders.paper import Config2Spec, cantilever_frequency
     from jointnet.decay.structure import decay_input, predict_decay
+    from jointnet.paper import Config2, cantilever_frequency
     from jointnet.reduction import joint_modes
 
     # with the paper's delta_sl = 0.01 the single-joint stepper takes E_I as the energy
@@ -468,7 +469,7 @@ def test_paper_configuration_2_fe_equals_the_single_joint_laws(tmp_path, delta_s
     # coordinate f0 > 0, and the paper's k a^2/2 of the overshoot leaves out what the
     # floating half stores (checked below: it is off by several %)
     model = _paper_model(tmp_path, "paper-config2", delta_sl=delta_sl)
-    sp = Config2Spec()
+    sp = Config2()
     # Eq. (28) through the whole FE path against the single-joint stepper's Eq. (28)
     d = predict_decay(model, 1, impact_law="paper")
     A, I = sp.width * sp.thickness, sp.width * sp.thickness**3 / 12  # noqa: E741
@@ -535,10 +536,10 @@ def test_a_peak_an_ulp_above_the_contact_point_is_not_contact(tmp_path) -> None:
     import dataclasses
 
     import jointnet
+    from jointnet.catalogue import write_structure_files
     from jointnet.decay.structure import predict_decay
-    from jointnet.examples_data import write_example
 
-    files = write_example("paper-config2", tmp_path / "c2", options={"elements": 40})
+    files = write_structure_files("paper-config2", tmp_path / "c2", options={"elements": 40})
     m = jointnet.load(files["model"])
     an = dataclasses.replace(m.analysis, amplitude_floor=None, delta_sl=0.0)
     d = predict_decay(dataclasses.replace(m, analysis=an), 1)
@@ -592,18 +593,18 @@ def test_impact_drop_stops_at_each_contact_point_within_a_cycle() -> None:
 
 
 def test_fe_configurations_against_the_single_joint_examples(tmp_path) -> None:
-    """The FE models of jointnet.builders.paper against jointnet.examples.paper's cases."""
+    """The FE models of jointnet.paper.models against jointnet.paper.cases, one definition."""
     import dataclasses
 
     import jointnet
+    from jointnet import paper as P
+    from jointnet.catalogue import write_structure_files
     from jointnet.decay.structure import predict_decay
-    from jointnet.examples import paper as P
-    from jointnet.examples_data import write_example
 
     # configuration 1, small clearance: the same problem in both
-    case = P.case_from_config(P.example_config("config1-small-clearance"))
+    case = P.case_from_config(P.configuration("paper-config1-small-clearance"))
     s = P.predict_case(case)
-    files = write_example("paper-config1-small-clearance", tmp_path / "c1")
+    files = write_structure_files("paper-config1-small-clearance", tmp_path / "c1")
     m = jointnet.load(files["model"])
     m = dataclasses.replace(m, analysis=dataclasses.replace(m.analysis, amplitude_floor=None))
     d = predict_decay(m, 1, cycles=case.n_cycles or 1000, impact_law="paper")
@@ -615,9 +616,9 @@ def test_fe_configurations_against_the_single_joint_examples(tmp_path) -> None:
     # configuration 2, impact only: the example reads the reference as the tips' mass
     # centre (peak = a, f0 = f1), the FE model as the pin node (peak = a + eps, f0 of the
     # floating half); the linear envelope's slope is C in both (Eq. 27)
-    case = P.case_from_config(P.example_config("config2", delta_sl=0.0))
+    case = P.case_from_config(P.configuration("paper-config2", delta_sl=0.0))
     s = P.predict_case(case)
-    files = write_example("paper-config2", tmp_path / "c2")
+    files = write_structure_files("paper-config2", tmp_path / "c2")
     m = jointnet.load(files["model"])
     m = dataclasses.replace(
         m, analysis=dataclasses.replace(m.analysis, delta_sl=0.0, amplitude_floor=None)
@@ -726,13 +727,15 @@ def test_a_pair_with_a_vanishing_share_dissipates_vanishingly_little() -> None:
 def test_model_shares_are_the_side_masses_share_of_the_contact_mode(tmp_path) -> None:
     """A looped truss: decay_input's C_ref against the shares recomputed from JointModes."""
     import jointnet
+    from jointnet.catalogue import write_structure_files
     from jointnet.decay.structure import decay_input
-    from jointnet.examples_data import write_example
     from jointnet.graph import joint_sides, structural_mass
     from jointnet.reduction import joint_modes
     from jointnet.reduction.joint_modes import joint_rows
 
-    files = write_example("mast", tmp_path / "m", options={"bays": 2, "elements_per_member": 1})
+    files = write_structure_files(
+        "mast", tmp_path / "m", options={"bays": 2, "elements_per_member": 1}
+    )
     model = jointnet.load(files["model"])
     jm = joint_modes(model, 1)
     inp = decay_input(model, jm)
@@ -786,12 +789,12 @@ def test_looped_mast_decay_against_the_time_domain_reference(tmp_path) -> None:
     import dataclasses
 
     import jointnet
+    from jointnet.catalogue import write_structure_files
     from jointnet.decay.structure import decay_input
-    from jointnet.examples_data import write_example
     from jointnet.reduction import joint_modes
     from jointnet.sim.structure import simulate
 
-    files = write_example("mast", tmp_path / "m", options={"bays": 2})
+    files = write_structure_files("mast", tmp_path / "m", options={"bays": 2})
     model = jointnet.load(files["model"])
     w0 = float(model.analysis.amplitude)
     th = simulate(model, mode=1, cycles=300)

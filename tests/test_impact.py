@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 import jointnet
+from jointnet.catalogue import write_structure_files
 from jointnet.errors import InputError
-from jointnet.examples_data import write_example
 from jointnet.impact.law import levels_for
 from jointnet.impact.measure import ImpactDrop, gap_signature, measure_drop, release_state
 from jointnet.impact.sides import JointGap, joint_gap
@@ -21,7 +21,7 @@ from jointnet.sim.reduced import craig_bampton, modal_damping
 
 @pytest.fixture(scope="module")
 def config2(tmp_path_factory):
-    files = write_example("paper-config2", tmp_path_factory.mktemp("c2"))
+    files = write_structure_files("paper-config2", tmp_path_factory.mktemp("c2"))
     return jointnet.load(files["model"])
 
 

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 import jointnet
+from jointnet.catalogue import write_structure_files
 from jointnet.cli import main
 from jointnet.cli.joints_study import (
     JOINT_COLUMNS,
@@ -20,14 +21,13 @@ from jointnet.cli.joints_study import (
     run_joint_study,
 )
 from jointnet.errors import InputError
-from jointnet.examples_data import write_example
 from jointnet.report.joint_plots import frequency_drop_percent
 
 
 @pytest.fixture(scope="module")
 def mast_path(tmp_path_factory):
     d = tmp_path_factory.mktemp("mast")
-    files = write_example("mast", d, options={"bays": 3, "elements_per_member": 1})
+    files = write_structure_files("mast", d, options={"bays": 3, "elements_per_member": 1})
     return files["model"]
 
 
@@ -107,7 +107,7 @@ def test_cli_writes_states_and_shapes(cli_study):
 
 
 def test_study_writes_plots_and_exact_path(tmp_path):
-    files = write_example("paper-config2", tmp_path / "m", options={"elements": 20})
+    files = write_structure_files("paper-config2", tmp_path / "m", options={"elements": 20})
     model = jointnet.load(files["model"])
     args = argparse.Namespace(joints=True, exact=True, mode=1)
     study = run_joint_study(args, model, tmp_path / "out")
@@ -131,7 +131,7 @@ def test_joint_args_and_bad_input(tmp_path):
     args = p.parse_args(["--joints", "--mode", "0"])
     with pytest.raises(InputError, match="--mode"):
         check_joint_args(args)
-    files = write_example("paper-config1-constricted", tmp_path)
+    files = write_structure_files("paper-config1-constricted", tmp_path)
     model = jointnet.load(files["model"])
     with pytest.raises(InputError, match="no clearance joint"):
         run_joint_study(p.parse_args(["--joints"]), model, tmp_path / "out")

@@ -62,10 +62,10 @@ def _toml(v) -> str:
 
 @pytest.fixture(scope="module")
 def config2(tmp_path_factory) -> Path:
-    from jointnet.examples_data import write_example
+    from jointnet.catalogue import write_structure_files
 
     d = tmp_path_factory.mktemp("prop")
-    return Path(write_example("paper-config2", d, options={"elements": 8})["model"])
+    return Path(write_structure_files("paper-config2", d, options={"elements": 8})["model"])
 
 
 @pytest.mark.parametrize("n", PROFILES)

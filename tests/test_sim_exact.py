@@ -127,10 +127,10 @@ def test_simulate_exact_on_the_paper_configuration_2(tmp_path):
     # the model-level exact reference: the same Craig-Bampton model and start as the
     # penalty reference, a TimeHistory with its cycles, contacts and energy balance
     import jointnet
-    from jointnet.examples_data import write_example
+    from jointnet.catalogue import write_structure_files
     from jointnet.sim.exact import simulate_exact
 
-    files = write_example("paper-config2", tmp_path, options={"elements": 20})
+    files = write_structure_files("paper-config2", tmp_path, options={"elements": 20})
     model = jointnet.load(files["model"])
     h = simulate_exact(model, cycles=3, n_modes=6)
     assert h.n_cycles == 3 and h.stop_reason == "cycles"

@@ -168,12 +168,11 @@ def test_slip_elements_commit_and_bad_input():
 
 
 def _small_config1(tmp_path, delta_sl=0.0, elements=8):
-    from jointnet.builders.paper import Config1Spec, write_configuration_1
     from jointnet.io import load
+    from jointnet.paper import Config1, write_fe_model
 
-    spec = Config1Spec(root="constricted", elements=elements, delta_sl=delta_sl, gravity=0.0)
-    toml = [p for p in write_configuration_1(spec, tmp_path, "c1") if str(p).endswith(".toml")][0]
-    return load(toml)
+    cfg = Config1(root="constricted", delta_sl=delta_sl, gravity=0.0)
+    return load(write_fe_model(cfg, tmp_path, elements=elements, name="c1")[0])
 
 
 def test_reference_energy_balance(tmp_path):

@@ -349,7 +349,7 @@ def test_bad_input_is_named():
 @pytest.mark.slow
 def test_frequency_and_decay_converge_in_the_modes_kept():
     # docs/simulate.md, "Convergence in the number of modes kept".
-    from jointnet.cli.compare import time_to_fraction
+    from jointnet.validation import time_to_fraction
 
     model = unequal_config2(e=0.0)
     model = dataclasses.replace(model, analysis=dataclasses.replace(model.analysis, delta_sl=0.01))
@@ -370,10 +370,12 @@ def test_motion_settled_off_the_centre_stops_as_no_crossing(tmp_path) -> None:
     # its gravity centre after a few cycles; without the stop the run went on to its wall
     # time integrating a motion that has no more cycles (1,000 s in docs/validation.md)
     import jointnet
-    from jointnet.examples_data import write_example
+    from jointnet.catalogue import write_structure_files
     from jointnet.sim import structure as S
 
-    files = write_example("paper-config1-small-clearance", tmp_path, options={"elements": 10})
+    files = write_structure_files(
+        "paper-config1-small-clearance", tmp_path, options={"elements": 10}
+    )
     m = jointnet.load(files["model"])
     jt = {k: dataclasses.replace(v, params={**dict(v.params), "mu": 3.0})
           for k, v in m.joint_types.items()}  # fmt: skip

@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 import jointnet
+from jointnet.catalogue import write_structure_files
 from jointnet.cli import main
 from jointnet.errors import InputError
-from jointnet.examples_data import write_example
 from jointnet.sweeps import apply_batch, apply_sample, prepare
 from jointnet.sweeps.base import law_from_states
 from jointnet.sweeps.run import design, sweep
@@ -24,7 +24,7 @@ ROOT = Path(__file__).resolve().parents[1]
 @pytest.fixture(scope="module")
 def mast(tmp_path_factory):
     d = tmp_path_factory.mktemp("mast")
-    path = write_example("mast", d)["model"]
+    path = write_structure_files("mast", d)["model"]
     model = jointnet.load(path)
     return path, model, prepare(model, clearance=True)
 

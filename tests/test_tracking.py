@@ -14,7 +14,6 @@ import pytest
 
 import jointnet
 from jointnet.builders.hinged_mast import HingedMastSpec, write_hinged_mast
-from jointnet.builders.paper import Config2Spec, write_configuration_2
 from jointnet.decay.structure import predict_decay
 from jointnet.errors import InputError
 from jointnet.fe import assemble
@@ -32,10 +31,12 @@ EPS_RTOL = 1e-8
 F_RTOL = TRACK_RTOL / 2
 
 
-def _config2(tmp_path, pin_position, **kw):
+def _config2(tmp_path, pin_position, elements):
+    from jointnet.paper import Config2, write_fe_model
+
     d = tmp_path / f"c2_{pin_position:g}"
-    write_configuration_2(Config2Spec(pin_position=pin_position, **kw), d)
-    return jointnet.load(d / "config2.toml")
+    cfg = Config2(pin_position=pin_position)
+    return jointnet.load(write_fe_model(cfg, d, elements=elements)[0])
 
 
 @pytest.mark.parametrize("pos", [0.40, 0.45, 0.48])

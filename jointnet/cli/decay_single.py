@@ -2,8 +2,10 @@
 
 Two ways to give the joint:
 
-- a bundled example of the paper (``--example config2``, ``config1-constricted``,
-  ``config1-small-clearance``; :mod:`jointnet.examples.paper`), with overrides
+- a bundled configuration of the paper (``--example paper-config2``,
+  ``paper-config1-constricted``, ``paper-config1-small-clearance``: the names of
+  ``jointnet example``, :mod:`jointnet.catalogue`, :mod:`jointnet.paper`; the old names
+  ``config2``, ... still work for one release, with a ``warning:`` line), with overrides
   ``--theta0`` (rad), ``--sigma`` (Pa), ``--eps`` (m), ``--peak`` (m), ``--restitution``,
   ``--delta-sl`` and ``--impact-constants calibrated|paper``;
 - explicit parameters: ``--f0 --f1 --clearance --peak`` (Hz, Hz, m, m), optional
@@ -23,21 +25,17 @@ Writes into ``-o DIR`` (default ``out/<name>``), all atomically:
 ``--reference`` also runs the time-domain reference (configuration 1: the bilinear
 oscillator of Eq. 1 with structural damping only; configuration 2: the two-cantilever
 impact simulation) and overlays it. ``--json`` prints the summary and the per-cycle
-arrays on stdout.
+arrays on stdout. The run, its summary and its files are
+:mod:`jointnet.validation.single`; this module only reads the options.
 """
 
 from __future__ import annotations
 
 import argparse
-import csv
-import io
 import math
-import time
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
-
-import numpy as np
 
 from jointnet.errors import InputError
 
@@ -48,15 +46,23 @@ _EXPLICIT = ("f0", "f1", "clearance", "stiffness", "fa", "fb", "mass_ratio")
 
 def add_args(parser: argparse.ArgumentParser) -> None:
     """Add the subcommand's options."""
-    from jointnet.examples.paper import EXAMPLE_NAMES
+    from jointnet.paper.configurations import CONFIGURATION_NAMES
 
-    g = parser.add_argument_group("paper example")
-    g.add_argument("--example", choices=EXAMPLE_NAMES, help="a bundled paper configuration")
+    g = parser.add_argument_group("paper configuration")
     g.add_argument(
-        "--theta0", type=float, help="rotating-free angle, rad (config1-small-clearance)"
+        "--example",
+        metavar="NAME",
+        help="a bundled paper configuration: " + ", ".join(CONFIGURATION_NAMES),
     )
-    g.add_argument("--sigma", type=float, help="constricting stress n, Pa (config1-constricted)")
-    g.add_argument("--eps", type=float, help="clearance, m (config2: half clearance of the pin)")
+    g.add_argument(
+        "--theta0", type=float, help="rotating-free angle, rad (paper-config1-small-clearance)"
+    )
+    g.add_argument(
+        "--sigma", type=float, help="constricting stress n, Pa (paper-config1-constricted)"
+    )
+    g.add_argument(
+        "--eps", type=float, help="clearance, m (paper-config2: half clearance of the pin)"
+    )
     e = parser.add_argument_group("explicit parameters")
     e.add_argument("--f0", type=float, help="noncontact frequency, Hz")
     e.add_argument("--f1", type=float, help="contact frequency, Hz")
@@ -79,7 +85,7 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     c.add_argument(
         "--amplitude-law",
         action="store_true",
-        help="config2: the amplitude-dependent impact law tabulated from the two-cantilever "
+        help="paper-config2: the amplitude-dependent impact law tabulated from the two-cantilever "
         "simulation (docs/calibration.md) instead of the constant C of Eq. (28)",
     )
     c.add_argument("--cycles", type=int, help="at most this many cycles")
@@ -89,20 +95,6 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     c.add_argument(
         "--force", action="store_true", help="replace an earlier run's files in the folder"
     )
-
-
-@dataclass(frozen=True)
-class Run:
-    """A computed decay with everything the writers need."""
-
-    case: Any
-    decay: Any
-    pred: Any
-    refs: tuple[Any, ...]
-    extra: tuple[Any, ...]
-    comparison: Any
-    elapsed_s: float
-    reference_s: float
 
 
 def _finite(value: float | None, item: str, *, positive: bool = False) -> float | None:
@@ -115,8 +107,8 @@ def _finite(value: float | None, item: str, *, positive: bool = False) -> float 
 
 
 def _calibration(args: argparse.Namespace) -> Any:
-    from jointnet.examples.paper import calibrated_impact
     from jointnet.laws import PAPER_IMPACT, load_impact_calibration
+    from jointnet.paper.impact_data import calibrated_impact
 
     if args.calibration is not None:
         return load_impact_calibration(args.calibration)
@@ -124,8 +116,9 @@ def _calibration(args: argparse.Namespace) -> Any:
 
 
 def build_case(args: argparse.Namespace) -> Any:
-    """The :class:`~jointnet.examples.paper.SingleJointCase` the options describe."""
-    from jointnet.examples.paper import SingleJointCase, case_from_config, example_config
+    """The :class:`~jointnet.paper.cases.SingleJointCase` the options describe."""
+    from jointnet.paper.cases import SingleJointCase, case_from_config
+    from jointnet.paper.configurations import canonical_name, configuration
 
     explicit = [k for k in _EXPLICIT if getattr(args, k, None) is not None]
     for item in ("theta0", "sigma", "eps", "peak", "restitution", "delta_sl", *_EXPLICIT):
@@ -138,31 +131,36 @@ def build_case(args: argparse.Namespace) -> Any:
             f"(--{explicit[0].replace('_', '-')})",
             item="--example",
         )
-    if args.amplitude_law and args.example != "config2":
-        raise InputError("only for --example config2", item="--amplitude-law")
+    name = None
     if args.example:
-        name = args.example
-        if args.theta0 is not None and name != "config1-small-clearance":
-            raise InputError("only for --example config1-small-clearance", item="--theta0")
-        if args.sigma is not None and name != "config1-constricted":
-            raise InputError("only for --example config1-constricted", item="--sigma")
-        if args.restitution is not None and name != "config2":
-            raise InputError("only for --example config2", item="--restitution")
+        try:  # an old name warns (the CLI prints it as a warning: line)
+            name = canonical_name(args.example)
+        except InputError as err:
+            raise InputError(err.reason, item="--example") from None
+    if args.amplitude_law and name != "paper-config2":
+        raise InputError("only for --example paper-config2", item="--amplitude-law")
+    if name is not None:
+        if args.theta0 is not None and name != "paper-config1-small-clearance":
+            raise InputError("only for --example paper-config1-small-clearance", item="--theta0")
+        if args.sigma is not None and name != "paper-config1-constricted":
+            raise InputError("only for --example paper-config1-constricted", item="--sigma")
+        if args.restitution is not None and name != "paper-config2":
+            raise InputError("only for --example paper-config2", item="--restitution")
         over: dict[str, Any] = {
             "peak": args.peak,
             "delta_sl": args.delta_sl,
             "eps": args.eps,
         }
-        if name == "config1-small-clearance":
+        if name == "paper-config1-small-clearance":
             over["theta0"] = args.theta0
-        elif name == "config1-constricted":
+        elif name == "paper-config1-constricted":
             over["n"] = args.sigma
         else:
             over["restitution"] = args.restitution
             over["impact_constants"] = args.impact_constants
             over["amplitude_law"] = True if args.amplitude_law else None
-        cfg = example_config(name, **over)
-        cal = _calibration(args) if name == "config2" else None
+        cfg = configuration(name, **over)
+        cal = _calibration(args) if name == "paper-config2" else None
         case = case_from_config(cfg, cal)
     else:
         if args.theta0 is not None or args.sigma is not None or args.eps is not None:
@@ -183,7 +181,7 @@ def build_case(args: argparse.Namespace) -> Any:
 
 def _explicit_case(args: argparse.Namespace, case_cls: Any) -> Any:
     from jointnet.decay.single import Impact
-    from jointnet.examples.paper import reference_damping_ratio
+    from jointnet.paper.cases import reference_damping_ratio
     from jointnet.sim.bilinear import BilinearOscillator
 
     eps, peak = float(args.clearance), float(args.peak)
@@ -245,176 +243,16 @@ def _explicit_case(args: argparse.Namespace, case_cls: Any) -> Any:
     )
 
 
-def compute(case: Any, *, reference: bool = False) -> Run:
-    """Predict the decay of ``case`` (and run its reference, if asked)."""
-    from jointnet.examples.paper import (
-        compare_curves,
-        predict_case,
-        prediction_curves,
-        reference_curves,
-    )
-
-    t0 = time.perf_counter()
-    decay = predict_case(case)
-    elapsed = time.perf_counter() - t0
-    pred = prediction_curves(case, decay)
-    refs: tuple[Any, ...] = ()
-    extra: tuple[Any, ...] = ()
-    comparison = None
-    t_ref = 0.0
-    if reference:
-        t1 = time.perf_counter()
-        ref = reference_curves(case, float(decay.t[-1]), decay=decay)
-        t_ref = time.perf_counter() - t1
-        refs = (ref,)
-        comparison = compare_curves(pred, ref, down_to=0.1)
-    return Run(case, decay, pred, refs, extra, comparison, elapsed, t_ref)
-
-
-def _time_to(run: Run, fraction: float) -> float:
-    peak = np.asarray(run.pred.peak)
-    t = np.asarray(run.pred.t_peak)
-    target = fraction * peak[0]
-    hit = np.nonzero(peak <= target)[0]
-    if hit.size == 0:
-        return math.nan
-    j = int(hit[0])
-    return float(t[j - 1] + (t[j] - t[j - 1]) * (peak[j - 1] - target) / (peak[j - 1] - peak[j]))
-
-
-def _mechanism_dict(m: Any) -> dict[str, Any]:
-    from dataclasses import fields
-
-    out: dict[str, Any] = {"kind": type(m).__name__}
-    for f in fields(m):
-        v = getattr(m, f.name)
-        if f.name == "calibration":
-            v = v.to_dict()
-        elif callable(v):
-            v = repr(v)
-        out[f.name] = v
-    return out
-
-
-def summary(run: Run) -> dict[str, Any]:
-    """The machine-readable result (also ``summary.json``)."""
-    c, d = run.case, run.decay
-    out: dict[str, Any] = {
-        "name": c.name,
-        "title": c.title,
-        "inputs": {
-            "clearance_m": c.clearance,
-            "f0_hz": c.f0,
-            "f1_hz": c.f1,
-            "stiffness_N_m": c.stiffness,
-            "peak0_m": c.peak0,
-            "a0_m": c.a0,
-            "peak_offset_m": c.peak_offset,
-            "delta_sl": c.delta_sl,
-            "mechanisms": [_mechanism_dict(m) for m in c.mechanisms],
-            "parameters": dict(c.parameters),
-        },
-        "notes": list(c.notes),
-        "n_cycles": d.n_cycles,
-        "stop_reason": d.stop_reason,
-        "ended": d.ended,
-        "t_end_s": float(d.t[-1]),
-        "time_to_50pct_s": _time_to(run, 0.5),
-        "time_to_10pct_s": _time_to(run, 0.1),
-        "freq_first_hz": float(d.freq_hz[0]),
-        "freq_last_hz": float(d.freq_hz[-1]),
-        "peak_last_m": float(d.a[-1] + c.peak_offset),
-        "prediction_s": run.elapsed_s,
-    }
-    if run.comparison is not None:
-        out["reference"] = {
-            "kind": c.reference,
-            "label": run.refs[0].label,
-            "run_time_s": run.reference_s,
-            "compared_with": run.pred.label,
-            **run.comparison.to_dict(),
-        }
-    return out
-
-
-def columns(run: Run) -> dict[str, np.ndarray]:
-    """Per-cycle arrays, in the order of ``decay.csv``."""
-    d, c = run.decay, run.case
-    cols: dict[str, np.ndarray] = {
-        "cycle": np.asarray(d.cycle),
-        "t_s": np.asarray(d.t),
-        "peak_m": np.asarray(d.a) + c.peak_offset,
-        "a_m": np.asarray(d.a),
-        "freq_hz": np.asarray(d.freq_hz),
-        "xi": np.asarray(d.xi),
-    }
-    for name, v in d.xi_by_mechanism.items():
-        cols[f"xi_{name}"] = np.asarray(v)
-    cols["log_decrement_paper"] = np.asarray(d.delta_paper)
-    cols["log_decrement_exact"] = np.asarray(d.delta_exact)
-    return cols
-
-
-def csv_text(run: Run) -> str:
-    """``decay.csv`` as text (``inf`` for the decrement of a cycle that ended the motion)."""
-    cols = columns(run)
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(list(cols))
-    n = len(cols["cycle"])
-    for i in range(n):
-        w.writerow([int(v[i]) if k == "cycle" else f"{float(v[i]):.10g}" for k, v in cols.items()])
-    return buf.getvalue()
-
-
-def write_outputs(run: Run, out: Path, *, plot: bool = True) -> dict[str, Path]:
-    """Write decay.csv, summary.json and the plots into ``out``; return them by name."""
-    from jointnet._atomic import write_json, write_text
-
-    files = {
-        "csv": write_text(out / "decay.csv", csv_text(run)),
-        "summary": write_json(out / "summary.json", _json_safe(summary(run))),
-    }
-    if plot:
-        from jointnet.report.decay_plots import plot_decay
-
-        files.update(
-            plot_decay(
-                out,
-                run.pred,
-                run.refs,
-                extra=run.extra,
-                xi_by_mechanism=run.decay.xi_by_mechanism,
-                xi=run.decay.xi,
-                title=run.case.title,
-            )
-        )
-    return files
-
-
-def _json_safe(obj: Any) -> Any:
-    if isinstance(obj, dict):
-        return {k: _json_safe(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [_json_safe(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return _json_safe(obj.tolist())
-    if isinstance(obj, float | np.floating) and not math.isfinite(float(obj)):
-        return None
-    if isinstance(obj, np.generic):
-        return obj.item()
-    return obj
-
-
 def run(args: argparse.Namespace) -> int:
     """Build the case, predict (and simulate), write, report; return the exit code."""
+    from jointnet.cli._common import prepare_out, write_manifest
+    from jointnet.validation.single import columns, json_safe, run_case, summary, write_run
+
     case = build_case(args)
     out = args.out if args.out is not None else Path("out") / case.name
-    from jointnet.cli._common import prepare_out, write_manifest
-
     prepare_out(out, force=bool(getattr(args, "force", False)))
-    result = compute(case, reference=args.reference)
-    files = write_outputs(result, out, plot=not args.no_plot)
+    result = run_case(case, reference=args.reference)
+    files = write_run(result, out, plot=not args.no_plot)
     files["manifest"] = write_manifest(out, files.values(), "decay-single")
     if args.json:
         from jointnet.cli import emit_json
@@ -422,7 +260,7 @@ def run(args: argparse.Namespace) -> int:
         doc = summary(result)
         doc["cycles"] = {k: v for k, v in columns(result).items()}
         doc["files"] = {k: str(v) for k, v in files.items()}
-        emit_json(_json_safe(doc))
+        emit_json(json_safe(doc))
         return 0
     s = summary(result)
     print(f"{case.title}")

@@ -78,23 +78,23 @@ def _options(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def run(args: argparse.Namespace) -> int:
-    from jointnet.examples_data import EXAMPLES, write_example
+    from jointnet.catalogue import STRUCTURES, write_structure_files
 
     if args.list:
         if args.json:
             from jointnet.cli import emit_json
 
-            emit_json([{"name": e.name, "description": e.description} for e in EXAMPLES.values()])
+            emit_json([{"name": e.name, "description": e.description} for e in STRUCTURES.values()])
             return 0
-        width = max(len(n) for n in EXAMPLES)
-        for e in EXAMPLES.values():
+        width = max(len(n) for n in STRUCTURES)
+        for e in STRUCTURES.values():
             print(f"{e.name:<{width}}  {e.description}")
         return 0
     if args.name is None or args.dir is None:
         raise InputError("give NAME and DIR (or --list)", item="arguments")
     if args.dir.exists() and not args.dir.is_dir():
         raise InputError("exists and is not a folder", item=f"DIR {args.dir}")
-    files = write_example(args.name, args.dir, force=args.force, options=_options(args))
+    files = write_structure_files(args.name, args.dir, force=args.force, options=_options(args))
     if args.json:
         from jointnet.cli import emit_json
 

@@ -1,8 +1,6 @@
-"""Worked examples: the paper's experiments as data, and the inputs they imply.
-
-- :mod:`~jointnet.examples.paper`: configurations 1 and 2 of the paper's Sec. III
-  (Figs. 12-16) as frozen dataclasses, pure functions that turn them into the inputs of
-  :func:`jointnet.decay.predict_single_joint`, and the matching time-domain references.
+"""Deprecated: the paper's experiments are :mod:`jointnet.paper` (and the comparison of
+curves :mod:`jointnet.validation`); "examples" are the runnable scripts under the
+repository's ``examples/``. Kept for one release; importing it warns.
 """
 
 from jointnet.examples.paper import (

@@ -1,4 +1,4 @@
-"""The paper's configurations: modal inputs, and the runnable example scripts end to end."""
+"""jointnet.paper: the configurations' modal inputs, and the runnable example scripts end to end."""
 
 from __future__ import annotations
 
@@ -13,7 +13,8 @@ import pytest
 from scipy.integrate import quad
 
 from jointnet.errors import InputError
-from jointnet.examples.paper import (
+from jointnet.laws import PAPER_IMPACT, friction_loss_constricted_from_load
+from jointnet.paper import (
     BETA1L,
     Config1,
     Config2,
@@ -21,10 +22,9 @@ from jointnet.examples.paper import (
     cantilever_mode,
     config1_case,
     config2_case,
-    example_config,
+    configuration,
     predict_case,
 )
-from jointnet.laws import PAPER_IMPACT, friction_loss_constricted_from_load
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -121,9 +121,44 @@ def test_config2_halves_differ() -> None:
     # half lengths 0.55 / 0.45 m with one section: mass ratio = length ratio
     np.testing.assert_allclose(imp.mass_ratio, 0.45 / 0.55, rtol=1e-12)
     with pytest.raises(InputError):
-        example_config("config2", theta0=0.01)
+        configuration("paper-config2", theta0=0.01)
     with pytest.raises(InputError):
         Config2(pin_position=1.2)
+    with pytest.raises(InputError, match="hole_diameter"):
+        Config2(eps=5e-3)  # a 10-mm clearance in the 8-mm hole
+
+
+def test_old_configuration_names_warn_and_map_to_the_new() -> None:
+    from jointnet.errors import JointnetDeprecationWarning
+
+    with pytest.warns(JointnetDeprecationWarning, match="paper-config2"):
+        old = configuration("config2", eps=5e-4)
+    assert old == configuration("paper-config2", eps=5e-4)
+    with pytest.raises(InputError, match="unknown configuration"):
+        configuration("config3")
+    with pytest.warns(JointnetDeprecationWarning, match="jointnet.paper"):
+        import importlib
+
+        import jointnet.examples.paper as old_module
+
+        importlib.reload(old_module)
+    assert old_module.Config1 is Config1 and old_module.example_config is configuration
+
+
+def test_fe_model_and_single_joint_case_read_one_configuration(tmp_path) -> None:
+    """One definition: the model file carries the case's peak, clearance and section."""
+    import tomllib
+
+    from jointnet.paper import fe_model
+
+    cfg = Config1(root="small_clearance", theta0=0.01, peak=0.04)
+    case = config1_case(cfg)
+    _, toml = fe_model(cfg, elements=4)
+    doc = tomllib.loads(toml)
+    assert doc["analysis"]["amplitude"] == case.peak0  # the same number, not recomputed
+    # theta0 = eps / L back from the tip clearance: one rounding (0.01 * 0.5 / 0.5)
+    np.testing.assert_allclose(doc["joints"]["root"]["theta0"] * 0.5, case.clearance, rtol=1e-15)
+    assert doc["sections"]["beam"]["height"] == cfg.beam.width
 
 
 @pytest.fixture(scope="module")
