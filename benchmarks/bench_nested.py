@@ -30,8 +30,8 @@ import numpy as np
 
 import jointnet
 from jointnet._atomic import write_text
+from jointnet.catalogue import write_structure_files
 from jointnet.decay.structure import predict_decay
-from jointnet.examples_data import write_example
 from jointnet.reduction import joint_modes, nested_states
 
 
@@ -53,7 +53,7 @@ def rel_diff(a: np.ndarray, b: np.ndarray) -> float:
 
 
 def bench(example: str, repeat: int) -> dict:
-    files = write_example(example, tempfile.mkdtemp())
+    files = write_structure_files(example, tempfile.mkdtemp())
     model = jointnet.load(files["model"])
     mode = int(model.analysis.decay_modes[0])
     jm = joint_modes(model, mode, sides=False)

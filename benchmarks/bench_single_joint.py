@@ -1,6 +1,6 @@
 """Speed of the single-joint prediction against the time-domain reference of the same decay.
 
-The case is the paper's configuration 2 (:mod:`jointnet.examples.paper`) with a small
+The case is the paper's configuration 2 (:mod:`jointnet.paper`) with a small
 clearance (eps = 0.01 mm) and light structural damping (delta_SL = 0.002), so that the
 impact decay lasts 1,000 cycles. Both are timed in one run, each repeated, on the same
 machine:
@@ -29,7 +29,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from jointnet._atomic import write_json
-from jointnet.examples.paper import Config2, config2_case, predict_case
+from jointnet.paper import Config2, config2_case, predict_case
 from jointnet.sim.two_cantilever import simulate_impact_events
 
 N_CYCLES = 1000

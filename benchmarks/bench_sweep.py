@@ -15,7 +15,7 @@ from pathlib import Path
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import jointnet  # noqa: E402
-from jointnet.examples_data import write_example  # noqa: E402
+from jointnet.catalogue import write_structure_files  # noqa: E402
 from jointnet.sweeps.run import sweep  # noqa: E402
 
 FAST = ["joints.*.e=uniform(0.1, 0.4)", "joints.*.mu=normal(0.3, 0.05)",
@@ -30,7 +30,7 @@ def timed(fn):
 
 def main(n_fast=4000, n_slow=4):
     d = Path(tempfile.mkdtemp())
-    path = write_example("mast", d / "m")["model"]
+    path = write_structure_files("mast", d / "m")["model"]
     model = jointnet.load(path)
     t_run = timed(lambda: subprocess.run([sys.executable, "-m", "jointnet", "run", str(path),
                                           "-o", str(d / "run")], check=True, capture_output=True))

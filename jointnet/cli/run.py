@@ -132,9 +132,9 @@ def model_path(opts: Options) -> Path:
     if opts.example is None:
         assert opts.model is not None
         return opts.model
-    from jointnet.examples_data import write_example
+    from jointnet.catalogue import write_structure_files
 
-    return write_example(opts.example, opts.out / "model", force=True)["model"]
+    return write_structure_files(opts.example, opts.out / "model", force=True)["model"]
 
 
 def solve(model: Any, opts: Options, progress: Any = None) -> list[Any]:

@@ -1366,9 +1366,9 @@ def decay_input(
     clearance: the reference is the pin node), 10.2 Hz in contact, 8.2 Hz floating.
 
     >>> import tempfile, jointnet
-    >>> from jointnet.examples_data import write_example
+    >>> from jointnet.catalogue import write_structure_files
     >>> from jointnet.reduction import joint_modes
-    >>> files = write_example("paper-config2", tempfile.mkdtemp(), options={"elements": 20})
+    >>> files = write_structure_files("paper-config2", tempfile.mkdtemp(), options={"elements": 20})
     >>> model = jointnet.load(files["model"])
     >>> inp = decay_input(model, joint_modes(model, 1))
     >>> round(inp.f_contact_hz, 3), round(inp.f_floating_hz, 3), round(float(inp.eps_ref[0]), 6)
@@ -1558,8 +1558,8 @@ def predict_decay(
     Examples
     --------
     >>> import tempfile, jointnet
-    >>> from jointnet.examples_data import write_example
-    >>> files = write_example("paper-config2", tempfile.mkdtemp(), options={"elements": 20})
+    >>> from jointnet.catalogue import write_structure_files
+    >>> files = write_structure_files("paper-config2", tempfile.mkdtemp(), options={"elements": 20})
     >>> d = predict_decay(jointnet.load(files["model"]), 1)
     >>> # the pin keeps impacting for several seconds (measured impact law; the chaotic
     >>> # impact sequence makes the exact time depend on rounding, docs/theory.md §4b)

@@ -8,7 +8,7 @@ Three figures, each with the time-domain reference on the same axes where one ex
 - :func:`plot_envelope`: the peak envelope over the displacement it implies, and the
   reference's displacement history.
 
-Each takes :class:`jointnet.examples.paper.DecayCurves` (``pred`` and optional
+Each takes :class:`jointnet.validation.DecayCurves` (``pred`` and optional
 ``refs``), writes one PNG atomically and returns its path. Lengths are drawn in mm,
 times in s, frequencies in Hz.
 """
