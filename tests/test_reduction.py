@@ -4,12 +4,7 @@ against full re-solves (``exact=True``: a new factorisation and eigensolve per s
 import numpy as np
 import pytest
 import scipy.linalg
-
-import jointnet
-from jointnet.fe import assemble
-from jointnet.model import JointType, Reference, Support
-from jointnet.reduction import joint_modes, nested_states
-from jointnet.reduction._examples import (
+from frames import (
     AL,
     HINGE,
     _Builder,
@@ -19,6 +14,11 @@ from jointnet.reduction._examples import (
     truss_mast,
     tube,
 )
+
+import jointnet
+from jointnet.fe import assemble
+from jointnet.model import JointType, Reference, Support
+from jointnet.reduction import joint_modes, nested_states
 from jointnet.reduction.joint_modes import contact_vector, joint_rows
 from jointnet.reduction.ritz import (
     lowest_eigh,

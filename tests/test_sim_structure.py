@@ -17,6 +17,13 @@ import numpy as np
 import pytest
 import scipy.linalg
 import scipy.sparse.linalg
+from frames import (
+    _Builder,
+    _jtype,
+    configuration_1,
+    configuration_2,
+    truss_mast,
+)
 
 from jointnet.errors import InputError
 from jointnet.fe import assemble, with_contact
@@ -33,13 +40,6 @@ from jointnet.model import (
     Support,
 )
 from jointnet.modes import solve_modes
-from jointnet.reduction._examples import (
-    _Builder,
-    _jtype,
-    configuration_1,
-    configuration_2,
-    truss_mast,
-)
 from jointnet.sim.extract import fit_linear_envelope
 from jointnet.sim.joint_forces import contact_stiffness
 from jointnet.sim.reduced import craig_bampton

@@ -73,7 +73,9 @@ def test_the_limit_is_restored_and_an_outer_one_is_kept(clean_env) -> None:
 def test_entry_points_run_limited_and_restore(clean_env, monkeypatch) -> None:
     import importlib
 
-    from jointnet.reduction import _examples, joint_modes
+    import frames
+
+    from jointnet.reduction import joint_modes
 
     jm_module = importlib.import_module("jointnet.reduction.joint_modes")  # not the function
 
@@ -86,7 +88,7 @@ def test_entry_points_run_limited_and_restore(clean_env, monkeypatch) -> None:
 
     monkeypatch.setattr(jm_module, "small_eig", spy)
     before = _blas_threads()
-    jm = joint_modes(_examples.truss_mast(2), 1)
+    jm = joint_modes(frames.truss_mast(2), 1)
     assert np.all(np.isfinite(jm.f_contact))
     assert seen and all(set(s) == {1} for s in seen)
     assert _blas_threads() == before

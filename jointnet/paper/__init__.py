@@ -11,7 +11,7 @@
 - :mod:`~jointnet.paper.impact_data`: the shipped calibration of Eq. (28);
 - :mod:`~jointnet.paper.references`: the time-domain references as curves;
 - :mod:`~jointnet.paper.models`: the FE models (mesh + model file) of the same
-  configurations (:func:`fe_model`).
+  configurations (:func:`fe_model`, :func:`load_fe_model`).
 
 The comparison of curves is :mod:`jointnet.validation`.
 """
@@ -43,7 +43,7 @@ from jointnet.paper.configurations import (
     configuration,
 )
 from jointnet.paper.impact_data import calibrated_amplitude_law, calibrated_impact
-from jointnet.paper.models import fe_model, peak_floor, write_fe_model
+from jointnet.paper.models import fe_model, load_fe_model, peak_floor, write_fe_model
 from jointnet.paper.references import prediction_curves, reference_curves
 
 __all__ = [
@@ -70,6 +70,7 @@ __all__ = [
     "calibrated_amplitude_law",
     "calibrated_impact",
     "fe_model",
+    "load_fe_model",
     "peak_floor",
     "write_fe_model",
     "prediction_curves",

@@ -42,7 +42,7 @@ from jointnet.builders._write import line_mesh, toml_text, write_structure
 from jointnet.errors import InputError
 from jointnet.paper.configurations import Config1, Config2
 
-__all__ = ["DEFAULT_ELEMENTS", "fe_model", "write_fe_model", "peak_floor"]
+__all__ = ["DEFAULT_ELEMENTS", "fe_model", "write_fe_model", "load_fe_model", "peak_floor"]
 
 #: Beam elements of the FE models unless told (over the cantilever; over the whole beam).
 DEFAULT_ELEMENTS = 40
@@ -241,3 +241,26 @@ def write_fe_model(
     stem = name or ("config2" if isinstance(cfg, Config2) else "config1")
     mesh, toml = fe_model(cfg, elements=elements, name=stem)
     return write_structure(mesh, toml, directory, stem)
+
+
+def load_fe_model(
+    cfg: Config1 | Config2 | None = None, *, elements: int = DEFAULT_ELEMENTS
+) -> Any:
+    """The :class:`jointnet.model.Model` of :func:`fe_model`, loaded as a user's file is.
+
+    The mesh and model file are written into a temporary folder, read by
+    :func:`jointnet.io.load` and removed; nothing stays on disk.
+
+    Examples
+    --------
+    >>> m = load_fe_model(Config1(), elements=4)
+    >>> m.nodes.shape[0], m.joint_types["root"].kind  # the split root: ground + 5 nodes
+    (6, 'small_clearance')
+    """
+    import tempfile
+
+    from jointnet.io import load
+
+    with tempfile.TemporaryDirectory() as tmp:
+        model_path, _ = write_fe_model(cfg, tmp, elements=elements)
+        return load(model_path)

@@ -1,8 +1,12 @@
-"""Small jointed frame models built in memory, for the tests and the benchmark.
+"""Test fixtures: small jointed frame models built in memory (tests and benchmarks only).
 
-These are not the user-facing builders (:mod:`jointnet.builders` writes model files);
-they make :class:`jointnet.model.Model` values directly, with clearance joints placed
-where the reduction needs to be exercised: longeron hinges and batten-end pins of a
+Not part of the package (they moved here from ``jointnet/reduction/_examples.py``):
+the tests import them as ``from frames import truss_mast`` (pytest puts ``tests/`` on
+the path), the benchmarks put ``tests/`` on ``sys.path``. They are not the user-facing
+builders (:mod:`jointnet.builders` and :mod:`jointnet.paper.models` write model files,
+:func:`jointnet.paper.models.load_fe_model` loads one in memory); they make
+:class:`jointnet.model.Model` values directly, with clearance joints placed where the
+reduction needs to be exercised: longeron hinges and batten-end pins of a
 square truss mast, hinges of a hexagonal looped truss module, the paper's
 configuration 1 (a cantilever on a small-clearance root joint) and configuration 2
 (a clamped-clamped beam with a pin at its centre).
