@@ -23,6 +23,7 @@ import argparse
 import json
 import os
 import platform
+import sys
 import time
 from pathlib import Path
 
@@ -31,9 +32,11 @@ import numpy as np
 from jointnet._atomic import write_text
 from jointnet.fe import assemble
 from jointnet.reduction import joint_modes, nested_states
-from jointnet.reduction._examples import truss_mast
 from jointnet.reduction.basis import reduced_basis
 from jointnet.reduction.joint_modes import default_n_base
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+from frames import truss_mast  # noqa: E402  (a test fixture)
 
 
 def build(bays: int, n_el: int, hinges: str = "one"):

@@ -58,7 +58,8 @@ import json, sys, time
 import numpy as np
 from jointnet.decay.structure import decay_input, step_decay
 from jointnet.reduction import joint_modes
-from jointnet.reduction._examples import truss_mast
+sys.path.insert(0, {tests!r})
+from frames import truss_mast  # a test fixture
 model = truss_mast({bays}, n_el={n_el}, hinges="one", width=1.0, bay=0.5)
 t0 = time.perf_counter()
 # what jointnet run does: the joints' modes, the mode's law and losses, the stepping from
@@ -141,7 +142,8 @@ def main() -> None:
             )  # fmt: skip
             model = str(Path(tmp) / "a" / "antenna.toml")
             cases.append({"name": "antenna: jointnet run", "kind": "cli", "model": model})
-        code = _MAST.format(bays=args.bays, n_el=args.n_el)
+        tests = str(Path(__file__).resolve().parents[1] / "tests")
+        code = _MAST.format(bays=args.bays, n_el=args.n_el, tests=tests)
         cases.append(
             {"name": f"mast {2 * args.bays} joints: predict_decay", "kind": "py", "code": code}
         )

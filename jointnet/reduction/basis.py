@@ -357,8 +357,8 @@ def reduced_basis(
     Examples
     --------
     >>> from jointnet.fe import assemble
-    >>> from jointnet.reduction._examples import configuration_1
-    >>> b = reduced_basis(assemble(configuration_1(n_el=10)), 12)
+    >>> from jointnet.paper import Config1, load_fe_model
+    >>> b = reduced_basis(assemble(load_fe_model(Config1(gravity=0.0), elements=10)), 12)
     >>> b.m, b.Psi.shape[1], b.sigma  # the released root floats: R = 0, 3 vectors
     (12, 3, 0.0)
 

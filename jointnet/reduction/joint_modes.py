@@ -221,9 +221,9 @@ def default_n_base(model: Model, mode: int) -> int:
 
     Examples
     --------
-    >>> from jointnet.reduction._examples import configuration_1
-    >>> default_n_base(configuration_1(n_el=4), 1)  # analysis.modes = 6
-    16
+    >>> from jointnet.paper import Config1, load_fe_model
+    >>> default_n_base(load_fe_model(Config1(gravity=0.0), elements=4), 1)  # analysis.modes = 4
+    14
     """
     r = max(int(mode), int(model.analysis.modes))
     if not any(np.any(s.fixed) and np.size(s.nodes) for s in model.supports):
@@ -262,8 +262,8 @@ def joint_rows(system, j: int) -> tuple[sp.csr_matrix, sp.csr_matrix]:
     Examples
     --------
     >>> from jointnet.fe import assemble
-    >>> from jointnet.reduction._examples import configuration_2
-    >>> s = assemble(configuration_2(n_el=4))
+    >>> from jointnet.paper import Config2, load_fe_model
+    >>> s = assemble(load_fe_model(Config2(), elements=4))
     >>> Ga, Gb = joint_rows(s, 0)
     >>> q = np.arange(s.n, dtype=float)
     >>> bool(np.isclose((Gb[1] - Ga[1]) @ q, q[s.clearance.q_index[0]]))
@@ -787,8 +787,8 @@ def joint_modes(
 
     Examples
     --------
-    >>> from jointnet.reduction._examples import configuration_1
-    >>> jm = joint_modes(configuration_1(n_el=10))
+    >>> from jointnet.paper import Config1, load_fe_model
+    >>> jm = joint_modes(load_fe_model(Config1(gravity=0.0), elements=10))
     >>> bool(jm.floating[0]), round(float(jm.eps_ref[0] / (0.02 * 0.5)), 6)
     (True, 1.0)
     """

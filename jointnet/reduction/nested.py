@@ -225,8 +225,8 @@ def nested_states(
 
     Examples
     --------
-    >>> from jointnet.reduction._examples import configuration_1
-    >>> ns = nested_states(configuration_1(n_el=10))
+    >>> from jointnet.paper import Config1, load_fe_model
+    >>> ns = nested_states(load_fe_model(Config1(gravity=0.0), elements=10))
     >>> ns.freq_hz.shape, bool(ns.floating[1])
     ((2,), True)
     """

@@ -284,9 +284,9 @@ def contact_stiffness(
 
     Examples
     --------
-    >>> from jointnet.reduction._examples import configuration_1
+    >>> from jointnet.paper import Config1, load_fe_model
     >>> from jointnet.sim.reduced import craig_bampton
-    >>> cb = craig_bampton(configuration_1(n_el=10), n_modes=3)
+    >>> cb = craig_bampton(load_fe_model(Config1(gravity=0.0), elements=10), n_modes=3)
     >>> k, alpha, err = contact_stiffness(cb, np.array([np.nan]), tol=1e-3)
     >>> bool(err < 1.5e-3)
     True
@@ -351,9 +351,9 @@ def joint_forces_model(
 
     Examples
     --------
-    >>> from jointnet.reduction._examples import configuration_1
+    >>> from jointnet.paper import Config1, load_fe_model
     >>> from jointnet.sim.reduced import craig_bampton
-    >>> cb = craig_bampton(configuration_1(n_el=10), n_modes=3)
+    >>> cb = craig_bampton(load_fe_model(Config1(gravity=0.0), elements=10), n_modes=3)
     >>> jf = joint_forces_model(cb, k_contact=np.array([1e3]))
     >>> float(jf.eps[0]), round(float(jf.zeta[0]), 1)
     (0.02, 2.0)

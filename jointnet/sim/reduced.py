@@ -127,8 +127,8 @@ def reference_row(system: FESystem) -> np.ndarray:
 
     Examples
     --------
-    >>> from jointnet.reduction._examples import configuration_1
-    >>> s = assemble(configuration_1(n_el=4))
+    >>> from jointnet.paper import Config1, load_fe_model
+    >>> s = assemble(load_fe_model(Config1(gravity=0.0), elements=4))
     >>> float(reference_row(s).max())
     1.0
     """
@@ -236,10 +236,10 @@ def craig_bampton(
 
     Examples
     --------
-    >>> from jointnet.reduction._examples import configuration_1
-    >>> cb = craig_bampton(configuration_1(n_el=10), n_modes=3)
+    >>> from jointnet.paper import Config1, load_fe_model
+    >>> cb = craig_bampton(load_fe_model(Config1(gravity=0.0), elements=10), n_modes=3)
     >>> cb.nz, round(float(cb.omega_fixed[0] / (2 * np.pi)), 2)  # 1 joint DOF + 3 modes
-    (4, 6.58)
+    (4, 6.63)
     """
     system = assemble(model) if isinstance(model, Model) else model
     cs = system.clearance

@@ -605,8 +605,9 @@ def initial_state(
 
     Examples
     --------
-    >>> from jointnet.reduction._examples import configuration_1
-    >>> cb, z0 = initial_state(configuration_1(n_el=10), amplitude=0.015, n_modes=3)
+    >>> from jointnet.paper import Config1, load_fe_model
+    >>> model = load_fe_model(Config1(gravity=0.0), elements=10)
+    >>> cb, z0 = initial_state(model, amplitude=0.015, n_modes=3)
     >>> round(float(cb.ref @ z0), 9), bool(abs(z0[0]) > 0.02)  # peak; joint pressed
     (0.015, True)
     """
@@ -1012,8 +1013,9 @@ def simulate(
 
     Examples
     --------
-    >>> from jointnet.reduction._examples import configuration_1
-    >>> h = simulate(configuration_1(n_el=6), amplitude=0.015, cycles=2, n_modes=2)
+    >>> from jointnet.paper import Config1, load_fe_model
+    >>> model = load_fe_model(Config1(gravity=0.0), elements=6)
+    >>> h = simulate(model, amplitude=0.015, cycles=2, n_modes=2)
     >>> h.n_cycles, h.stop_reason
     (2, 'cycles')
     """
