@@ -181,7 +181,7 @@ def _get(name: str) -> Structure:
         close = difflib.get_close_matches(name, list(STRUCTURES), n=1)
         hint = f"; did you mean {close[0]!r}?" if close else ""
         raise InputError(
-            f"unknown structure {name!r} (known: {', '.join(STRUCTURES)}){hint}", item="NAME"
+            f"unknown example {name!r} (known: {', '.join(STRUCTURES)}){hint}", item="NAME"
         )
     return STRUCTURES[name]
 
