@@ -61,9 +61,9 @@ class Structure:
 
 
 def _mast(name: str, **opts: Any) -> tuple[Any, str]:
-    from jointnet.builders.hinged_mast import HingedMastSpec, hinged_mast
+    from jointnet.builders.mast import deployable_mast, mast
 
-    return hinged_mast(replace(HingedMastSpec(), **opts), name)
+    return mast(deployable_mast(**opts), name)
 
 
 def _antenna(name: str, **opts: Any) -> tuple[Any, str]:

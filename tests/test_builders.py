@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import tomllib
+from dataclasses import replace
 
 import meshio
 import numpy as np
@@ -11,8 +12,7 @@ import pytest
 import jointnet
 from jointnet.builders._write import line_mesh, msh41_text, spread, subdivide, toml_text
 from jointnet.builders.antenna import AntennaSpec, antenna, module_centres, write_antenna
-from jointnet.builders.hinged_mast import HingedMastSpec, hinged_mast, mast_mass, write_hinged_mast
-from jointnet.builders.mast import Tube
+from jointnet.builders.mast import MastSpec, Tube, deployable_mast, mast, mast_mass, write_mast
 from jointnet.errors import InputError
 from jointnet.graph import summary
 from jointnet.paper import Config1, Config2, RectBeam, write_fe_model
@@ -94,8 +94,8 @@ def test_subdivide_keeps_member_ends_and_spacing():
 
 @pytest.fixture(scope="module")
 def mast_model(tmp_path_factory):
-    spec = HingedMastSpec(bays=3, elements_per_member=2, tip_mass=1.0)
-    path, _ = write_hinged_mast(spec, tmp_path_factory.mktemp("mast"), "mast")
+    spec = deployable_mast(bays=3, elements_per_member=2, tip_mass=1.0)
+    path, _ = write_mast(spec, tmp_path_factory.mktemp("mast"), "mast")
     return spec, jointnet.load(path)
 
 
@@ -167,25 +167,25 @@ def test_mast_solves_with_reference_normalised_bending_mode(mast_model):
 
 
 def test_symmetric_mast_has_a_degenerate_bending_pair(tmp_path):
-    spec = HingedMastSpec(bays=2, elements_per_member=1, instrument_mass=0.0)
-    path, _ = write_hinged_mast(spec, tmp_path)
+    spec = deployable_mast(bays=2, elements_per_member=1, instrument_mass=0.0)
+    path, _ = write_mast(spec, tmp_path)
     modes = jointnet.solve_modes(jointnet.load(path), 2)
     # C4 symmetry: x and y bending have the same frequency, to solver accuracy
     np.testing.assert_allclose(modes.freq_hz[0], modes.freq_hz[1], rtol=1e-6)
 
 
 def test_triangular_mast_and_bad_spec():
-    mesh, toml = hinged_mast(HingedMastSpec(bays=2, sides=3, elements_per_member=1))
+    mesh, toml = mast(deployable_mast(bays=2, sides=3, elements_per_member=1))
     assert toml.count('type = "clearance"') == 3 * 2 * 3
     with pytest.raises(InputError, match="sides"):
-        hinged_mast(HingedMastSpec(sides=5))
+        mast(deployable_mast(sides=5))
     with pytest.raises(InputError, match="bays"):
-        hinged_mast(HingedMastSpec(bays=0))
+        mast(deployable_mast(bays=0))
 
 
 def test_builders_are_deterministic():
-    a = hinged_mast(HingedMastSpec(bays=2))
-    b = hinged_mast(HingedMastSpec(bays=2))
+    a = mast(deployable_mast(bays=2))
+    b = mast(deployable_mast(bays=2))
     assert a[1] == b[1] and msh41_text(a[0]) == msh41_text(b[0])
 
 
@@ -363,11 +363,36 @@ def test_deprecated_paper_builders_still_build_the_same_model(tmp_path):
 
 
 def test_mast_hinge_options(tmp_path):
-    spec = HingedMastSpec(bays=2, elements_per_member=1, batten_hinges=False)
-    model = jointnet.load(write_hinged_mast(spec, tmp_path / "a")[0])
+    spec = deployable_mast(bays=2, elements_per_member=1, batten_hinges=False)
+    model = jointnet.load(write_mast(spec, tmp_path / "a")[0])
     assert len(model.joints) == 4 * 2 and all(j.type.startswith("knee") for j in model.joints)
-    spec = HingedMastSpec(bays=2, elements_per_member=1, batten_free_rotation=True)
-    model = jointnet.load(write_hinged_mast(spec, tmp_path / "b")[0])
+    spec = deployable_mast(bays=2, elements_per_member=1, batten_free_rotation=True)
+    model = jointnet.load(write_mast(spec, tmp_path / "b")[0])
     states = {j.type: model.joint_types[j.type].dof_states[5] for j in model.joints}
     assert {v for k, v in states.items() if k.startswith("batten")} == {"free"}
     assert {v for k, v in states.items() if k.startswith("knee")} == {"rigid"}
+
+
+def test_deprecated_hinged_mast_names_build_the_deployable_mast():
+    """jointnet.builders.hinged_mast (0.1) warns and builds what mast(deployable_mast()) does."""
+    from jointnet.errors import JointnetDeprecationWarning
+
+    with pytest.warns(JointnetDeprecationWarning, match="deployable_mast"):
+        from jointnet.builders.hinged_mast import HingedMastSpec, hinged_mast
+
+        old_spec = HingedMastSpec(bays=2, sides=3)
+    with pytest.warns(JointnetDeprecationWarning, match="mast.mast"):
+        mesh_old, toml_old = hinged_mast(old_spec)
+    mesh_new, toml_new = mast(deployable_mast(bays=2, sides=3))
+    assert old_spec == deployable_mast(bays=2, sides=3) and toml_old == toml_new
+    np.testing.assert_array_equal(mesh_old.points, mesh_new.points)
+
+
+def test_one_mast_generator_plain_and_hinged():
+    """The plain frame mast is the same generator without hinges: shared nodes, no joints."""
+    plain_mesh, plain = mast(MastSpec(bays=2, elements_per_member=1))
+    hinged_mesh, hinged = mast(replace(MastSpec(bays=2, elements_per_member=1), knee_hinges=True))
+    assert "[joints" not in plain and "amplitude" not in plain
+    assert hinged.count('type = "clearance"') == 8  # one knee per longeron and bay
+    # the knee adds two coincident nodes per longeron (the split): 8 longerons, 16 nodes
+    assert hinged_mesh.points.shape[0] - plain_mesh.points.shape[0] == 16

@@ -488,9 +488,9 @@ def test_builders_antenna_module_matches_full_resolves(tmp_path):
 
 @pytest.mark.slow
 def test_builders_hinged_mast_matches_full_resolves(tmp_path):
-    from jointnet.builders.hinged_mast import HingedMastSpec, write_hinged_mast
+    from jointnet.builders.mast import deployable_mast, write_mast
 
-    s = _built(tmp_path, write_hinged_mast, HingedMastSpec(), "mast")
+    s = _built(tmp_path, write_mast, deployable_mast(), "mast")
     jr, jx = joint_modes(s), joint_modes(s, exact=True)
     np.testing.assert_allclose(jr.f_noncontact, jx.f_noncontact, rtol=1e-4)  # the spec
     ns, nx = nested_states(jr), nested_states(jr, exact=True)

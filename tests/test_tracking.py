@@ -7,13 +7,12 @@
   (interlacing): a hinged mast whose first two modes are 0.8 % apart.
 """
 
-from dataclasses import replace
 
 import numpy as np
 import pytest
 
 import jointnet
-from jointnet.builders.hinged_mast import HingedMastSpec, write_hinged_mast
+from jointnet.builders.mast import deployable_mast, write_mast
 from jointnet.decay.structure import predict_decay
 from jointnet.errors import InputError
 from jointnet.fe import assemble
@@ -136,8 +135,8 @@ def test_track_never_follows_above_the_bound() -> None:
 def close_pair_mast(tmp_path_factory):
     """4-bay square hinged mast, 16 knee hinges, first two modes 0.8 % apart."""
     d = tmp_path_factory.mktemp("mast")
-    spec = replace(HingedMastSpec(), bays=4, batten_hinges=False, instrument_mass=0.2)
-    write_hinged_mast(spec, d)
+    spec = deployable_mast(bays=4, batten_hinges=False, instrument_mass=0.2)
+    write_mast(spec, d)
     return jointnet.load(d / "mast.toml")
 
 
