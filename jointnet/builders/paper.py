@@ -115,7 +115,7 @@ def Config2Spec(*, elements: int = DEFAULT_ELEMENTS, **fields: Any):  # noqa: N8
     return PaperSpec(Config2(**fields), int(elements))
 
 
-def _spec(spec: Any, kind: type) -> PaperSpec:
+def _spec(spec: Any, kind: type[Config1] | type[Config2]) -> PaperSpec:
     if spec is None:
         return PaperSpec(kind())
     if isinstance(spec, kind):
