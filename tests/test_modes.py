@@ -325,9 +325,10 @@ def test_mast_builder_mesh_and_mass(tmp_path):
     model_path, mesh_path = write_mast(spec, tmp_path)
     mesh = meshio.read(mesh_path)
     assert {"longeron", "batten", "diagonal", "base", "tip"} <= set(mesh.field_data)
-    np.testing.assert_array_equal(mesh.points, g.nodes)  # repr() floats round-trip exactly
-
     model = load(model_path)
+    # node i is gmsh tag i + 1; repr() floats round-trip exactly
+    np.testing.assert_array_equal(model.nodes, g.nodes)
+    np.testing.assert_array_equal(np.sort(mesh.points, axis=0), np.sort(g.nodes, axis=0))
     s = assemble(model)
     ones = np.zeros((model.n_nodes, 6))
     ones[:, 0] = 1.0

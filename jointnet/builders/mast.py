@@ -83,6 +83,14 @@ __all__ = [
 
 #: Physical-group names of the member kinds, in order.
 MEMBER_TAGS: tuple[str, ...] = ("longeron", "batten", "diagonal")
+#: Orientation vector of each member kind, written to the model file: not parallel to
+#: any member of that kind; the loader's default for these members (z, x for vertical
+#: ones), written out so that other programs reading the file get the same frames.
+_ORIENTATION: dict[str, tuple[float, float, float]] = {
+    "longeron": (1.0, 0.0, 0.0),
+    "batten": (0.0, 0.0, 1.0),
+    "diagonal": (0.0, 0.0, 1.0),
+}
 
 
 @dataclass(frozen=True)
@@ -490,6 +498,7 @@ def mast(spec: MastSpec | None = None, name: str = "mast") -> tuple[Any, str]:
                 "shape": "tube",
                 "outer_diameter": getattr(spec, tag).outer_diameter,
                 "wall": getattr(spec, tag).wall,
+                "orientation": list(_ORIENTATION[tag]),
             }
             for tag in MEMBER_TAGS
         },
