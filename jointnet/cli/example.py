@@ -1,10 +1,11 @@
-"""``jointnet example NAME DIR``: write an example structure (mesh + model file) into DIR.
+"""``jointnet example NAME DIR``: write a bundled structure (mesh + model file) into DIR.
 
-``--list`` lists the examples, one line each. Options change the structure where the
-example takes them (``--bays`` for the masts, ``--rings`` / ``--modules`` for the
-antennas, ``--eps``, ``--theta0``, ``--n`` for the paper's configurations); an option an
-example does not take is an error. Existing files are kept unless ``--force``.
-``--json`` prints the written paths.
+The structures are the catalogue :mod:`jointnet.catalogue` (the names ``run --example``
+and ``decay-single --example`` take too). ``--list`` lists them, one line each. Options
+change the structure where it takes them (``--bays`` for the masts, ``--rings`` /
+``--modules`` for the antennas, ``--eps``, ``--theta0``, ``--n`` for the paper's
+configurations); an option a structure does not take is an error. Existing files are
+kept unless ``--force``. ``--json`` prints the written paths.
 """
 
 from __future__ import annotations
@@ -15,18 +16,18 @@ from typing import Any
 
 from jointnet.errors import InputError
 
-HELP = "write an example structure (mesh + model file) into a folder"
+HELP = "write a bundled structure (mesh + model file) into a folder"
 
 #: --modules -> rings of modules around the centre (1 + 3 r (r + 1) modules).
 _MODULES_TO_RINGS = {1: 0, 7: 1, 19: 2, 37: 3}
 
 
 def add_args(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("name", nargs="?", help="example name (see --list)")
+    parser.add_argument("name", nargs="?", help="structure name (see --list)")
     parser.add_argument("dir", nargs="?", type=Path, help="output folder (created if missing)")
-    parser.add_argument("--list", action="store_true", help="list the examples and exit")
+    parser.add_argument("--list", action="store_true", help="list the structures and exit")
     parser.add_argument("--force", action="store_true", help="overwrite existing files")
-    g = parser.add_argument_group("structure options (where the example takes them)")
+    g = parser.add_argument_group("structure options (where the structure takes them)")
     g.add_argument("--bays", type=int, default=None, help="mast: number of bays")
     g.add_argument("--sides", type=int, default=None, help="mast: 3 or 4 corners")
     g.add_argument("--tip-mass", type=float, default=None, help="mast: tip mass, kg")
