@@ -4,12 +4,7 @@ against full re-solves (``exact=True``: a new factorisation and eigensolve per s
 import numpy as np
 import pytest
 import scipy.linalg
-
-import jointnet
-from jointnet.fe import assemble
-from jointnet.model import JointType, Reference, Support
-from jointnet.reduction import joint_modes, nested_states
-from jointnet.reduction._examples import (
+from frames import (
     AL,
     HINGE,
     _Builder,
@@ -19,6 +14,11 @@ from jointnet.reduction._examples import (
     truss_mast,
     tube,
 )
+
+import jointnet
+from jointnet.fe import assemble
+from jointnet.model import JointType, Reference, Support
+from jointnet.reduction import joint_modes, nested_states
 from jointnet.reduction.joint_modes import contact_vector, joint_rows
 from jointnet.reduction.ritz import (
     lowest_eigh,
@@ -488,9 +488,9 @@ def test_builders_antenna_module_matches_full_resolves(tmp_path):
 
 @pytest.mark.slow
 def test_builders_hinged_mast_matches_full_resolves(tmp_path):
-    from jointnet.builders.hinged_mast import HingedMastSpec, write_hinged_mast
+    from jointnet.builders.mast import deployable_mast, write_mast
 
-    s = _built(tmp_path, write_hinged_mast, HingedMastSpec(), "mast")
+    s = _built(tmp_path, write_mast, deployable_mast(), "mast")
     jr, jx = joint_modes(s), joint_modes(s, exact=True)
     np.testing.assert_allclose(jr.f_noncontact, jx.f_noncontact, rtol=1e-4)  # the spec
     ns, nx = nested_states(jr), nested_states(jr, exact=True)

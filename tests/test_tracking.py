@@ -7,14 +7,12 @@
   (interlacing): a hinged mast whose first two modes are 0.8 % apart.
 """
 
-from dataclasses import replace
 
 import numpy as np
 import pytest
 
 import jointnet
-from jointnet.builders.hinged_mast import HingedMastSpec, write_hinged_mast
-from jointnet.builders.paper import Config2Spec, write_configuration_2
+from jointnet.builders.mast import deployable_mast, write_mast
 from jointnet.decay.structure import predict_decay
 from jointnet.errors import InputError
 from jointnet.fe import assemble
@@ -32,10 +30,12 @@ EPS_RTOL = 1e-8
 F_RTOL = TRACK_RTOL / 2
 
 
-def _config2(tmp_path, pin_position, **kw):
+def _config2(tmp_path, pin_position, elements):
+    from jointnet.paper import Config2, write_fe_model
+
     d = tmp_path / f"c2_{pin_position:g}"
-    write_configuration_2(Config2Spec(pin_position=pin_position, **kw), d)
-    return jointnet.load(d / "config2.toml")
+    cfg = Config2(pin_position=pin_position)
+    return jointnet.load(write_fe_model(cfg, d, elements=elements)[0])
 
 
 @pytest.mark.parametrize("pos", [0.40, 0.45, 0.48])
@@ -135,8 +135,8 @@ def test_track_never_follows_above_the_bound() -> None:
 def close_pair_mast(tmp_path_factory):
     """4-bay square hinged mast, 16 knee hinges, first two modes 0.8 % apart."""
     d = tmp_path_factory.mktemp("mast")
-    spec = replace(HingedMastSpec(), bays=4, batten_hinges=False, instrument_mass=0.2)
-    write_hinged_mast(spec, d)
+    spec = deployable_mast(bays=4, batten_hinges=False, instrument_mass=0.2)
+    write_mast(spec, d)
     return jointnet.load(d / "mast.toml")
 
 
