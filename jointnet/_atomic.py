@@ -9,12 +9,60 @@ from __future__ import annotations
 import contextlib
 import json
 import os
-import tempfile
+import secrets
 from collections.abc import Iterator
 from pathlib import Path
 from typing import IO, Any
 
-__all__ = ["atomic_open", "write_json", "write_text", "save_figure"]
+__all__ = ["atomic_open", "atomic_path", "write_json", "write_text", "save_figure"]
+
+
+def _create_temp(target: Path, suffix: str) -> tuple[int, Path]:
+    """Create a new, empty file next to ``target``; return its descriptor and path.
+
+    The file is created by ``os.open(..., 0o666)``, as ``open()`` creates one, so the
+    operating system applies the process umask (and any default ACL of the folder) at
+    creation: the file gets an ordinary file's permissions and no process-wide state
+    (the umask) is read by changing it. ``O_EXCL`` makes the name ours alone.
+    """
+    flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_BINARY", 0)
+    for _ in range(100):
+        tmp = target.parent / f".{target.name}.{secrets.token_hex(6)}{suffix}"
+        try:
+            return os.open(tmp, flags, 0o666), tmp
+        except FileExistsError:
+            continue
+    raise FileExistsError(f"{target.parent}: no free temporary name for {target.name}")
+
+
+@contextlib.contextmanager
+def atomic_path(path: str | os.PathLike[str], suffix: str = ".tmp") -> Iterator[Path]:
+    """A temporary path next to ``path`` that is renamed over it when the block succeeds.
+
+    For writers that open a file by name themselves (``meshio.write``). On an exception
+    inside the ``with`` block the temporary file is removed and the target is left as
+    it was.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     with atomic_path(Path(d) / "a.txt") as tmp:
+    ...         _ = tmp.write_text("x")
+    ...     sorted(p.name for p in Path(d).iterdir())
+    ['a.txt']
+    """
+    target = Path(path)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = _create_temp(target, suffix)
+    os.close(fd)
+    try:
+        yield tmp
+        os.replace(tmp, target)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
+        raise
 
 
 @contextlib.contextmanager
@@ -22,14 +70,12 @@ def atomic_open(path: str | os.PathLike[str], mode: str = "w", **kwargs: Any) ->
     """Open ``path`` for writing through a temporary file renamed into place on success.
 
     On an exception inside the ``with`` block the temporary file is removed and the
-    target is left as it was.
+    target is left as it was. The file has the permissions ``open()`` would give it.
     """
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    fd, tmp = _create_temp(target, ".tmp")
     try:
-        # mkstemp makes the file 0600; give it the permissions an ordinary open() would.
-        os.chmod(tmp, 0o666 & ~_umask())
         with os.fdopen(fd, mode, **kwargs) as fh:
             yield fh
             fh.flush()
@@ -39,12 +85,6 @@ def atomic_open(path: str | os.PathLike[str], mode: str = "w", **kwargs: Any) ->
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
         raise
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
 
 
 def write_text(path: str | os.PathLike[str], text: str) -> Path:

@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from jointnet._atomic import save_figure
+from jointnet.report._figure import new_figure
 
 __all__ = ["plot_history", "plot_compare"]
 
@@ -24,13 +25,8 @@ _MAX_TIMELINE = 40
 
 
 def _figure():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(2, 2, figsize=(12, 8), constrained_layout=True)
-    return plt, fig, axes
+    fig = new_figure((12.0, 8.0), constrained_layout=True)
+    return fig, fig.subplots(2, 2, squeeze=False)
 
 
 def _timeline(
@@ -71,7 +67,7 @@ def plot_history(path: str | os.PathLike[str], history: Any, *, title: str = "")
     -------
     Path
     """
-    plt, fig, ax = _figure()
+    fig, ax = _figure()
     h = history
     ax[0, 0].plot(h.t, h.w, lw=0.5, color="0.4", label="reference DOF")
     ax[0, 0].plot(h.peak_t, h.peak_w, "o-", ms=2, color="C0", label="peaks")
@@ -90,10 +86,7 @@ def plot_history(path: str | os.PathLike[str], history: Any, *, title: str = "")
     ax[1, 0].set_title("log decrement against amplitude")
     _timeline(ax[1, 1], h.joint_names, h.contact_intervals, "C0")
     fig.suptitle(title or "simulated free decay")
-    try:
-        return save_figure(fig, path, dpi=110)
-    finally:
-        plt.close(fig)
+    return save_figure(fig, path, dpi=110)
 
 
 def _decay_intervals(decay: Any) -> list[np.ndarray]:
@@ -125,7 +118,7 @@ def plot_compare(
     -------
     Path
     """
-    plt, fig, ax = _figure()
+    fig, ax = _figure()
     h = history
     ax[0, 0].plot(h.peak_t, h.peak_w, "o-", ms=2, color="C0", label="simulation")
     ax[0, 0].plot(
@@ -163,7 +156,4 @@ def plot_compare(
     if ax[1, 1].get_legend_handles_labels()[0]:
         ax[1, 1].legend(fontsize=7, loc="upper right")
     fig.suptitle(title or "prediction against the time-domain reference")
-    try:
-        return save_figure(fig, path, dpi=110)
-    finally:
-        plt.close(fig)
+    return save_figure(fig, path, dpi=110)

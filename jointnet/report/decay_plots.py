@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from jointnet.report._figure import save_and_close
+from jointnet.report._figure import new_figure, save_tight
 
 __all__ = ["plot_log_decrement", "plot_frequency", "plot_envelope", "plot_decay"]
 
@@ -33,19 +33,15 @@ _REF_STYLES = (
 
 
 def _figure(title: str) -> tuple[Any, Any]:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    fig = new_figure((6.4, 4.2))
+    ax = fig.subplots()
     ax.set_title(title, fontsize=10)
     ax.grid(True, alpha=0.3)
     return fig, ax
 
 
 def _save(fig: Any, path: str | os.PathLike[str]) -> Path:
-    return save_and_close(fig, path, dpi=100)
+    return save_tight(fig, path, dpi=100)
 
 
 def plot_log_decrement(

@@ -2,7 +2,7 @@
 
 Both take plain arrays (from :class:`jointnet.reduction.JointModes` and
 :class:`jointnet.reduction.NestedStates`) and write through
-:func:`jointnet._atomic.save_figure` (matplotlib, Agg backend).
+:func:`jointnet._atomic.save_figure` (a ``matplotlib.figure.Figure`` each, no pyplot).
 """
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from jointnet.report._figure import save_and_close
+from jointnet.report._figure import new_figure, save_tight
 
 __all__ = ["frequency_drop_percent", "plot_frequency_drop", "plot_floating_frequency"]
 
@@ -43,15 +43,6 @@ def frequency_drop_percent(f_contact: float, f_noncontact: np.ndarray) -> np.nda
     """
     f0 = np.asarray(f_noncontact, dtype=float)
     return 100.0 * (float(f_contact) - f0) / float(f_contact)
-
-
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def plot_frequency_drop(
@@ -86,12 +77,12 @@ def plot_frequency_drop(
     -------
     Path
     """
-    plt = _pyplot()
     drop = np.asarray(drop_percent, dtype=float)
     n = min(drop.size, int(max_bars))
     mech = np.zeros(drop.size, bool) if mechanism is None else np.asarray(mechanism, bool)
     x = np.arange(n)
-    fig, ax = plt.subplots(figsize=(max(6.0, 0.22 * n + 2.0), 4.2))
+    fig = new_figure((max(6.0, 0.22 * n + 2.0), 4.2))
+    ax = fig.subplots()
     colours = np.where(mech[:n], "tab:red", "tab:blue")
     ax.bar(x, drop[:n], color=colours)
     ax.set_xticks(x)
@@ -119,7 +110,7 @@ def plot_frequency_drop(
             fontsize=8,
             loc="upper right",
         )
-    return save_and_close(fig, path, dpi=110)
+    return save_tight(fig, path, dpi=110)
 
 
 def plot_floating_frequency(
@@ -145,11 +136,11 @@ def plot_floating_frequency(
     -------
     Path
     """
-    plt = _pyplot()
     f = np.asarray(freq_hz, dtype=float)
     s = np.arange(f.size)
     panels = 2 if eps_ref is not None and np.size(eps_ref) else 1
-    fig, axes = plt.subplots(1, panels, figsize=(5.0 * panels, 3.8), squeeze=False)
+    fig = new_figure((5.0 * panels, 3.8))
+    axes = fig.subplots(1, panels, squeeze=False)
     ax = axes[0, 0]
     ax.step(s, f, where="post", color="tab:blue")
     ax.plot(s, f, "o", color="tab:blue", markersize=3)
@@ -169,4 +160,4 @@ def plot_floating_frequency(
         ax.set_xlabel("reference amplitude (m), decaying to the right")
         ax.set_ylabel("frequency of the state below it (Hz)")
         ax.grid(alpha=0.3)
-    return save_and_close(fig, path, dpi=110)
+    return save_tight(fig, path, dpi=110)

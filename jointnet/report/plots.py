@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from jointnet.report._figure import save_and_close
+from jointnet.report._figure import new_figure, save_tight
 
 __all__ = ["plot_mode_shapes"]
 
@@ -57,10 +57,6 @@ def plot_mode_shapes(
     -------
     Path
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     from mpl_toolkits.mplot3d.art3d import Line3DCollection
 
     nodes = np.asarray(nodes, float)
@@ -70,7 +66,7 @@ def plot_mode_shapes(
     cols = min(3, max(m, 1))
     rows = max(1, -(-m // cols))
     size = float(np.ptp(nodes, axis=0).max()) or 1.0
-    fig = plt.figure(figsize=(4.2 * cols, 4.6 * rows))
+    fig = new_figure((4.2 * cols, 4.6 * rows))
     for i in range(m):
         ax = fig.add_subplot(rows, cols, i + 1, projection="3d")
         u = shapes[:, :3, i]
@@ -88,4 +84,4 @@ def plot_mode_shapes(
         ax.set_xlabel("x (m)")
         ax.set_ylabel("y (m)")
         ax.set_zlabel("z (m)")
-    return save_and_close(fig, path, dpi=110)
+    return save_tight(fig, path, dpi=110)

@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 
 from jointnet._atomic import save_figure
+from jointnet.report._figure import new_figure
 from jointnet.report.decay_writers import ModeResult, joint_energy
 
 __all__ = [
@@ -37,20 +38,13 @@ _MAX_SAMPLES = 200_000
 
 
 def _figure(figsize=(8.0, 4.5)):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=figsize, constrained_layout=True)
-    return plt, fig, ax
+    fig = new_figure(figsize, constrained_layout=True)
+    return fig, fig.subplots()
 
 
-def _save(plt: Any, fig: Any, path: str | os.PathLike[str]) -> Path:
-    """Write ``fig`` atomically (130 dpi) and close it."""
-    out = save_figure(fig, path, dpi=130)
-    plt.close(fig)
-    return out
+def _save(fig: Any, path: str | os.PathLike[str]) -> Path:
+    """Write ``fig`` atomically (130 dpi)."""
+    return save_figure(fig, path, dpi=130)
 
 
 def _scale(peak_max: float) -> tuple[float, str]:
@@ -111,7 +105,7 @@ def signal_from_envelope(
 def plot_envelope(path: str | os.PathLike[str], res: ModeResult) -> Path:
     """Displacement history implied by the envelope, with the envelope ``+-W``."""
     d = res.decay
-    plt, fig, ax = _figure()
+    fig, ax = _figure()
     s, unit = _scale(d.peak0)
     t, x = signal_from_envelope(res)
     ax.plot(t, x * s, lw=0.6, color="0.35", label="displacement (cosine at each cycle's f)")
@@ -152,13 +146,13 @@ def plot_envelope(path: str | os.PathLike[str], res: ModeResult) -> Path:
     )
     ax.legend(loc="upper right", fontsize=8)
     ax.grid(alpha=0.3)
-    return _save(plt, fig, path)
+    return _save(fig, path)
 
 
 def plot_log_decrement(path: str | os.PathLike[str], res: ModeResult) -> Path:
     """Logarithmic decrement of each cycle against its starting peak (the paper's Figs. 14-16a)."""
     d = res.decay
-    plt, fig, ax = _figure()
+    fig, ax = _figure()
     s, unit = _scale(d.peak0)
     # a cycle that ended the motion drops to the dead point: not a decrement of a cycle
     ok = np.isfinite(d.delta_exact) & (d.xi < 1.0)
@@ -181,13 +175,13 @@ def plot_log_decrement(path: str | os.PathLike[str], res: ModeResult) -> Path:
             ax.set_yscale("log")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
-    return _save(plt, fig, path)
+    return _save(fig, path)
 
 
 def plot_frequency(path: str | os.PathLike[str], res: ModeResult) -> Path:
     """Frequency of each cycle against time, with the limits and the joints' switch times."""
     d = res.decay
-    plt, fig, ax = _figure()
+    fig, ax = _figure()
     edges = np.concatenate((d.t_start, d.t_s[-1:]))
     ax.stairs(d.freq_hz, edges, lw=1.2, baseline=None, label="frequency of each cycle")
     ax.axhline(
@@ -223,7 +217,7 @@ def plot_frequency(path: str | os.PathLike[str], res: ModeResult) -> Path:
     ax.set_title(f"mode {d.mode}: frequency against time")
     ax.legend(fontsize=8, loc="best")
     ax.grid(alpha=0.3)
-    return _save(plt, fig, path)
+    return _save(fig, path)
 
 
 def plot_contact_timeline(
@@ -249,7 +243,7 @@ def plot_contact_timeline(
     until = np.where(np.isfinite(d.switch_t_s), d.switch_t_s, np.where(closed, run_end, 0.0))
     img = tc[None, :] < until[order][:, None]
     height = float(np.clip(1.5 + 0.18 * nj, 3.0, 9.0))
-    plt, fig, ax = _figure((9.0, height))
+    fig, ax = _figure((9.0, height))
     from matplotlib.colors import ListedColormap
 
     ax.imshow(
@@ -286,7 +280,7 @@ def plot_contact_timeline(
         handles.append(ax.get_lines()[-1])
     ax.legend(handles=handles, fontsize=8, loc="lower right", framealpha=0.9)
     ax.set_title(f"mode {d.mode}: joint contact timeline (mode-switch history)")
-    return _save(plt, fig, path)
+    return _save(fig, path)
 
 
 def plot_loss_share(path: str | os.PathLike[str], res: ModeResult, top: int = 20) -> Path:
@@ -302,7 +296,7 @@ def plot_loss_share(path: str | os.PathLike[str], res: ModeResult, top: int = 20
     total = v_total + struct
     order = np.argsort(-e["total"], kind="stable")[:top]
     order = order[e["total"][order] > 0]
-    plt, fig, ax = _figure((8.0, float(np.clip(1.2 + 0.3 * max(order.size, 1), 3.0, 9.0))))
+    fig, ax = _figure((8.0, float(np.clip(1.2 + 0.3 * max(order.size, 1), 3.0, 9.0))))
     y = np.arange(order.size)
     left = np.zeros(order.size)
     colours = {"friction": "C0", "impact": "C3", "gravity": "C2"}
@@ -324,7 +318,7 @@ def plot_loss_share(path: str | os.PathLike[str], res: ModeResult, top: int = 20
     if order.size:
         ax.legend(fontsize=8, loc="lower right")
     ax.grid(axis="x", alpha=0.3)
-    return _save(plt, fig, path)
+    return _save(fig, path)
 
 
 def _cut_note(res: ModeResult, t_show: float) -> str:

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from jointnet._atomic import save_figure
+from jointnet.report._figure import new_figure, save_tight
 
 __all__ = [
     "plot_histograms",
@@ -23,14 +23,11 @@ __all__ = [
 
 
 def _fig(w=8.0, h=4.5):
-    from matplotlib.figure import Figure
-
-    return Figure(figsize=(w, h))
+    return new_figure((w, h))
 
 
 def _save(fig, path) -> Path:
-    fig.tight_layout()
-    return save_figure(fig, path, dpi=90)
+    return save_tight(fig, path, dpi=90)
 
 
 def plot_histograms(path: str | os.PathLike[str], res) -> Path:

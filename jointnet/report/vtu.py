@@ -9,13 +9,13 @@ ParaView switches arrays within one file.
 
 from __future__ import annotations
 
-import contextlib
 import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from jointnet._atomic import atomic_path
 
 __all__ = ["mode_mesh", "write_modes_vtu", "write_meshio"]
 
@@ -24,7 +24,7 @@ def write_meshio(path: str | os.PathLike[str], mesh: Any, **kwargs: Any) -> Path
     """Write a meshio mesh atomically: to a temporary name in the same folder, then rename.
 
     meshio's writers take a file name (they pick the format from it or ``file_format``),
-    not a file object, so :func:`jointnet._atomic.atomic_open` cannot be used.
+    not a file object, so it writes to :func:`jointnet._atomic.atomic_path`.
 
     Parameters
     ----------
@@ -41,22 +41,9 @@ def write_meshio(path: str | os.PathLike[str], mesh: Any, **kwargs: Any) -> Path
     import meshio
 
     target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=target.suffix, dir=target.parent)
-    os.close(fd)
-    try:
-        # mkstemp makes the file 0600: give it an ordinary file's permissions, as every
-        # other writer does (jointnet._atomic.atomic_open)
-        from jointnet._atomic import _umask
-
-        os.chmod(tmp, 0o666 & ~_umask())
+    # the temporary name keeps the suffix: meshio chooses the format by it
+    with atomic_path(target, suffix=target.suffix) as tmp:
         meshio.write(tmp, mesh, **kwargs)
-        os.chmod(tmp, 0o666 & ~_umask())
-        os.replace(tmp, target)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-        raise
     return target
 
 
