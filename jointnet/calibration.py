@@ -473,12 +473,9 @@ def calibrate(
 def plot_sweeps(result: CalibrationResult, directory: str | os.PathLike[str]) -> list[Path]:
     """Write ``calibration_<sweep>.png`` for the four sweeps: simulations, fitted and paper law.
 
-    Returns the written paths. Needs matplotlib (Agg backend).
+    Returns the written paths. Needs matplotlib (no backend is chosen: a ``Figure`` each).
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure
 
     from jointnet._atomic import save_figure
 
@@ -497,7 +494,8 @@ def plot_sweeps(result: CalibrationResult, directory: str | os.PathLike[str]) ->
             continue
         args = np.array([p.law_arguments() for p in pts])
         label, xfun = xlabels[name]
-        fig, ax = plt.subplots(figsize=(5.0, 3.6), dpi=90)
+        fig = Figure(figsize=(5.0, 3.6), dpi=90)
+        ax = fig.subplots()
         series = sorted({float(a) for a in args[:, 2]}) if name == "frequency" else [None]
         for j, fa in enumerate(series):
             sim_style: dict[str, Any] = {"color": f"C{2 * j}", "marker": "o", "linestyle": "none"}
@@ -535,7 +533,6 @@ def plot_sweeps(result: CalibrationResult, directory: str | os.PathLike[str]) ->
         ax.legend(fontsize=7)
         fig.tight_layout()
         written.append(save_figure(fig, directory / f"calibration_{name}.png"))
-        plt.close(fig)
     return written
 
 
@@ -849,16 +846,14 @@ def plot_amplitude_table(
     Curves for ``phi = 0.2, 0.5, 0.8`` at ``r_f = 0.6`` and for ``r_f = 0.4, 0.6, 0.9``
     at ``phi = 0.5``, with the derived large-``s`` limit ``K s^(-1/3)``. Needs matplotlib.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure
 
     from jointnet._atomic import save_figure
     from jointnet.laws.impact import GAP_CLOSING_CONSTANT
 
     s = np.asarray(table.s)
-    fig, (ax_g, ax_h) = plt.subplots(1, 2, figsize=(9.0, 3.6), dpi=90)
+    fig = Figure(figsize=(9.0, 3.6), dpi=90)
+    ax_g, ax_h = fig.subplots(1, 2)
     picks = [(0.2, 0.6), (0.5, 0.6), (0.8, 0.6), (0.5, 0.4), (0.5, 0.9)]
     for k, (phi, rf) in enumerate(picks):
         # a pair with these shape variables (the table depends on nothing else)
@@ -882,5 +877,4 @@ def plot_amplitude_table(
     fig.suptitle("two-tip impact decay, e = 0: tabulated amplitude law", fontsize=9)
     fig.tight_layout()
     out = [save_figure(fig, Path(directory) / "calibration_amplitude.png")]
-    plt.close(fig)
     return out
