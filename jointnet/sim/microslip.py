@@ -158,9 +158,10 @@ class MicroslipJoint:
         Examples
         --------
         >>> el = microslip_joint(0.3, 0.02, 0.002, 1.25e6, 71e9, 0.01, segments=4)
-        >>> m, s, kt = el.response(0.0, np.zeros(el.n_sliders))
-        >>> m, bool(kt == el.stick_stiffness())
-        (0.0, True)
+        >>> # a small rotation: at exactly 0 the mouth's friction limit mu R is still 0
+        >>> m, s, kt = el.response(1e-9, np.zeros(el.n_sliders))
+        >>> bool(np.isclose(kt, el.stick_stiffness(), rtol=1e-12))  # same sums, other order
+        True
         """
         c, k = self.c, self.k
         nf = c.size - 1
