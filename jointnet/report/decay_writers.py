@@ -66,7 +66,7 @@ def time_to_fraction(decay: Decay, fraction: float) -> float:
     Examples
     --------
     >>> from jointnet.decay.force_law import force_law
-    >>> from jointnet.decay.structure import JointDecayInput, step_decay
+    >>> from jointnet.decay.structure import ModeDecayInput, step_decay
     >>> inp = ModeDecayInput(force_law([], [400.0], 1.0), [], delta_sl=0.1)
     >>> d = step_decay(inp, 1.0, cycles=100)
     >>> round(time_to_fraction(d, 0.5), 4)  # 0.9^n crosses 0.5 in cycle 7 (T = 0.314 s)
