@@ -35,6 +35,7 @@ import scipy.sparse as sp
 import scipy.sparse.csgraph
 import scipy.sparse.linalg
 
+from jointnet._reference import reference_row
 from jointnet._threads import limits_blas
 from jointnet.errors import InputError
 from jointnet.model import Model, Reference, read_only
@@ -358,14 +359,6 @@ def reference_fraction(u: np.ndarray, dof: int, span: float, value: float | None
     return abs(float(value)) / largest
 
 
-def _reference_row(system, ref: Reference) -> np.ndarray:
-    """Row of ``T`` that maps reduced DOFs to the reference DOF, shape (n,)."""
-    row = 6 * int(ref.node) + int(ref.dof)
-    if not 0 <= row < system.T.shape[0]:
-        raise InputError(f"node index {ref.node} out of range", item="analysis.reference")
-    return np.asarray(system.T[[row], :].toarray()).ravel()
-
-
 def _rotate_clusters(lam, V, t, rel_gap=1e-6):
     """Within each group of repeated eigenvalues, rotate the (M-orthonormal) basis so that
     only its first vector moves the reference DOF (row ``t``): the eigenspace of a
@@ -675,7 +668,7 @@ def solve_modes(
         V, rigid_names = canonical
 
     ref = model.analysis.reference if model is not None else None
-    t = _reference_row(system, ref) if ref is not None else None
+    t = reference_row(system, ref) if ref is not None else None
     if t is not None:
         V[:, ~zero] = _rotate_clusters(lam[~zero], V[:, ~zero], t)
 
@@ -698,11 +691,10 @@ def solve_modes(
             # instead (rotations weighed by the span, as in reference_fraction; a
             # torsion mode is scaled to a rotation), and say which.
             w = np.abs(u_i) * np.array([1.0, 1.0, 1.0, span, span, span])
-            node, d = np.unravel_index(int(np.argmax(w)), w.shape)
-            d = int(d)
-            V[:, i] /= u_i[node, d]
+            node_i, dof_i = (int(k) for k in np.unravel_index(int(np.argmax(w)), w.shape))
+            V[:, i] /= u_i[node_i, dof_i]
             norm.append("largest")
-            norm_dofs.append((int(node), d))
+            norm_dofs.append((node_i, dof_i))
         else:
             # Mass-normalised already; fix the sign so the largest component is positive.
             j = int(np.argmax(np.abs(V[:, i])))

@@ -61,6 +61,23 @@ def test_lazy_reexport():
     assert jointnet.joint_modes is joint_modes
 
 
+def test_two_paths_two_result_types(mast_pair):
+    # the reduced and the exact path each return their own type (no Optional switch)
+    from jointnet.reduction import ExactJointModes, ReducedJointModes
+
+    s, jr, jx = mast_pair
+    assert isinstance(jr, ReducedJointModes) and not jr.exact
+    assert isinstance(jx, ExactJointModes) and jx.exact
+    assert not hasattr(jx, "basis") and not hasattr(jr, "shapes")
+    assert len(jr.coords) == jr.joints.size and jx.shapes.shape == (s.n, jx.joints.size)
+    for p in range(jr.joints.size):
+        a, b = jr.shape(p), jx.shape(p)
+        # the same mode (up to sign) by both solvers: measured MAC >= 1 - 2e-7 on this
+        # mast (the Ritz basis' shape error); 1e-5 leaves room for other BLAS kernels
+        mac = (a @ (s.M @ b)) ** 2 / ((a @ (s.M @ a)) * (b @ (s.M @ b)))
+        assert mac > 1 - 1e-5
+
+
 def test_configuration_1_contact_frequency_and_eps_ref():
     L, theta0, d, t = 0.5, 0.02, 0.02, 0.002
     jm = joint_modes(configuration_1(L=L, n_el=40, theta0=theta0, d=d, t=t))

@@ -22,33 +22,41 @@ full re-solves with ``exact=True`` for verification.
 
 from __future__ import annotations
 
+import abc
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 import scipy.sparse as sp
 
+from jointnet._reference import reference_row
 from jointnet._threads import limits_blas
 from jointnet.errors import InputError
 from jointnet.fe import assemble, joint_forces, with_contact
-from jointnet.fe.joints import frame6, rigid_link
 from jointnet.model import Model, Reference, read_only
 from jointnet.reduction.basis import ReducedBasis, eig_lowest, reduced_basis, zero_modes
+from jointnet.reduction.joint_frame import joint_rows, joint_rows_compact, m0_p, sparse_row
 from jointnet.reduction.ritz import (
-    Tracked,
     cluster_labels,
     group_of,
     projected,
     small_eig,
     track,
 )
+from jointnet.reduction.sides import SIDE_BAND, ordered, side_vectors, sides_exact, sides_reduced
 
 __all__ = [
     "MECHANISM_RTOL",
     "REF_TOL",
     "OPEN_TOL",
+    "SIDE_BAND",
     "JointModes",
+    "ReducedJointModes",
+    "ExactJointModes",
     "joint_modes",
+    "joint_rows",
+    "joint_rows_compact",
+    "contact_vector",
     "default_n_base",
     "contact_group",
 ]
@@ -57,9 +65,6 @@ __all__ = [
 #: this fraction of the contact eigenvalue, i.e. f0 < 1e-3 f1. Below that ratio Eq. (2)
 #: and its f0 = 0 limit Eq. (3) differ by < 1e-6, so such a mode is reported as f0 = 0.
 MECHANISM_RTOL = 1e-6
-#: Side modes (Eq. 28) are sought up to this multiple of the contact frequency: the
-#: sides that impact while the followed mode vibrates are those tuned near it.
-SIDE_BAND = 1.5
 #: The reference DOF counts as still for a shape when its value is below this fraction
 #: of its value in the contact mode at the same modal mass (shape then mass-normalised);
 #: and still in the contact mode when below this fraction of the mode's largest nodal
@@ -75,9 +80,11 @@ OPEN_TOL = 1e-9
 
 
 @dataclass(frozen=True)
-class JointModes:
+class JointModes(abc.ABC):
     """Contact mode and per-joint noncontact modes, per unit reference amplitude.
 
+    What both solvers give: :class:`ReducedJointModes` (Rayleigh-Ritz, the default)
+    and :class:`ExactJointModes` (full re-solves) add how the released shapes are held.
     Arrays indexed ``[p]`` run over the joints that have clearance entries, in model
     order (``joints[p]`` is the index into ``model.joints``). Rigid or hinge joints
     without a clearance DOF never switch: they are listed in ``not_switching``.
@@ -137,18 +144,8 @@ class JointModes:
         (Notes); ``inf`` and NaN for a side that cannot move (a support).
     m_a, m_b, f_a, f_b : ndarray, shape (J,)
         The same ordered for Eq. (28): ``m_a <= m_b``.
-    contact_coef : ndarray, shape (m,) or None
-        The contact mode as a combination of the basis' contact modes ``Phi``
-        (reduced solver; one 1 unless it lies in a cluster of repeated modes).
-    coords : tuple of ndarray, length J
-        Noncontact shapes in the coordinates of ``[Phi, Psi_S]`` (reduced solver), or
-        None (exact).
-    shapes : ndarray, shape (n, J) or None
-        Noncontact shapes in reduced DOFs (exact solver only; see :meth:`shape`).
-    basis : ReducedBasis or None
     system : FESystem
     reference : Reference or None
-    exact : bool
     """
 
     mode: int
@@ -181,13 +178,17 @@ class JointModes:
     m_b: np.ndarray
     f_a: np.ndarray
     f_b: np.ndarray
-    contact_coef: np.ndarray | None
-    coords: tuple[np.ndarray, ...] | None
-    shapes: np.ndarray | None
-    basis: ReducedBasis | None
     system: Any
     reference: Reference | None
-    exact: bool
+
+    @property
+    @abc.abstractmethod
+    def exact(self) -> bool:
+        """Whether the released states were solved by full re-solves."""
+
+    @abc.abstractmethod
+    def shape(self, p: int) -> np.ndarray:
+        """Noncontact shape of joint position ``p`` in reduced DOFs, shape (n,)."""
 
     def index(self, joint: int | str) -> int:
         """Position ``p`` of a joint given by name or model index."""
@@ -199,18 +200,60 @@ class JointModes:
             key = int(hits[0])
         return key
 
-    def shape(self, p: int) -> np.ndarray:
-        """Noncontact shape of joint position ``p`` in reduced DOFs, shape (n,)."""
-        if self.shapes is not None:
-            return self.shapes[:, p]
-        S = self.entries[p]
-        y = self.coords[p]
-        m = self.basis.m
-        return self.basis.Phi @ y[:m] + self.basis.Psi[:, self.basis.columns(S)] @ y[m:]
-
     def nodal_shape(self, p: int) -> np.ndarray:
         """Noncontact shape on all nodes, shape (n_nodes, 6): m and rad per unit reference."""
         return self.system.expand(self.shape(p))
+
+
+@dataclass(frozen=True)
+class ReducedJointModes(JointModes):
+    """:class:`JointModes` solved on the Ritz basis ``[Phi, Psi_S]`` (the default).
+
+    Attributes
+    ----------
+    contact_coef : ndarray, shape (m,)
+        The contact mode as a combination of the basis' contact modes ``Phi`` (one 1
+        unless it lies in a cluster of repeated modes).
+    coords : tuple of ndarray, length J
+        Noncontact shapes in the coordinates of ``[Phi, Psi_S]`` of each joint's ``S``.
+    basis : ReducedBasis
+    """
+
+    contact_coef: np.ndarray
+    coords: tuple[np.ndarray, ...]
+    basis: ReducedBasis
+
+    @property
+    def exact(self) -> bool:
+        """False: Rayleigh-Ritz."""
+        return False
+
+    def shape(self, p: int) -> np.ndarray:
+        """Noncontact shape of joint position ``p`` in reduced DOFs, shape (n,)."""
+        y, b = self.coords[p], self.basis
+        return b.Phi @ y[: b.m] + b.Psi[:, b.columns(self.entries[p])] @ y[b.m :]
+
+
+@dataclass(frozen=True)
+class ExactJointModes(JointModes):
+    """:class:`JointModes` from full re-solves of every released state (verification).
+
+    Attributes
+    ----------
+    shapes : ndarray, shape (n, J)
+        Noncontact shapes in reduced DOFs.
+    """
+
+    shapes: np.ndarray
+
+    @property
+    def exact(self) -> bool:
+        """True: full re-solves."""
+        return True
+
+    def shape(self, p: int) -> np.ndarray:
+        """Noncontact shape of joint position ``p`` in reduced DOFs, shape (n,)."""
+        return self.shapes[:, p]
 
 
 def default_n_base(model: Model, mode: int) -> int:
@@ -229,96 +272,6 @@ def default_n_base(model: Model, mode: int) -> int:
     if not any(np.any(s.fixed) and np.size(s.nodes) for s in model.supports):
         r += 6
     return max(2 * r, r + 10)
-
-
-def _reference_row(system, ref: Reference | None) -> np.ndarray:
-    if ref is None:
-        return np.zeros(system.n)
-    row = 6 * int(ref.node) + int(ref.dof)
-    if not 0 <= row < system.T.shape[0]:
-        raise InputError(f"node index {ref.node} out of range", item="analysis.reference")
-    return np.asarray(system.T[[row], :].toarray()).ravel()
-
-
-def joint_rows(system, j: int) -> tuple[sp.csr_matrix, sp.csr_matrix]:
-    """Motion of both sides of joint ``j`` in its frame, as rows on the reduced DOFs.
-
-    .. math::
-
-        g_a = R_6 L(x_b - x_a) T_a, \\qquad g_b = R_6 T_b, \\qquad s_j = (g_b - g_a) q
-
-    so ``g_a q`` is the motion of side a's rigid extension at node b and ``g_b q`` that
-    of node b, both in the joint frame.
-
-    Parameters
-    ----------
-    system : FESystem
-    j : int
-
-    Returns
-    -------
-    G_a, G_b : scipy.sparse.csr_matrix, shape (6, n)
-
-    Examples
-    --------
-    >>> from jointnet.fe import assemble
-    >>> from jointnet.reduction._examples import configuration_2
-    >>> s = assemble(configuration_2(n_el=4))
-    >>> Ga, Gb = joint_rows(s, 0)
-    >>> q = np.arange(s.n, dtype=float)
-    >>> bool(np.isclose((Gb[1] - Ga[1]) @ q, q[s.clearance.q_index[0]]))
-    True
-    """
-    n = system.T.shape[1]
-    cols, Ga, Gb = joint_rows_compact(system, j)
-    c = cols.size
-    indptr = np.arange(0, 6 * c + 1, max(c, 1)) if c else np.zeros(7, dtype=int)
-    ind = np.tile(cols, 6)
-    return (
-        sp.csr_matrix((Ga.ravel(), ind, indptr), shape=(6, n)),
-        sp.csr_matrix((Gb.ravel(), ind, indptr), shape=(6, n)),
-    )
-
-
-def joint_rows_compact(system, j: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """:func:`joint_rows` on the columns that either row set touches, as dense blocks.
-
-    Returns
-    -------
-    cols : ndarray of int, shape (c,)
-        Reduced DOFs, ascending.
-    G_a, G_b : ndarray, shape (6, c)
-        ``G_a[:, cols]`` and ``G_b[:, cols]`` of :func:`joint_rows` (the rest is zero).
-
-    Notes
-    -----
-    Reads the twelve rows of the CSR ``T`` directly: no sparse product, so a joint costs
-    a few microseconds whatever the model's size.
-    """
-    joint = system.model.joints[j]
-    a, b = int(joint.node_a), int(joint.node_b)
-    x = np.asarray(system.model.nodes, float)
-    R6 = frame6(np.asarray(joint.axes, float)[None])[0]
-    L = rigid_link((x[b] - x[a])[None])[0]
-    T = system.T
-    ptr = T.indptr
-    spans = [(int(ptr[6 * nd]), int(ptr[6 * nd + 6])) for nd in (a, b)]
-    cols = np.unique(np.concatenate([T.indices[lo:hi] for lo, hi in spans]))
-    blocks = []
-    for nd, (lo, hi) in zip((a, b), spans, strict=True):
-        D = np.zeros((6, cols.size))
-        rows = np.repeat(np.arange(6), np.diff(ptr[6 * nd : 6 * nd + 7]))
-        np.add.at(D, (rows, np.searchsorted(cols, T.indices[lo:hi])), T.data[lo:hi])
-        blocks.append(D)
-    return cols, (R6 @ L) @ blocks[0], R6 @ blocks[1]
-
-
-def _sparse_row(vals: np.ndarray, cols: np.ndarray, n: int) -> sp.csr_matrix:
-    """A (1, n) CSR row with ``vals`` at ``cols``, exact zeros dropped."""
-    keep = vals != 0
-    return sp.csr_matrix(
-        (vals[keep], cols[keep], np.array([0, int(np.count_nonzero(keep))])), shape=(1, n)
-    )
 
 
 def _eps_ref(eps: np.ndarray, rel: np.ndarray, delta: np.ndarray, ref_value: float) -> float:
@@ -387,189 +340,6 @@ def _switch_point(eps, rel, d, r, sides, has_ref, model, j, r_scale) -> float:
             item=f"joints.{joint}",
         )
     return _eps_ref(eps, rel, d, r)
-
-
-def _member_axis(model: Model, node: int) -> np.ndarray | None:
-    """Unit axis of the first element at ``node`` (global), None if there is none."""
-    conn = np.asarray(model.elements, int)
-    hit = np.flatnonzero((conn == node).any(axis=1))
-    if not hit.size:
-        return None
-    e = conn[hit[0]]
-    d = model.nodes[e[1]] - model.nodes[e[0]]
-    return d / np.linalg.norm(d)
-
-
-def _m0_p(model: Model, j: int, rel: np.ndarray, force: np.ndarray) -> tuple[float, float]:
-    """The paper's M0 and P of joint ``j`` from its joint-frame force (Notes of joint_modes)."""
-    joint = model.joints[j]
-    axes = np.asarray(joint.axes, float)
-    rot = rel[rel >= 3]
-    if rot.size:
-        k = int(rot[0]) - 3
-        m0 = abs(float(force[3 + k]))
-        t = _member_axis(model, joint.node_b)
-        t = _member_axis(model, joint.node_a) if t is None else t
-        if t is None:
-            return m0, float(np.linalg.norm(np.delete(force[:3], k)))
-        s = np.cross(np.eye(3)[k], axes @ t)
-        ns = np.linalg.norm(s)
-        p = abs(float(force[:3] @ s / ns)) if ns > 1e-12 else float(np.linalg.norm(force[:3]))
-        return m0, p
-    return abs(float(force[5])), float(np.linalg.norm(force[rel[rel < 3]]))
-
-
-def _side_choice(theta, X, part_row, mech_rtol, lam_c, lam_band) -> tuple[float, float]:
-    """Mass and frequency of the side mode that dominates the node's low-band compliance.
-
-    Mode i contributes ``(g x_i)^2 / theta_i`` to the static flexibility of the node
-    along ``g`` (``x_i`` mass-normalised). Among the modes up to ``lam_band`` (the top
-    of the contact modes kept), the side's own mode is the one with the largest
-    contribution, a zero-frequency mode that moves the node first. The band (up to
-    :data:`SIDE_BAND` times the contact frequency, and within the lower half of the
-    contact modes kept in the basis) keeps out
-    the stiff local modes of the members at the joint, which carry most of a rotation's
-    flexibility (and the most participation per unit mass) but are not what impacts.
-    """
-    p = (part_row @ X) ** 2
-    zero = theta <= mech_rtol * lam_c
-    inband = theta <= lam_band
-    p = np.where(inband, p, 0.0)
-    if not p.size or p.max() <= 0:
-        return np.inf, np.nan
-    moving = p > 1e-12 * p.max()
-    if np.any(zero & moving):
-        i = int(np.flatnonzero(zero & moving)[np.argmax(p[zero & moving])])
-        return 1.0 / float(p[i]), 0.0
-    score = np.where(zero, 0.0, p / np.where(zero, 1.0, theta))
-    i = int(np.argmax(score))
-    return 1.0 / float(p[i]), float(np.sqrt(theta[i]) / (2 * np.pi))
-
-
-def _null_space(h: np.ndarray) -> np.ndarray | None:
-    """Orthonormal basis of the coordinates with ``h @ y = 0`` (None: no constraint)."""
-    nh = np.linalg.norm(h)
-    if nh == 0:
-        return None
-    _, _, vt = np.linalg.svd((h / nh)[None, :])
-    return vt[1:].T
-
-
-#: Bytes of the (n, 2 (1 + side_krylov)) blocks of side vectors solved at once.
-_SIDE_CHUNK_BYTES = 64e6
-
-
-def _side_vectors(basis, rows, side_krylov=1):
-    """Each joint's side Ritz vectors and their products, solved many joints at a time.
-
-    For joint ``i`` with rows ``(g_a, g_b)``: ``Z_i = [A^{-1} G, (A^{-1} M)^l A^{-1} G]``,
-    ``G = [g_a^T, g_b^T]``, ``l = 1 .. side_krylov`` (the side's own mode is dynamic),
-    columns scaled to unit norm, with ``K0 Z_i`` and ``M Z_i``. The joints are taken in
-    chunks of :data:`_SIDE_CHUNK_BYTES`, so each back-substitution and sparse product
-    serves many right-hand sides.
-
-    Yields
-    ------
-    (Z, KZ, MZ) per joint, in the order of ``rows``: ndarray, shape (n, 2 (1 + side_krylov))
-    """
-    system = basis.system
-    n, M = system.n, system.M
-    w = 2 * (1 + side_krylov)
-    per_joint = max(1, int(_SIDE_CHUNK_BYTES // (8 * n * w * 3)))
-    for start in range(0, len(rows), per_joint):
-        chunk = rows[start : start + per_joint]
-        G = np.zeros((n, 2 * len(chunk)))
-        for i, (ga, gb) in enumerate(chunk):
-            G[ga.indices, 2 * i] = ga.data
-            G[gb.indices, 2 * i + 1] = gb.data
-        blocks = [basis.solve_interior(G)]
-        for _ in range(side_krylov):
-            blocks.append(basis.solve_interior(np.asarray(M @ blocks[-1])))
-        # joint i's columns, block by block: [b0_a, b0_b, b1_a, b1_b, ...]
-        order = np.array([[2 * i + c + 2 * len(chunk) * lvl for lvl in range(1 + side_krylov)
-                           for c in (0, 1)] for i in range(len(chunk))]).ravel()  # fmt: skip
-        Z = np.hstack(blocks)[:, order]
-        Z /= np.maximum(np.linalg.norm(Z, axis=0), 1e-300)
-        KZ, MZ = np.asarray(basis.K0 @ Z), np.asarray(M @ Z)
-        for i in range(len(chunk)):
-            sl = slice(w * i, w * (i + 1))
-            yield Z[:, sl], KZ[:, sl], MZ[:, sl]
-
-
-def _sides_reduced(basis, S, ga, gb, lam_c, mech_rtol, lam_band, side_krylov=1, vectors=None):
-    """Side masses and frequencies from the released Ritz problem (Notes of joint_modes).
-
-    ``vectors``: this joint's ``(Z, KZ, MZ)`` from :func:`_side_vectors` (made here if
-    omitted).
-    """
-    if vectors is None:
-        vectors = next(_side_vectors(basis, [(ga, gb)], side_krylov))
-    Z, KZ, MZ = vectors
-    Kz, Mz = projected(basis, S, extra=Z, extra_products=(KZ, MZ))
-    cols = basis.columns(S)
-
-    def row(g):
-        # g is a sparse row with a few entries: read only those rows of the basis.
-        nz, val = g.indices, g.data
-        return np.concatenate([val @ basis.Phi[nz], val @ basis.Psi[nz][:, cols], val @ Z[nz]])
-
-    V_rows_a, V_rows_b = row(ga), row(gb)
-    out = []
-    for own, other in ((V_rows_a, V_rows_b), (V_rows_b, V_rows_a)):
-        if not np.any(own):
-            out.append((np.inf, np.nan))
-            continue
-        N = _null_space(other)
-        if N is None:
-            theta, X = small_eig(Kz, Mz)
-            out.append(_side_choice(theta, X, own, mech_rtol, lam_c, lam_band))
-        else:
-            theta, X = small_eig(N.T @ Kz @ N, N.T @ Mz @ N)
-            out.append(_side_choice(theta, N @ X, own, mech_rtol, lam_c, lam_band))
-    return out
-
-
-def _eliminate(g: np.ndarray) -> sp.csr_matrix:
-    """Map ``C`` (n, n - 1) onto the DOFs with ``g @ q = 0``: one DOF eliminated exactly."""
-    n = g.size
-    k = int(np.argmax(np.abs(g)))
-    keep = np.delete(np.arange(n), k)
-    C = sp.lil_matrix((n, n - 1))
-    C[keep, np.arange(n - 1)] = 1.0
-    nz = np.flatnonzero(g)
-    nz = nz[nz != k]
-    cols = np.searchsorted(keep, nz)
-    C[k, cols] = -g[nz] / g[k]
-    return C.tocsr()
-
-
-def _sides_exact(system, K_rel, ga, gb, n_modes, sigma, lam_c, mech_rtol, lam_band):
-    """Side masses and frequencies by full solves with the other node's motion eliminated."""
-    M = system.M
-    out = []
-    for own, other in ((ga, gb), (gb, ga)):
-        if not np.any(own):
-            out.append((np.inf, np.nan))
-            continue
-        if np.any(other):
-            C = _eliminate(other)
-            theta, X, _ = eig_lowest(
-                (C.T @ K_rel @ C).tocsr(), (C.T @ M @ C).tocsr(), n_modes, sigma
-            )
-            X = C @ X
-        else:
-            theta, X, _ = eig_lowest(K_rel, M, n_modes, sigma)
-        out.append(_side_choice(theta, X, own, mech_rtol, lam_c, lam_band))
-    return out
-
-
-def _ordered(m_side, f_side):
-    swap = m_side[:, 0] > m_side[:, 1]
-    m_a = np.where(swap, m_side[:, 1], m_side[:, 0])
-    m_b = np.where(swap, m_side[:, 0], m_side[:, 1])
-    f_a = np.where(swap, f_side[:, 1], f_side[:, 0])
-    f_b = np.where(swap, f_side[:, 0], f_side[:, 1])
-    return m_a, m_b, f_a, f_b
 
 
 def contact_vector(lam, zero, tX, mode: int) -> tuple[float, np.ndarray]:
@@ -669,6 +439,354 @@ def _exact_contact_modes(system, m: int, sigma: float | None):
     return lam, X, zero, shift
 
 
+
+@dataclass(frozen=True)
+class _Contact:
+    """The followed contact mode, normalised, and the bands derived from it (both paths).
+
+    ``q`` is the contact mode in reduced DOFs (reference DOF = 1, or unit modal mass:
+    ``norm``), ``r_unit`` its reference value at unit modal mass, ``lam_band`` the top
+    of the side band and ``lam_mid`` the middle of the contact band (the Ritz vectors
+    are accurate below it), ``group`` the followed mode's near-degenerate group.
+    """
+
+    lam_all: np.ndarray
+    zero_all: np.ndarray
+    n_modes: int
+    n_zero: int
+    lam: float
+    q: np.ndarray
+    norm: str
+    m_star: float
+    r_unit: float
+    group: np.ndarray
+    lam_top: float
+    lam_band: float
+    lam_mid: float
+
+
+def _contact(system, lam_all, zero_all, lam_c: float, q_c: np.ndarray, t, mode: int) -> _Contact:
+    """Normalise the contact mode ``q_c`` (unit modal mass) and derive its bands."""
+    model = system.model
+    ref = model.analysis.reference
+    r_c = float(t @ q_c)
+    norm_c = "mass"
+    if ref is not None and r_c != 0:
+        # the reference DOF must move in the contact mode, not be round-off in it
+        # (jointnet.modes.reference_fraction; a torsion mode of a translation reference)
+        from jointnet.modes import _span, reference_fraction
+
+        u_c = np.asarray(system.T @ q_c).reshape(-1, 6)
+        if reference_fraction(u_c, ref.dof, _span(model), r_c) > REF_TOL:
+            norm_c = "reference"
+    q_c = q_c / (r_c if norm_c == "reference" else 1.0)
+    n_modes = int(lam_all.size)
+    n_zero = int(np.count_nonzero(zero_all))
+    # Side modes are looked for up to SIDE_BAND times the contact frequency and in the
+    # lower half of the contact band, where the Ritz vectors are accurate (near the top
+    # of the band they are not: 1e-2 on a mast).
+    lam_mid = float(lam_all[n_zero + (n_modes - n_zero) // 2])
+    # The followed contact mode's (near-)degenerate group: released states rank their
+    # candidates by the overlap with it when the shape splits (ritz.track).
+    grp = contact_group(lam_all, zero_all, mode)
+    return _Contact(
+        lam_all=lam_all,
+        zero_all=zero_all,
+        n_modes=n_modes,
+        n_zero=n_zero,
+        lam=lam_c,
+        q=q_c,
+        norm=norm_c,
+        m_star=float(q_c @ (system.M @ q_c)),
+        r_unit=r_c,
+        group=grp,
+        lam_top=float(np.max(lam_all[grp])),
+        lam_band=min(SIDE_BAND**2 * lam_c, lam_mid),
+        lam_mid=lam_mid,
+    )
+
+
+@dataclass(frozen=True)
+class _Released:
+    """One joint's released state in a path's coordinates (exact: reduced DOFs; reduced:
+    the Ritz coordinates of ``[Phi, Psi_S]``).
+
+    ``theta, X``: its eigenpairs (X M-orthonormal); ``c``: the contact mode's
+    participation in each; ``group``: each mode's overlap with the followed contact
+    group; ``ref_row`` reads the reference DOF, ``open_rows`` the clearance entries'
+    openings and ``node_rows`` the reduced DOFs ``jcols`` at the joint's nodes.
+    """
+
+    theta: np.ndarray
+    X: np.ndarray
+    c: np.ndarray
+    group: np.ndarray
+    ref_row: np.ndarray
+    open_rows: Any
+    node_rows: Any
+
+
+@dataclass(frozen=True)
+class _JointRow:
+    """What the tracking gives for one joint (Notes of :func:`joint_modes`)."""
+
+    y: np.ndarray
+    norm: str
+    m_star: float
+    k_star: float
+    f0: float
+    mac: float
+    mechanism: bool
+    floating: bool
+    delta: np.ndarray
+    eps_ref: float
+    f_switch: float
+    ga: sp.csr_matrix
+    gb: sp.csr_matrix
+
+
+def _selection(idx: np.ndarray, n: int) -> sp.csr_matrix:
+    """The rows ``idx`` of the identity of size ``n`` (a gather as a sparse matrix)."""
+    k = idx.size
+    return sp.csr_matrix((np.ones(k), idx, np.arange(k + 1)), shape=(k, n))
+
+
+def _follow(system, contact: _Contact, j: int, S, st: _Released, mech_rtol: float) -> _JointRow:
+    """Track the contact mode into joint ``j``'s released state and read it (both paths).
+
+    The followed mode (:func:`jointnet.reduction.ritz.track`), its normalisation, the
+    opening across the joint, and the switch point ``eps_ref`` read in the followed
+    shape or in the released mode that carries the contact mode's reference motion.
+    """
+    model, cs = system.model, system.clearance
+    ref = model.analysis.reference
+    rel = cs.rel_dof[S]
+    tr = track(
+        st.theta, st.X, st.c, contact.lam, contact.n_zero, mech_rtol,
+        bound=contact.lam, top=contact.lam_top, group=st.group,
+    )  # fmt: skip
+    r = float(st.ref_row @ tr.y)
+    d_raw = st.open_rows @ tr.y
+    ok = ref is not None and abs(r) > REF_TOL * abs(contact.r_unit)
+    s = r if ok else 1.0
+    if not ok:
+        s = 1.0 if d_raw.size == 0 or d_raw[np.argmax(np.abs(d_raw))] >= 0 else -1.0
+    y, d = tr.y / s, d_raw / s
+    m_star = 1.0 / s**2
+    f0 = float(np.sqrt(tr.theta) / (2 * np.pi))
+    # The switch point in the reference coordinate (Notes): read in the followed
+    # shape when the reference moves in it, else in the released mode that carries
+    # the contact mode's reference motion (the reference's own side).
+    has_ref = ref is not None and contact.norm == "reference"
+    jcols, Ga, Gb = joint_rows_compact(system, int(j))
+    if ok or not has_ref:
+        f_sw, psi, r_psi, d_psi = f0, y, 1.0, d
+    else:
+        part = st.c * (st.ref_row @ st.X)
+        i_sw = _switch_modes(st.theta, part, contact.lam, mech_rtol, contact.lam_mid)
+        th_sw = float(np.mean(st.theta[i_sw]))
+        f_sw = 0.0 if th_sw <= mech_rtol * contact.lam else float(np.sqrt(th_sw) / (2 * np.pi))
+        psi = st.X[:, i_sw] @ st.c[i_sw]
+        r_psi, d_psi = float(st.ref_row @ psi), st.open_rows @ psi
+    q_j = st.node_rows @ psi
+    eps_ref = _switch_point(
+        cs.eps[S], rel, d_psi, r_psi, (Ga[rel] @ q_j, Gb[rel] @ q_j), has_ref, model,
+        int(j), 1.0 if ok else contact.r_unit,
+    )  # fmt: skip
+    # the rows along the opening direction that hold one side for the other (Eq. 28)
+    nd = np.linalg.norm(d)
+    dirn = d / nd if nd > 0 else np.eye(rel.size)[0]
+    return _JointRow(
+        y=read_only(y),
+        norm="reference" if ok else "mass",
+        m_star=m_star,
+        k_star=tr.theta * m_star,
+        f0=f0,
+        mac=tr.mac,
+        mechanism=tr.mechanism,
+        floating=tr.floating,
+        delta=d,
+        eps_ref=eps_ref,
+        f_switch=f_sw,
+        ga=sparse_row(dirn @ Ga[rel], jcols, system.n),
+        gb=sparse_row(dirn @ Gb[rel], jcols, system.n),
+    )
+
+
+def _selected(system, joints) -> tuple[np.ndarray, np.ndarray, tuple[np.ndarray, ...]]:
+    """The joints with clearance entries (those asked), the others, and their entries."""
+    cs = system.clearance
+    jset = np.unique(cs.joint) if cs.k else np.zeros(0, int)
+    not_sw = np.setdiff1d(np.arange(len(system.model.joints)), jset)
+    if joints is not None:
+        jset = np.intersect1d(jset, np.asarray(joints, int))
+    return jset, not_sw, tuple(np.flatnonzero(cs.joint == j) for j in jset)
+
+
+def _common(system, mode, jset, not_sw, entries, contact: _Contact, rows, m_side, f_side):
+    """The fields of :class:`JointModes` from the contact mode and the joints' rows."""
+    model, cs = system.model, system.clearance
+    J = jset.size
+    omega_c = float(np.sqrt(max(contact.lam, 0.0)))
+    forces = joint_forces(system, contact.q, omega=omega_c)[jset] if J else np.zeros((0, 6))
+    delta = np.full((J, 6), np.nan)
+    epsm = np.full((J, 6), np.nan)
+    m0 = np.zeros(J)
+    pp = np.zeros(J)
+    for p, (j, S, row) in enumerate(zip(jset, entries, rows, strict=True)):
+        rel = cs.rel_dof[S]
+        delta[p, rel] = row.delta
+        epsm[p, rel] = cs.eps[S]
+        m0[p], pp[p] = m0_p(model, int(j), rel, forces[p])
+    m_a, m_b, f_a, f_b = ordered(m_side, f_side)
+
+    def col(name, dtype=float):
+        return read_only(np.array([getattr(r, name) for r in rows], dtype=dtype).reshape(J))
+
+    return dict(
+        mode=int(mode),
+        joints=read_only(jset),
+        names=tuple(model.joints[j].name for j in jset),
+        not_switching=read_only(not_sw),
+        entries=tuple(read_only(e) for e in entries),
+        f_contact=float(omega_c / (2 * np.pi)),
+        m_star_contact=contact.m_star,
+        k_star_contact=float(contact.lam * contact.m_star),
+        shape_contact=read_only(contact.q),
+        normalisation_contact=contact.norm,
+        f_noncontact=col("f0"),
+        m_star=col("m_star"),
+        k_star=col("k_star"),
+        mac=col("mac"),
+        mechanism=col("mechanism", bool),
+        floating=col("floating", bool),
+        normalisation=tuple(r.norm for r in rows),
+        delta=read_only(delta),
+        eps=read_only(epsm),
+        eps_ref=col("eps_ref"),
+        f_switch=col("f_switch"),
+        joint_force=read_only(forces),
+        M0=read_only(m0),
+        P=read_only(pp),
+        m_side=read_only(m_side),
+        f_side=read_only(f_side),
+        m_a=read_only(m_a),
+        m_b=read_only(m_b),
+        f_a=read_only(f_a),
+        f_b=read_only(f_b),
+        system=system,
+        reference=model.analysis.reference,
+    )
+
+
+def _check_mode(zero_all: np.ndarray, mode: int) -> None:
+    n_elastic = int(np.count_nonzero(~zero_all))
+    if mode > n_elastic:
+        raise InputError(
+            f"mode {mode} asked, only {n_elastic} elastic modes in the basis", item="mode"
+        )
+
+
+def _reduced_joint_modes(
+    system, mode, jset, not_sw, entries, basis: ReducedBasis, *, sides, mech_rtol,
+    side_krylov, progress,
+) -> ReducedJointModes:  # fmt: skip
+    """The reduced path: contact mode of the basis, released states by Rayleigh-Ritz."""
+    t = reference_row(system, system.model.analysis.reference)
+    _check_mode(basis.zero, mode)
+    # the reduced contact mode is exact up to the eigensolver (rigid contact exactly fixed)
+    lam_c, coef = contact_vector(basis.lam, basis.zero, t @ basis.Phi, mode)
+    contact = _contact(system, basis.lam, basis.zero, lam_c, basis.Phi @ coef, t, mode)
+    tPhi, tPsi = t @ basis.Phi, t @ basis.Psi
+    rows: list[_JointRow] = []
+    for j, S in zip(jset, entries, strict=True):
+        Kv, Mv = projected(basis, S)
+        theta, X = small_eig(Kv, Mv)
+        cols = basis.columns(S)
+        jcols = joint_rows_compact(system, int(j))[0]
+        st = _Released(
+            theta=theta,
+            X=X,
+            c=X.T @ (Mv[:, : basis.m] @ coef),  # |coef|_M = 1: Phi is M-orthonormal
+            group=np.sum((X.T @ Mv[:, contact.group]) ** 2, axis=1),
+            ref_row=np.concatenate([tPhi, tPsi[cols]]),
+            open_rows=np.hstack([basis.row_Phi[S], basis.row_Psi[S][:, cols]]),
+            node_rows=np.hstack([basis.Phi[jcols], basis.Psi[jcols][:, cols]]),
+        )
+        rows.append(_follow(system, contact, int(j), S, st, mech_rtol))
+    J = jset.size
+    m_side = np.full((J, 2), np.inf)
+    f_side = np.full((J, 2), np.nan)
+    if sides and J:
+        # the reduced sides, after the loop: their back-substitutions many joints at once
+        side_rows = [(r.ga, r.gb) for r in rows]
+        vecs = side_vectors(basis, side_rows, side_krylov)
+        for p, (S, (ga, gb), v) in enumerate(zip(entries, side_rows, vecs, strict=True)):
+            if progress is not None:
+                progress(p, len(side_rows))
+            res = sides_reduced(
+                basis, S, ga, gb, contact.lam, mech_rtol, contact.lam_band, side_krylov,
+                vectors=v,
+            )  # fmt: skip
+            m_side[p] = [res[0][0], res[1][0]]
+            f_side[p] = [res[0][1], res[1][1]]
+    return ReducedJointModes(
+        **_common(system, mode, jset, not_sw, entries, contact, rows, m_side, f_side),
+        contact_coef=read_only(coef),
+        coords=tuple(r.y for r in rows),
+        basis=basis,
+    )
+
+
+def _exact_joint_modes(
+    system, mode, jset, not_sw, entries, n_base: int, sigma, *, sides, mech_rtol
+) -> ExactJointModes:
+    """The exact path: the contact mode and every released state by full solves."""
+    cs = system.clearance
+    t = reference_row(system, system.model.analysis.reference)
+    # a full solve of the penalty-contact system, as a user's own re-solve would do
+    lam_all, Xc, zero_all, sig_e = _exact_contact_modes(system, n_base, sigma)
+    _check_mode(zero_all, mode)
+    lam_c, coef_x = contact_vector(lam_all, zero_all, t @ Xc, mode)
+    contact = _contact(system, lam_all, zero_all, lam_c, Xc @ coef_x, t, mode)
+    Mq_c = np.asarray(system.M @ contact.q)
+    nq_c = np.sqrt(contact.m_star)
+    MG_c = np.asarray(system.M @ Xc[:, contact.group])
+    J = jset.size
+    rows: list[_JointRow] = []
+    m_side = np.full((J, 2), np.inf)
+    f_side = np.full((J, 2), np.nan)
+    for p, (j, S) in enumerate(zip(jset, entries, strict=True)):
+        mask = np.ones(cs.k, bool)
+        mask[S] = False
+        K_rel = with_contact(system, mask).K
+        theta, X, _ = eig_lowest(K_rel, system.M, contact.n_modes, sig_e)
+        st = _Released(
+            theta=theta,
+            X=X,
+            c=X.T @ Mq_c / nq_c,
+            group=np.sum((X.T @ MG_c) ** 2, axis=1),
+            ref_row=t,
+            open_rows=_selection(cs.q_index[S], system.n),
+            node_rows=_selection(joint_rows_compact(system, int(j))[0], system.n),
+        )
+        row = _follow(system, contact, int(j), S, st, mech_rtol)
+        rows.append(row)
+        if sides:
+            ga, gb = row.ga.toarray().ravel(), row.gb.toarray().ravel()
+            res = sides_exact(
+                system, K_rel, ga, gb, contact.n_modes, sig_e, contact.lam, mech_rtol,
+                contact.lam_band,
+            )  # fmt: skip
+            m_side[p] = [res[0][0], res[1][0]]
+            f_side[p] = [res[0][1], res[1][1]]
+    shapes = np.column_stack([r.y for r in rows]) if rows else np.zeros((system.n, 0))
+    return ExactJointModes(
+        **_common(system, mode, jset, not_sw, entries, contact, rows, m_side, f_side),
+        shapes=read_only(shapes),
+    )
+
+
 @limits_blas
 def joint_modes(
     model: Model | Any,
@@ -726,12 +844,14 @@ def joint_modes(
         A basis already built for this system
         (:func:`jointnet.reduction.basis.reduced_basis`); ``n_base``, ``sigma`` and
         ``n_blocks`` are then its own.
-
     progress : callable, optional
         ``progress(done, total)`` over the joints' reduced sides (a bar on large models).
+
     Returns
     -------
-    JointModes
+    ReducedJointModes or ExactJointModes
+        Both are :class:`JointModes`; the reduced result carries the Ritz basis and
+        coordinates, the exact one the released shapes in reduced DOFs.
 
     Raises
     ------
@@ -799,232 +919,18 @@ def joint_modes(
         model = system.model
     if not isinstance(mode, int | np.integer) or isinstance(mode, bool) or mode < 1:
         raise InputError(f"must be a positive integer, got {mode!r}", item="mode")
-    cs = system.clearance
     m_req = default_n_base(model, mode) if n_base is None else int(n_base)
-    ref = model.analysis.reference
-    t = _reference_row(system, ref)
+    jset, not_sw, entries = _selected(system, joints)
     if exact:
-        # Contact mode by a full solve of the penalty-contact system, as a user's own
-        # re-solve would do; no reduced basis at all.
-        basis = None
-        lam_all, Xc, zero_all, sig_e = _exact_contact_modes(system, m_req, sigma)
-        n_modes = lam_all.size
-    else:
-        if basis is None:
-            basis = reduced_basis(system, m_req, sigma=sigma, n_blocks=n_blocks, ref_mode=mode)
-        elif basis.system is not system:
-            raise InputError("the basis was built for another system", item="basis")
-        lam_all, zero_all, n_modes = basis.lam, basis.zero, basis.m
-    elastic = np.flatnonzero(~zero_all)
-    if mode > elastic.size:
-        raise InputError(
-            f"mode {mode} asked, only {elastic.size} elastic modes in the basis", item="mode"
-        )
-    n_zero = int(np.count_nonzero(zero_all))
-
-    jset = np.unique(cs.joint) if cs.k else np.zeros(0, int)
-    not_sw = np.setdiff1d(np.arange(len(model.joints)), jset)
-    if joints is not None:
-        jset = np.intersect1d(jset, np.asarray(joints, int))
-    entries = tuple(np.flatnonzero(cs.joint == j) for j in jset)
-
-    # Contact mode: the reduced one is exact up to the eigensolver (rigid contact exactly
-    # fixed); the exact path re-solves the penalty-contact system, as a user's solve would.
-    if exact:
-        lam_c, coef_x = contact_vector(lam_all, zero_all, t @ Xc, mode)
-        q_c = Xc @ coef_x
-    else:
-        lam_c, coef = contact_vector(basis.lam, basis.zero, t @ basis.Phi, mode)
-        q_c = basis.Phi @ coef
-    r_c = float(t @ q_c)
-    norm_c = "mass"
-    if ref is not None and r_c != 0:
-        # the reference DOF must move in the contact mode, not be round-off in it
-        # (jointnet.modes.reference_fraction; a torsion mode of a translation reference)
-        from jointnet.modes import _span, reference_fraction
-
-        u_c = np.asarray(system.T @ q_c).reshape(-1, 6)
-        if reference_fraction(u_c, ref.dof, _span(model), r_c) > REF_TOL:
-            norm_c = "reference"
-    scale_c = r_c if norm_c == "reference" else 1.0
-    q_c /= scale_c
-    omega_c = np.sqrt(max(lam_c, 0.0))
-    m_star_c = float(q_c @ (system.M @ q_c))
-    r_c_unit = r_c  # reference value at unit modal mass
-
-    J = jset.size
-    f0 = np.zeros(J)
-    mstar = np.zeros(J)
-    kstar = np.zeros(J)
-    macs = np.zeros(J)
-    mech = np.zeros(J, bool)
-    floating = np.zeros(J, bool)
-    norms: list[str] = []
-    delta = np.full((J, 6), np.nan)
-    epsm = np.full((J, 6), np.nan)
-    eps_ref = np.zeros(J)
-    f_sw = np.full(J, np.nan)
-    m_side = np.full((J, 2), np.inf)
-    f_side = np.full((J, 2), np.nan)
-    coords: list[np.ndarray] = []
-    shapes = np.zeros((system.n, J)) if exact else None
-
-    # Side modes are looked for up to SIDE_BAND times the contact frequency and in the
-    # lower half of the contact band, where the Ritz vectors are accurate (near the top
-    # of the band they are not: 1e-2 on a mast).
-    lam_band = min(SIDE_BAND**2 * lam_c, float(lam_all[n_zero + (n_modes - n_zero) // 2]))
-    # Ritz vectors are accurate in the lower half of the contact band.
-    lam_mid = float(lam_all[n_zero + (n_modes - n_zero) // 2])
-    Mq_c = np.asarray(system.M @ q_c)
-    if not exact:
-        tPhi, tPsi = t @ basis.Phi, t @ basis.Psi
-    nq_c = np.sqrt(m_star_c)
-    # The followed contact mode's (near-)degenerate group: released states rank their
-    # candidates by the overlap with it when the shape splits (ritz.track).
-    grp = contact_group(lam_all, zero_all, mode)
-    lam_top = float(np.max(lam_all[grp]))
-    MG_c = np.asarray(system.M @ Xc[:, grp]) if exact else None
-    side_rows: list[tuple[sp.csr_matrix, sp.csr_matrix]] = []
-    for p, (j, S) in enumerate(zip(jset, entries, strict=True)):
-        rel = cs.rel_dof[S]
-        if exact:
-            mask = np.ones(cs.k, bool)
-            mask[S] = False
-            K_rel = with_contact(system, mask).K
-            theta, X, _ = eig_lowest(K_rel, system.M, n_modes, sig_e)
-            c = X.T @ Mq_c / nq_c
-            gw = np.sum((X.T @ MG_c) ** 2, axis=1)
-            tr: Tracked = track(
-                theta, X, c, lam_c, n_zero, mech_rtol, bound=lam_c, top=lam_top, group=gw
-            )
-            y = tr.y
-            r = float(t @ y)
-            d_raw = y[cs.q_index[S]]
-            tX = t @ X
-        else:
-            Kv, Mv = projected(basis, S)
-            theta, X = small_eig(Kv, Mv)
-            c = X.T @ (Mv[:, : basis.m] @ coef)  # |coef|_M = 1: Phi is M-orthonormal
-            gw = np.sum((X.T @ Mv[:, grp]) ** 2, axis=1)
-            tr = track(theta, X, c, lam_c, n_zero, mech_rtol, bound=lam_c, top=lam_top, group=gw)
-            y = tr.y
-            cols = basis.columns(S)
-            tv = np.concatenate([tPhi, tPsi[cols]])
-            r = float(tv @ y)
-            rows = np.hstack([basis.row_Phi[S], basis.row_Psi[S][:, cols]])
-            d_raw = rows @ y
-            tX = tv @ X
-        ok = ref is not None and abs(r) > REF_TOL * abs(r_c_unit)
-        s = r if ok else 1.0
-        if not ok:
-            s = 1.0 if d_raw.size == 0 or d_raw[np.argmax(np.abs(d_raw))] >= 0 else -1.0
-        y = y / s
-        d = d_raw / s
-        norms.append("reference" if ok else "mass")
-        if exact:
-            shapes[:, p] = y
-        else:
-            coords.append(read_only(y))
-        mstar[p] = 1.0 / s**2
-        kstar[p] = tr.theta * mstar[p]
-        f0[p] = np.sqrt(tr.theta) / (2 * np.pi)
-        macs[p] = tr.mac
-        mech[p] = tr.mechanism
-        floating[p] = tr.floating
-        delta[p, rel] = d
-        epsm[p, rel] = cs.eps[S]
-        # The switch point in the reference coordinate (Notes): read in the followed
-        # shape when the reference moves in it, else in the released mode that carries
-        # the contact mode's reference motion (the reference's own side).
-        has_ref = ref is not None and norm_c == "reference"
-        jcols, Ga, Gb = joint_rows_compact(system, int(j))
-        if ok or not has_ref:
-            f_sw[p], psi, r_psi, d_psi = f0[p], y, 1.0, d
-        else:
-            i_sw = _switch_modes(theta, c * tX, lam_c, mech_rtol, lam_mid)
-            th_sw = float(np.mean(theta[i_sw]))
-            f_sw[p] = 0.0 if th_sw <= mech_rtol * lam_c else np.sqrt(th_sw) / (2 * np.pi)
-            psi = X[:, i_sw] @ c[i_sw]
-            if exact:
-                r_psi, d_psi = float(t @ psi), psi[cs.q_index[S]]
-            else:
-                r_psi, d_psi = float(tv @ psi), rows @ psi
-        if exact:
-            q_j = psi[jcols]
-        else:
-            q_j = basis.Phi[jcols] @ psi[: basis.m] + basis.Psi[jcols][:, cols] @ psi[basis.m :]
-        eps_ref[p] = _switch_point(
-            cs.eps[S], rel, d_psi, r_psi, (Ga[rel] @ q_j, Gb[rel] @ q_j), has_ref, model,
-            int(j), 1.0 if ok else r_c_unit,
+        return _exact_joint_modes(
+            system, int(mode), jset, not_sw, entries, m_req, sigma, sides=sides,
+            mech_rtol=mech_rtol,
         )  # fmt: skip
-        if sides:
-            nd = np.linalg.norm(d)
-            dirn = d / nd if nd > 0 else np.eye(rel.size)[0]
-            ga = _sparse_row(dirn @ Ga[rel], jcols, system.n)
-            gb = _sparse_row(dirn @ Gb[rel], jcols, system.n)
-            if exact:
-                ga, gb = ga.toarray().ravel(), gb.toarray().ravel()
-                res = _sides_exact(
-                    system, K_rel, ga, gb, n_modes, sig_e, lam_c, mech_rtol, lam_band
-                )
-                m_side[p] = [res[0][0], res[1][0]]
-                f_side[p] = [res[0][1], res[1][1]]
-            else:
-                side_rows.append((ga, gb))
-    if side_rows:
-        # the reduced sides, after the loop: their back-substitutions many joints at once
-        vecs = _side_vectors(basis, side_rows, side_krylov)
-        for p, (S, (ga, gb), v) in enumerate(zip(entries, side_rows, vecs, strict=True)):
-            if progress is not None:
-                progress(p, len(side_rows))
-            res = _sides_reduced(
-                basis, S, ga, gb, lam_c, mech_rtol, lam_band, side_krylov, vectors=v
-            )
-            m_side[p] = [res[0][0], res[1][0]]
-            f_side[p] = [res[0][1], res[1][1]]
-
-    forces = joint_forces(system, q_c, omega=omega_c)[jset] if J else np.zeros((0, 6))
-    m0 = np.zeros(J)
-    pp = np.zeros(J)
-    for p, (j, S) in enumerate(zip(jset, entries, strict=True)):
-        m0[p], pp[p] = _m0_p(model, int(j), cs.rel_dof[S], forces[p])
-    m_a, m_b, f_a, f_b = _ordered(m_side, f_side)
-    return JointModes(
-        mode=int(mode),
-        joints=read_only(jset),
-        names=tuple(model.joints[j].name for j in jset),
-        not_switching=read_only(not_sw),
-        entries=tuple(read_only(e) for e in entries),
-        f_contact=float(omega_c / (2 * np.pi)),
-        m_star_contact=m_star_c,
-        k_star_contact=float(lam_c * m_star_c),
-        shape_contact=read_only(q_c),
-        normalisation_contact=norm_c,
-        f_noncontact=read_only(f0),
-        m_star=read_only(mstar),
-        k_star=read_only(kstar),
-        mac=read_only(macs),
-        mechanism=read_only(mech),
-        floating=read_only(floating),
-        normalisation=tuple(norms),
-        delta=read_only(delta),
-        eps=read_only(epsm),
-        eps_ref=read_only(eps_ref),
-        f_switch=read_only(f_sw),
-        joint_force=read_only(forces),
-        M0=read_only(m0),
-        P=read_only(pp),
-        m_side=read_only(m_side),
-        f_side=read_only(f_side),
-        m_a=read_only(m_a),
-        m_b=read_only(m_b),
-        f_a=read_only(f_a),
-        f_b=read_only(f_b),
-        contact_coef=None if exact else read_only(coef),
-        coords=tuple(coords) if not exact else None,
-        shapes=read_only(shapes) if exact else None,
-        basis=None if exact else basis,
-        system=system,
-        reference=ref,
-        exact=bool(exact),
-    )
+    if basis is None:
+        basis = reduced_basis(system, m_req, sigma=sigma, n_blocks=n_blocks, ref_mode=mode)
+    elif basis.system is not system:
+        raise InputError("the basis was built for another system", item="basis")
+    return _reduced_joint_modes(
+        system, int(mode), jset, not_sw, entries, basis, sides=sides, mech_rtol=mech_rtol,
+        side_krylov=side_krylov, progress=progress,
+    )  # fmt: skip

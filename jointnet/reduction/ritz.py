@@ -750,7 +750,10 @@ def track(
     if bound is not None:
         tol = TRACK_RTOL if rtol is None else float(rtol)
         n_cl = int(label[-1]) + 1 if theta.size else 0
-        cl_theta = np.bincount(label, weights=np.where(zero, 0.0, theta), minlength=n_cl)
+        # bincount with weights gives floats (numpy's stubs say intp)
+        cl_theta: np.ndarray = np.bincount(
+            label, weights=np.where(zero, 0.0, theta), minlength=n_cl
+        )
         cl_theta = cl_theta / np.maximum(np.bincount(label, minlength=n_cl), 1)
         cl_zero = np.bincount(label, weights=(~zero).astype(float), minlength=n_cl) == 0
         ok = cl_zero | (cl_theta <= float(bound) * (1.0 + tol))
