@@ -1216,7 +1216,7 @@ def _contact_psi(jm, p: int) -> float:
     side masses; the motion is that of node b (in contact, side a's rigid extension at
     node b moves the same along the clearance entries). Per unit reference amplitude.
     """
-    from jointnet.reduction.joint_modes import joint_rows_compact
+    from jointnet.reduction.joint_frame import joint_rows_compact
 
     S = jm.entries[p]
     rel = jm.system.clearance.rel_dof[S]
@@ -1269,7 +1269,7 @@ def _constricted_m0_p(model, jm, joints: np.ndarray) -> tuple[np.ndarray, np.nda
     pin axis ``e3``: the bending moment about ``e3`` and the shear across it.
     """
     from jointnet.fe import joint_forces
-    from jointnet.reduction.joint_modes import _m0_p
+    from jointnet.reduction.joint_frame import m0_p
 
     if not joints.size:
         return np.zeros(0), np.zeros(0)
@@ -1278,7 +1278,7 @@ def _constricted_m0_p(model, jm, joints: np.ndarray) -> tuple[np.ndarray, np.nda
     m0 = np.zeros(joints.size)
     p = np.zeros(joints.size)
     for i, j in enumerate(joints):
-        m0[i], p[i] = _m0_p(model, int(j), np.array([5]), forces[int(j)])
+        m0[i], p[i] = m0_p(model, int(j), np.array([5]), forces[int(j)])
     return m0, p
 
 

@@ -63,6 +63,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from jointnet._reference import reference_row
 from jointnet._threads import limits_blas
 from jointnet.fe import with_contact
 from jointnet.model import Model, read_only
@@ -71,7 +72,7 @@ from jointnet.reduction.joint_modes import (
     MECHANISM_RTOL,
     REF_TOL,
     JointModes,
-    _reference_row,
+    ReducedJointModes,
     contact_group,
     contact_vector,
     joint_modes,
@@ -233,9 +234,10 @@ def nested_states(
     if eigensolver not in EIGENSOLVERS:
         raise ValueError(f"eigensolver must be one of {EIGENSOLVERS}, not {eigensolver!r}")
 
-    if not isinstance(jm, JointModes) or jm.basis is None:
+    if not isinstance(jm, ReducedJointModes):
         model = jm if isinstance(jm, Model) else jm.system.model
         jm = joint_modes(model, mode, n_base=n_base, sides=False, mech_rtol=mech_rtol)
+    assert isinstance(jm, ReducedJointModes)  # exact=False: the reduced path
     b = jm.basis
     system = jm.system
     cs = system.clearance
@@ -245,7 +247,7 @@ def nested_states(
     coef = np.asarray(jm.contact_coef)
     lam_c = float(b.lam @ coef**2)
     n_zero = int(np.count_nonzero(b.zero))
-    t = _reference_row(system, jm.reference)
+    t = reference_row(system, jm.reference)
     r_c = float(t @ (b.Phi @ coef))
 
     freq = np.zeros(J + 1)

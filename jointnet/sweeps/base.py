@@ -44,6 +44,7 @@ from jointnet.decay.structure import (
     impact_gradient_ref,
 )
 from jointnet.errors import InputError
+from jointnet.reduction.joint_modes import ReducedJointModes
 from jointnet.sweeps.stepper import Batch, batch_from_inputs
 
 __all__ = [
@@ -187,7 +188,7 @@ def prepare(
 
 def _strip(jm):
     """The joint modes without the basis' LU factor (not picklable, unused by the states)."""
-    if jm.basis is None:
+    if not isinstance(jm, ReducedJointModes):
         return jm
     return dataclasses.replace(jm, basis=dataclasses.replace(jm.basis, lu=None))
 
