@@ -596,12 +596,13 @@ def integrate_exact(
         damp_loss += E_phase - sys.energy(z, v)
         if reason:
             break
-        r = event[1]
-        k = int(st.gap[r])
+        assert event is not None  # no reason: the search stopped on an event
+        r_ev = event[1]
+        k = int(st.gap[r_ev])
         n_ev += 1
         grp = int(sys.group[k])
         before = {int(sys.group[kk]) for kk, _ in active}
-        if st.kind[r] == 0:  # impact
+        if st.kind[r_ev] == 0:  # impact
             s_ = 1 if sys.G[k] @ z > 0 else -1
             gk = sys.G[k]
             z = z + gk * ((s_ * sys.eps[k] - gk @ z) / (gk @ gk))

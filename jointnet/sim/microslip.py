@@ -56,7 +56,7 @@ The element knows nothing of Eqs. (16)-(25): tests check its loop against them.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -113,6 +113,8 @@ class MicroslipJoint:
     mu: float
     R_fixed: float | None
     params: dict
+    _kc: np.ndarray = field(init=False, repr=False, compare=False)
+    _kcc: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         nf = self.c.size - 1

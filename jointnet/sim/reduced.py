@@ -253,7 +253,7 @@ def craig_bampton(
     K_ib = K[interior][:, b].toarray()
     try:
         lu = sla.splu(K_ii) if interior.size else None
-        Psi = -lu.solve(K_ib) if interior.size and b.size else np.zeros((interior.size, b.size))
+        Psi = -lu.solve(K_ib) if lu is not None and b.size else np.zeros((interior.size, b.size))
     except RuntimeError:
         lu = None
     if interior.size and (lu is None or not np.all(np.isfinite(Psi))):

@@ -218,6 +218,7 @@ def _static(
         rhs = np.array(load, float)
         rhs[:nr] += np.where(active, jf.k_contact * jf.eps * sgn, 0.0)
         if augmented:
+            assert p is not None and target is not None  # augmented: both given
             A = np.zeros((nz + 1, nz + 1))
             A[:nz, :nz] = J
             A[:nz, nz] = -p
@@ -343,7 +344,7 @@ def _with_slip_dofs(model: Model) -> Model:
         states[_SLIP_DOF] = "clearance"
         types[name] = dataclasses.replace(
             jt,
-            dof_states=tuple(states),
+            dof_states=tuple(states),  # type: ignore[arg-type]  # six, as jt.dof_states
             clearance=np.zeros(6),
             k0=np.zeros(6),
             contact_stiffness=None,
@@ -470,9 +471,8 @@ def _setup(
         )
     user = np.array(
         [
-            np.nan
-            if model.joint_types[model.joints[int(j)].type].contact_stiffness is None
-            else float(model.joint_types[model.joints[int(j)].type].contact_stiffness)
+            np.nan if (k_c := model.joint_types[model.joints[int(j)].type].contact_stiffness)
+            is None else float(k_c)
             for j in cs.joint
         ]
     )
@@ -1072,6 +1072,7 @@ def simulate(
             if (implicit_steps < explicit_steps and nr <= _IMPLICIT_MAX_JOINT_DOFS)
             else "explicit"
         )
+    solver: _DormandPrince | _Trapezoidal
     if method == "explicit":
         zs = max(float(np.abs(st.z0).max()), abs(amp), 1e-300)
         atol = np.concatenate((np.full(nz, zs), np.full(nz, zs * st.omega_max))) * rtol * 1e-2

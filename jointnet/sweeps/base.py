@@ -36,7 +36,7 @@ from typing import Any
 import numpy as np
 
 from jointnet.decay.force_law import ForceLaw, force_law
-from jointnet.decay.single import Impact
+from jointnet.decay.single import Impact, SmallClearanceFriction
 from jointnet.decay.structure import (
     JointDecayInput,
     ModeDecayInput,
@@ -284,10 +284,12 @@ def apply_batch(base: SweepBase, values: Mapping[str, np.ndarray], n: int) -> Ba
                 gr = jt.gravity
                 grav[:, j] = arr * gr.m * gr.g * gr.d * gr.theta0
             if j in sc_pos:
+                assert isinstance(jt.friction, SmallClearanceFriction)  # sc_index: these
                 c2[:, sc_pos[j]] = [
                     _small_clearance_c2(dataclasses.replace(jt.friction, mu=float(m))) for m in arr
                 ]
             elif j in cs_pos:
+                assert cs is not None  # cs_pos is empty without it
                 cs.mu[:, cs_pos[j]] = arr
         else:
             raise InputError(f"{key} changes the force law: use apply_sample", item=key)
@@ -310,6 +312,8 @@ def _geometry_base(base: SweepBase, values: Mapping[str, float]) -> SweepBase:
     from jointnet.io.load import build_model
     from jointnet.io.model_file import parse_model
 
+    # set together when the base was read from a model file (the only caller's test)
+    assert base.raw is not None and base.path is not None
     raw = copy.deepcopy(base.raw)
     for key, v in values.items():
         table, _, rest = key.partition(".")

@@ -153,7 +153,7 @@ class Variation:
 _NUM = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
 
 
-def _numbers(text: str, where: str, item: str) -> tuple[float, ...]:
+def _numbers(text: str, where: str | None, item: str) -> tuple[float, ...]:
     try:
         val = ast.literal_eval(text)
     except (ValueError, SyntaxError):

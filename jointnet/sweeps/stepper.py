@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from jointnet.decay.force_law import force, peak_for_energy, period, potential_energy
+from jointnet.decay.force_law import ForceLaw, force, peak_for_energy, period, potential_energy
 from jointnet.decay.structure import (
     Decay,
     ModeDecayInput,
@@ -183,7 +183,7 @@ class Batch:
     (m/s); ``xi_sl`` (n,); ``peak0`` (n,) initial peaks (m).
     """
 
-    law: object
+    law: ForceLaw
     eps_ref: np.ndarray
     sc_index: np.ndarray
     sc_eps: np.ndarray
@@ -293,6 +293,7 @@ def step_many(batch: Batch, *, cycles: int, peak_floor: float | None, grid: np.n
             e_fr += efl.sum(axis=1)
             e_fr_j[act[:, None], sc_idx[None, :]] += 4.0 * efl
         if cs_idx.size:
+            assert cs is not None  # cs_idx is empty without it
             sub = _ConstrictedGroup(
                 **{k: (getattr(cs, k) if k in ("index", "eps_ref") else getattr(cs, k)[sel])
                    for k in cs.__dataclass_fields__}

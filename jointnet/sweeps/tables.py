@@ -71,9 +71,9 @@ def tables(base, dsg, met, model) -> tuple[dict[str, np.ndarray], dict[str, np.n
         cols = [keyed.get(f"joints.{nm}.{key}") for nm in names]
         if any(c is not None for c in cols):
             arr = np.full((n, J), np.nan)
-            for j, c in enumerate(cols):
-                if c is not None:
-                    arr[:, j] = dsg.values[:, c]
+            for j, cj in enumerate(cols):
+                if cj is not None:
+                    arr[:, j] = dsg.values[:, cj]
             joints[key] = arr.reshape(-1)
     return samples, joints, summary(base, dsg, met, samples, j_last)
 
