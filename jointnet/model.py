@@ -19,6 +19,7 @@ Conventions
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
@@ -38,9 +39,14 @@ __all__ = [
     "Model",
     "frozen_array",
     "read_only",
+    "IMPACT_LAWS",
 ]
 
 DOF_NAMES: tuple[str, ...] = ("ux", "uy", "uz", "rx", "ry", "rz")
+#: Values of ``analysis.impact_law`` (docs/theory.md, "Impact"): ``auto`` measures the
+#: drop of joints that are graph bridges on their own sides and uses Eq. (28) for joints
+#: inside loops; ``structure`` measures every joint; ``paper`` is Eq. (28) everywhere.
+IMPACT_LAWS: tuple[str, ...] = ("auto", "structure", "paper")
 JointDofState = Literal["rigid", "free", "clearance"]
 
 
@@ -265,8 +271,9 @@ class Analysis:
         ``"paper"``: Eq. (28) with the paper's (or the calibration file's) constants.
     lumped_mass : bool
     shear_deformation : bool
-    extra : dict
-        Further settings, kept for later stages.
+
+    The defaults here are the model file's (``[analysis]`` keys left out,
+    :mod:`jointnet.io.model_file`): the one place they are set.
     """
 
     modes: int = 6
@@ -281,7 +288,17 @@ class Analysis:
     impact_law: str = "auto"
     lumped_mass: bool = False
     shear_deformation: bool = False
-    extra: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def extra(self) -> dict[str, Any]:
+        """Deprecated, always empty: ``[analysis.extra]`` was read by nothing."""
+        warnings.warn(
+            "Analysis.extra is deprecated and always empty (nothing read it); it will be "
+            "removed in the next release",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return {}
 
 
 @dataclass(frozen=True)

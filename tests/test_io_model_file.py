@@ -102,6 +102,27 @@ def test_base_values(tmp_path):
     assert not m.nodes.flags.writeable
 
 
+def test_analysis_defaults_are_the_dataclass_defaults(tmp_path):
+    # one place for the defaults: a file without [analysis] keys gets Analysis()'s values
+    from dataclasses import fields
+
+    from jointnet.model import Analysis
+
+    text = BASE[: BASE.index("[analysis]")]
+    got = load(_model(tmp_path, text)).analysis
+    for f in fields(Analysis):
+        a, b = getattr(got, f.name), getattr(Analysis(), f.name)
+        assert a == b, f.name  # the same values as given (ints, bools, tuples, None)
+
+
+def test_analysis_extra_is_a_deprecation_warning(tmp_path):
+    text = BASE + "[analysis.extra]\nanything = 1\n"
+    with pytest.warns(DeprecationWarning, match=r"\[analysis.extra\] is ignored"):
+        m = load(_model(tmp_path, text))
+    with pytest.warns(DeprecationWarning, match="Analysis.extra is deprecated"):
+        assert m.analysis.extra == {}
+
+
 def test_mm_equals_m(tmp_path):
     """length_unit = "mm" scales coordinates and every length key, nothing else."""
     m_m = load(_model(tmp_path))

@@ -468,7 +468,6 @@ def build_model(settings: ModelSettings, mesh: MeshData) -> Model:
         impact_law=an.impact_law,
         lumped_mass=an.lumped_mass,
         shear_deformation=an.shear_deformation,
-        extra=an.extra,
     )
     assert n_new == len(nodes_si)
     return Model(

@@ -17,6 +17,7 @@ from __future__ import annotations
 import difflib
 import math
 import tomllib
+import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -25,7 +26,15 @@ from typing import Any
 import numpy as np
 
 from jointnet.errors import InputError
-from jointnet.model import DOF_NAMES, JointType, Material, Section, frozen_array
+from jointnet.model import (
+    DOF_NAMES,
+    IMPACT_LAWS,
+    Analysis,
+    JointType,
+    Material,
+    Section,
+    frozen_array,
+)
 
 __all__ = [
     "JOINT_DOF_NAMES",
@@ -136,8 +145,10 @@ _ANALYSIS_KEYS = (
     "impact_law",
     "lumped_mass",
     "shear_deformation",
-    "extra",
+    "extra",  # removed: read by nothing; a file with it gets a deprecation warning
 )
+#: The defaults of ``[analysis]``: those of :class:`jointnet.model.Analysis`.
+_ANALYSIS_DEFAULT = Analysis()
 
 
 @dataclass(frozen=True)
@@ -193,22 +204,25 @@ class MassSpec:
 
 @dataclass(frozen=True)
 class AnalysisSpec:
-    """``[analysis]`` with the reference still as a mesh node id (or tag)."""
+    """``[analysis]`` with the reference still as a mesh node id (or tag).
 
-    modes: int = 6
-    reference_node: NodeSpec | None = None
-    reference_dof: int | None = None
-    decay_modes: tuple[int, ...] = (1,)
-    amplitude: float | None = None
-    cycles: int = 1000
-    amplitude_floor: float | None = None
-    gravity: np.ndarray | None = None
-    delta_sl: float = 0.0
-    impact_calibration: str | None = None
-    impact_law: str = "auto"
-    lumped_mass: bool = False
-    shear_deformation: bool = False
-    extra: dict[str, Any] = field(default_factory=dict)
+    Every field is given by the parser; the defaults of the keys a file leaves out are
+    :class:`jointnet.model.Analysis`'s (the one place they are set).
+    """
+
+    modes: int
+    reference_node: NodeSpec | None
+    reference_dof: int | None
+    decay_modes: tuple[int, ...]
+    amplitude: float | None
+    cycles: int
+    amplitude_floor: float | None
+    gravity: np.ndarray | None
+    delta_sl: float
+    impact_calibration: str | None
+    impact_law: str
+    lumped_mass: bool
+    shear_deformation: bool
 
 
 @dataclass(frozen=True)
@@ -480,7 +494,9 @@ def parse_model(data: dict[str, Any], path: str | Path) -> ModelSettings:
     scale = mesh.length_scale
     materials = _parse_materials(ctx, ctx.table(data.get("materials", {}), "materials"))
     analysis_table = ctx.table(data.get("analysis", {}), "analysis")
-    shear = ctx.boolean(analysis_table, "shear_deformation", "analysis", False)
+    shear = ctx.boolean(
+        analysis_table, "shear_deformation", "analysis", _ANALYSIS_DEFAULT.shear_deformation
+    )
     sections = _parse_sections(
         ctx, ctx.table(data.get("sections", {}), "sections"), materials, scale, shear
     )
@@ -908,7 +924,8 @@ def _parse_clearance(
 def _parse_analysis(ctx: _Ctx, t: dict[str, Any], path: Path, scale: float) -> AnalysisSpec:
     item = "analysis"
     ctx.check_keys(t, _ANALYSIS_KEYS, item)
-    modes = ctx.integer(t, "modes", item, default=6, min_value=1)
+    dflt = _ANALYSIS_DEFAULT
+    modes = ctx.integer(t, "modes", item, default=dflt.modes, min_value=1)
     ref_node: NodeSpec | None = None
     ref_dof: int | None = None
     if "reference" in t:
@@ -936,7 +953,7 @@ def _parse_analysis(ctx: _Ctx, t: dict[str, Any], path: Path, scale: float) -> A
     floor = ctx.number(t, "amplitude_floor", item, default=None, min_value=0.0, scale=amp_scale)
     if floor is not None and amplitude is not None and floor >= amplitude:
         raise ctx.error("analysis.amplitude_floor", "must be smaller than amplitude")
-    decay_modes: tuple[int, ...] = (1,)
+    decay_modes = dflt.decay_modes
     if "decay_modes" in t:
         value = t["decay_modes"]
         if isinstance(value, int) and not isinstance(value, bool):
@@ -953,10 +970,10 @@ def _parse_analysis(ctx: _Ctx, t: dict[str, Any], path: Path, scale: float) -> A
                 "analysis.decay_modes", f"mode numbers {bad} outside 1..modes = 1..{modes}"
             )
         decay_modes = tuple(value)
-    cycles = ctx.integer(t, "cycles", item, default=1000, min_value=1)
+    cycles = ctx.integer(t, "cycles", item, default=dflt.cycles, min_value=1)
     gravity = ctx.vector3(t, "gravity", item, unit=False)
-    delta_sl = ctx.number(t, "delta_sl", item, default=0.0, min_value=0.0, max_value=1.0,
-                          max_inclusive=False)  # fmt: skip
+    delta_sl = ctx.number(t, "delta_sl", item, default=dflt.delta_sl, min_value=0.0,
+                          max_value=1.0, max_inclusive=False)  # fmt: skip
     calibration = None
     if "impact_calibration" in t:
         name = ctx.string(t, "impact_calibration", item)
@@ -964,7 +981,14 @@ def _parse_analysis(ctx: _Ctx, t: dict[str, Any], path: Path, scale: float) -> A
         if not cal.is_file():
             raise ctx.error("analysis.impact_calibration", f"file not found: {cal}")
         calibration = str(cal)
-    extra = dict(ctx.table(t.get("extra", {}), "analysis.extra"))
+    if "extra" in t:
+        ctx.table(t["extra"], "analysis.extra")
+        warnings.warn(
+            f"{path}: [analysis.extra] is ignored (nothing ever read it) and will be an "
+            "error in the next release; delete the table",
+            DeprecationWarning,
+            stacklevel=2,
+        )
     return AnalysisSpec(
         modes=modes,
         reference_node=ref_node,
@@ -977,9 +1001,8 @@ def _parse_analysis(ctx: _Ctx, t: dict[str, Any], path: Path, scale: float) -> A
         delta_sl=delta_sl,
         impact_calibration=calibration,
         impact_law=ctx.string(
-            t, "impact_law", item, default="auto", choices=("auto", "structure", "paper")
+            t, "impact_law", item, default=dflt.impact_law, choices=IMPACT_LAWS
         ),
-        lumped_mass=ctx.boolean(t, "lumped_mass", item, False),
-        shear_deformation=ctx.boolean(t, "shear_deformation", item, False),
-        extra=extra,
+        lumped_mass=ctx.boolean(t, "lumped_mass", item, dflt.lumped_mass),
+        shear_deformation=ctx.boolean(t, "shear_deformation", item, dflt.shear_deformation),
     )
