@@ -86,7 +86,7 @@ from jointnet.decay.single import (
 )
 from jointnet.errors import InputError
 from jointnet.impact.measure import ImpactDrop
-from jointnet.model import frozen_array
+from jointnet.model import IMPACT_LAWS, frozen_array  # IMPACT_LAWS: re-exported here
 
 __all__ = [
     "JointDecayInput",
@@ -100,10 +100,6 @@ __all__ = [
     "impact_gradient_ref",
 ]
 
-#: Values of ``analysis.impact_law`` (docs/theory.md, "Impact"): ``auto`` measures the
-#: drop of joints that are graph bridges on their own sides and uses Eq. (28) for joints
-#: inside loops; ``structure`` measures every joint; ``paper`` is Eq. (28) everywhere.
-IMPACT_LAWS = ("auto", "structure", "paper")
 
 #: Keys of :attr:`Decay.xi_mechanism`.
 MECHANISMS: tuple[str, ...] = ("friction", "impact", "gravity", "structural")
