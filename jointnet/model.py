@@ -26,6 +26,8 @@ from typing import Any, Literal
 
 import numpy as np
 
+from jointnet._deprecated import RenamedWarning
+
 __all__ = [
     "DOF_NAMES",
     "Material",
@@ -295,7 +297,7 @@ class Analysis:
         warnings.warn(
             "Analysis.extra is deprecated and always empty (nothing read it); it will be "
             "removed in the next release",
-            DeprecationWarning,
+            RenamedWarning,
             stacklevel=2,
         )
         return {}

@@ -168,10 +168,12 @@ def main(argv: Sequence[str] | None = None) -> int:
 def _main(argv: Sequence[str] | None) -> int:
     global _CAUGHT
     parser = _build_parser()
-    try:
-        args = parser.parse_args(argv)
-    except SystemExit as exc:  # argparse: --help (0) or a usage error (2)
-        return int(exc.code) if isinstance(exc.code, int) else 2
+    with warnings.catch_warnings(record=True) as parse_caught:  # an old flag's warning
+        warnings.simplefilter("always")
+        try:
+            args = parser.parse_args(argv)
+        except SystemExit as exc:  # argparse: --help (0) or a usage error (2)
+            return int(exc.code) if isinstance(exc.code, int) else 2
     if not getattr(args, "_handler", None):
         parser.print_help()
         return 2
@@ -181,6 +183,7 @@ def _main(argv: Sequence[str] | None) -> int:
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
+        caught.extend(parse_caught)
         _CAUGHT = caught
         try:
             # the whole command under jointnet's BLAS thread policy (docs/performance.md)

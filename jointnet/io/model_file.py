@@ -25,6 +25,7 @@ from typing import Any
 
 import numpy as np
 
+from jointnet._deprecated import RenamedWarning
 from jointnet.errors import InputError
 from jointnet.model import (
     DOF_NAMES,
@@ -986,7 +987,7 @@ def _parse_analysis(ctx: _Ctx, t: dict[str, Any], path: Path, scale: float) -> A
         warnings.warn(
             f"{path}: [analysis.extra] is ignored (nothing ever read it) and will be an "
             "error in the next release; delete the table",
-            DeprecationWarning,
+            RenamedWarning,
             stacklevel=2,
         )
     return AnalysisSpec(
