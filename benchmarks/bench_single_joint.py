@@ -58,7 +58,7 @@ def main(argv: list[str] | None = None) -> int:
         config2_case(Config2(eps=0.01e-3, delta_sl=0.002)), n_cycles=N_CYCLES, a_floor=None
     )
     decay = predict_case(case)
-    t_span = float(decay.t[-1])
+    t_span = float(decay.t_s[-1])
     # the prediction is ~1 ms: repeat it more so its min and median are not timer noise
     pred = _time(lambda: predict_case(case), max(20, 10 * args.repeats))
     ref = _time(

@@ -37,7 +37,7 @@ K = 1500.0  # N/m, equivalent stiffness in the amplitude coordinate
 
 
 def _starts(d) -> np.ndarray:
-    return np.concatenate(([d.a0], d.a[:-1]))
+    return np.concatenate(([d.a0], d.a_m[:-1]))
 
 
 def test_impact_only_gives_the_linear_envelope_eq27() -> None:
@@ -49,9 +49,10 @@ def test_impact_only_gives_the_linear_envelope_eq27() -> None:
     a_start = _starts(d)
     # Eq. (32) with the mean amplitude solved exactly gives Eq. (29) exactly: a drop of
     # C / f per cycle, to rounding (relative to a0)
-    np.testing.assert_allclose((a_start - d.a)[:-1], C / f, rtol=1e-9)
+    np.testing.assert_allclose((a_start - d.a_m)[:-1], C / f, rtol=1e-9)
     # with f0 = f1 the period is fixed, so a(t) = a0 - C t (Eq. 27): fit the slope
-    slope = np.polyfit(np.concatenate(([0.0], d.t[:-1])), np.concatenate(([d.a0], d.a[:-1])), 1)[0]
+    t_start = np.concatenate(([0.0], d.t_s[:-1]))
+    slope = np.polyfit(t_start, np.concatenate(([d.a0], d.a_m[:-1])), 1)[0]
     np.testing.assert_allclose(-slope, C, rtol=1e-9)  # least squares on exact data
     # the number of cycles until the motion ends is ceil(a0 f / C): within one cycle (the
     # ceiling of a computed ratio, and the steps' rounding, may land either side of an integer)
@@ -65,13 +66,13 @@ def test_impact_xi_matches_eq32_at_mean_amplitude() -> None:
     )
     C = decrement_gradient(eps, 1.0, 6.0, 12.0, 0.2)
     a0 = _starts(d)
-    mean = 0.5 * (a0 + d.a)
+    mean = 0.5 * (a0 + d.a_m)
     xi = 4 * impact_loss(K, mean, C, d.freq_hz) / internal_energy(K, a0)
-    ok = ~np.isinf(d.delta_exact)
+    ok = ~np.isinf(d.delta_a_exact)
     # the stepping is Eq. (33) with Eq. (32) at the mean of the cycle; only rounding
-    np.testing.assert_allclose(d.xi_by_mechanism["impact"][ok], xi[ok], rtol=1e-12)
+    np.testing.assert_allclose(d.xi_mechanism["impact"][ok], xi[ok], rtol=1e-12)
     # impact loss factor 2 C / (f a) (1 + u)/2 grows as 1/a (physics.md §1)
-    assert np.all(np.diff(d.xi_by_mechanism["impact"][ok]) > 0)
+    assert np.all(np.diff(d.xi_mechanism["impact"][ok]) > 0)
 
 
 def test_frequency_and_time_follow_step_2() -> None:
@@ -91,8 +92,9 @@ def test_frequency_and_time_follow_step_2() -> None:
     np.testing.assert_allclose(
         d.freq_hz, transition_frequency(3.0, 15.0, eps, _starts(d)), rtol=1e-13
     )
-    np.testing.assert_allclose(d.t, np.cumsum(1 / d.freq_hz), rtol=1e-12)
-    np.testing.assert_allclose(d.peak, d.a + eps, rtol=1e-15)  # the same sum: 1 rounding at most
+    np.testing.assert_allclose(d.t_s, np.cumsum(1 / d.freq_hz), rtol=1e-12)
+    # the same sum: 1 rounding at most
+    np.testing.assert_allclose(d.peak_m, d.a_m + eps, rtol=1e-15)
     # the frequency steps down towards f0 as the amplitude decays
     assert np.all(np.diff(d.freq_hz) < 0)
 
@@ -102,7 +104,7 @@ def test_small_clearance_friction_only_has_constant_xi() -> None:
         0.2, h, E, I_AREA, 0.01, moment_per_amplitude=40.0, force_per_amplitude=150.0
     )
     d = predict_single_joint(1e-3, 0.0, 10.0, K, a0=1e-2, mechanisms=[fr], n_cycles=30)
-    xi = d.xi_by_mechanism["small_clearance_friction"]
+    xi = d.xi_mechanism["small_clearance_friction"]
     # n = 0 and M0 ~ a: amplitude-independent loss factor (physics.md §1); rounding only
     np.testing.assert_allclose(xi, xi[0], rtol=1e-14)
     ref = 4 * friction_loss_small_clearance_from_load(
@@ -111,7 +113,7 @@ def test_small_clearance_friction_only_has_constant_xi() -> None:
     # cross-check with the public laws at the first cycle
     np.testing.assert_allclose(xi[0], ref / internal_energy(K, 1e-2), rtol=1e-12)
     # geometric decay: constant ratio a^i / a^{i-1}
-    np.testing.assert_allclose(d.a / _starts(d), math.sqrt(1 - xi[0]), rtol=1e-12)
+    np.testing.assert_allclose(d.a_m / _starts(d), math.sqrt(1 - xi[0]), rtol=1e-12)
 
 
 def test_constricted_friction_matches_public_laws_per_cycle() -> None:
@@ -121,10 +123,10 @@ def test_constricted_friction_matches_public_laws_per_cycle() -> None:
     e_fl = friction_loss_constricted_from_load(400.0 * a0, 0.0, 0.25, b, h, 0.75e6, E, I_AREA, 0.01)
     # the loop's float kernel is Eq. (17) + Eq. (23) (all cycles here slip forward)
     np.testing.assert_allclose(
-        d.xi_by_mechanism["constricted_friction"], 4 * e_fl / internal_energy(K, a0), rtol=1e-11
+        d.xi_mechanism["constricted_friction"], 4 * e_fl / internal_energy(K, a0), rtol=1e-11
     )
     # with n > 0 the loss factor depends on the amplitude
-    xi = d.xi_by_mechanism["constricted_friction"]
+    xi = d.xi_mechanism["constricted_friction"]
     assert np.ptp(xi) > 1e-3 * xi.max()
 
 
@@ -142,7 +144,7 @@ def test_constricted_friction_with_solved_length() -> None:
     )
     # same root solve and laws as the public functions; only rounding
     np.testing.assert_allclose(
-        d.xi_by_mechanism["constricted_friction"],
+        d.xi_mechanism["constricted_friction"],
         np.maximum(0.0, 4 * e_fl / internal_energy(K, a0)),
         rtol=1e-10,
     )
@@ -151,10 +153,10 @@ def test_constricted_friction_with_solved_length() -> None:
 def test_gravity_friction_grows_as_inverse_square() -> None:
     g = GravityFriction(0.2, 0.5, 9.80665, 0.01, 0.01)
     d = predict_single_joint(1e-2, 0.0, 10.0, K, a0=1e-2, mechanisms=[g], n_cycles=10_000)
-    xi = d.xi_by_mechanism["gravity_friction"]
+    xi = d.xi_mechanism["gravity"]
     a0 = _starts(d)
     # E_FLg constant: xi a^2 = 8 E_FLg / k (physics.md §1); rounding only
-    ok = ~np.isinf(d.delta_exact)
+    ok = ~np.isinf(d.delta_a_exact)
     np.testing.assert_allclose(
         (xi * a0**2)[ok], 8 * gravity_friction_loss(0.2, 0.5, 9.80665, 0.01, 0.01) / K, rtol=1e-12
     )
@@ -167,12 +169,12 @@ def test_xi_at_least_one_ends_cleanly() -> None:
         eps, 0.0, 10.0, K, a0=1e-3, mechanisms=[Impact(1.0, 5.0, 15.0, 0.0)], t_end=100.0
     )
     assert d.ended and d.stop_reason == "ended"
-    assert d.a[-1] == 0.0 and d.peak[-1] == eps
+    assert d.a_m[-1] == 0.0 and d.peak_m[-1] == eps
     assert d.xi[-1] >= 1.0
-    assert d.delta_paper[-1] == 1.0 and d.delta_exact[-1] == math.inf
-    for arr in (d.t, d.a, d.peak, d.freq_hz, d.xi, d.delta_paper, *d.xi_by_mechanism.values()):
+    assert d.delta_a_paper[-1] == 1.0 and d.delta_a_exact[-1] == math.inf
+    for arr in (d.t_s, d.a_m, d.peak_m, d.freq_hz, d.xi, d.delta_a_paper, *d.xi_mechanism.values()):
         assert not np.any(np.isnan(arr))
-    assert d.n_cycles == len(d.a) == len(d.cycle) and d.cycle[-1] == d.n_cycles
+    assert d.n_cycles == len(d.a_m) == len(d.cycle) and d.cycle[-1] == d.n_cycles
 
 
 def test_eq35_eq36_identities_and_mechanism_sum() -> None:
@@ -185,17 +187,17 @@ def test_eq35_eq36_identities_and_mechanism_sum() -> None:
         1e-3, 2.0, 12.0, K, a0=1e-2, mechanisms=mechs, delta_sl=0.01, n_cycles=500
     )
     a0 = _starts(d)
-    live = d.a > 0
+    live = d.a_m > 0
     # Eq. (35): a^i = sqrt(1 - xi) a^{i-1} on every cycle that did not end the motion
-    np.testing.assert_allclose(d.a[live], np.sqrt(1 - d.xi[live]) * a0[live], rtol=1e-12)
+    np.testing.assert_allclose(d.a_m[live], np.sqrt(1 - d.xi[live]) * a0[live], rtol=1e-12)
     # Eq. (36), exact and paper forms
-    np.testing.assert_allclose(d.delta_exact[live], np.log(a0[live] / d.a[live]), rtol=1e-12)
-    np.testing.assert_allclose(d.delta_paper, 1 - d.a / a0, rtol=1e-12, atol=1e-15)
-    total = sum(d.xi_by_mechanism.values())
+    np.testing.assert_allclose(d.delta_a_exact[live], np.log(a0[live] / d.a_m[live]), rtol=1e-12)
+    np.testing.assert_allclose(d.delta_a_paper, 1 - d.a_m / a0, rtol=1e-12, atol=1e-15)
+    total = sum(d.xi_mechanism.values())
     # the mechanisms add up to Eq. (33); rounding only
     np.testing.assert_allclose(total, d.xi, rtol=1e-13)
     np.testing.assert_allclose(
-        d.xi_by_mechanism["structural"],
+        d.xi_mechanism["structural"],
         structural_loss_factor(0.01),
         rtol=1e-15,  # same call
     )
@@ -218,10 +220,10 @@ def test_energy_never_rises(mpa, grav, rho, e, f0, n, log_a0) -> None:
         Impact(rho, f0, 10.0, e),
     ]
     d = predict_single_joint(1e-3, f0, 10.0, K, a0=10.0**log_a0, mechanisms=mechs, n_cycles=300)
-    a = np.concatenate(([d.a0], d.a))
+    a = np.concatenate(([d.a0], d.a_m))
     assert np.all(np.diff(a) <= 0)
-    assert np.all(d.xi >= 0) and np.all(np.isfinite(d.t))
-    for arr in d.xi_by_mechanism.values():
+    assert np.all(d.xi >= 0) and np.all(np.isfinite(d.t_s))
+    for arr in d.xi_mechanism.values():
         assert np.all(arr >= 0)
 
 
@@ -231,9 +233,9 @@ def test_stopping_rules() -> None:
     d = predict_single_joint(1e-3, 5.0, 10.0, K, n_cycles=7, **kw)
     assert d.n_cycles == 7 and d.stop_reason == "n_cycles"
     d = predict_single_joint(1e-3, 5.0, 10.0, K, t_end=1.0, **kw)
-    assert d.stop_reason == "t_end" and d.t[-1] >= 1.0 > d.t[-2]
+    assert d.stop_reason == "t_end" and d.t_s[-1] >= 1.0 > d.t_s[-2]
     d = predict_single_joint(1e-3, 5.0, 10.0, K, a_floor=1e-3, **kw)
-    assert d.stop_reason == "a_floor" and d.a[-1] <= 1e-3 < d.a[-2]
+    assert d.stop_reason == "a_floor" and d.a_m[-1] <= 1e-3 < d.a_m[-2]
     with pytest.raises(InputError) as info:
         predict_single_joint(1e-3, 5.0, 10.0, K, **kw)
     assert info.value.item == "n_cycles"
@@ -294,7 +296,7 @@ def test_thousand_cycles_run_to_the_end() -> None:
         1e-3, 5.0, 20.0, K, a0=0.5, mechanisms=mechs, delta_sl=1e-4, n_cycles=1000
     )
     assert d.n_cycles == 1000
-    assert np.all(np.diff(d.peak) < 0)  # every cycle loses energy
+    assert np.all(np.diff(d.peak_m) < 0)  # every cycle loses energy
 
 
 def test_stuck_constricted_joint_dissipates_nothing() -> None:
@@ -305,8 +307,8 @@ def test_stuck_constricted_joint_dissipates_nothing() -> None:
     Q, _ = contact_forces(mpa * 1e-2, 0.0, mu, b, h, n, length)
     slip0 = (Q + mu * b * h * n) / (E * I_AREA) * h * length**2 / 4 - mu * n * length / E
     assert slip0 < 0
-    np.testing.assert_array_equal(d.xi_by_mechanism["constricted_friction"], 0.0)
-    np.testing.assert_array_equal(d.a, d.a0)
+    np.testing.assert_array_equal(d.xi_mechanism["constricted_friction"], 0.0)
+    np.testing.assert_array_equal(d.a_m, d.a0)
 
 
 def test_impact_amplitude_law_steps_the_law() -> None:
@@ -317,7 +319,7 @@ def test_impact_amplitude_law_steps_the_law() -> None:
     imp = Impact(1.0, 10.0, 15.0, 0.0, amplitude_law=law, pair=pair)
     eps, fc = 1e-3, math.sqrt(325.0 / 2.0)
     d = predict_single_joint(eps, fc, fc, 1000.0, a0=0.02, mechanisms=[imp], n_cycles=30)
-    a = np.concatenate(([0.02], d.a))
+    a = np.concatenate(([0.02], d.a_m))
     mean = 0.5 * (a[1:] + a[:-1])
     # impact only: each cycle drops by the law's decrement at the cycle's mean amplitude
     # (4 fixed-point passes on a slowly varying law converge to ~1e-9 of the drop)
@@ -343,7 +345,7 @@ def test_structural_at_mean_amplitude() -> None:
             structural_at_mean=at_mean,
         )
         # closed form (1 - delta)^n; rounding only
-        np.testing.assert_allclose(d.a, 0.02 * 0.99 ** np.arange(1, 6), rtol=1e-12)
+        np.testing.assert_allclose(d.a_m, 0.02 * 0.99 ** np.arange(1, 6), rtol=1e-12)
     imp = Impact(1.0, 10.0, 15.0, 0.0)
     c = imp.gradient(1e-3)
     d = predict_single_joint(
@@ -358,13 +360,13 @@ def test_structural_at_mean_amplitude() -> None:
         structural_at_mean=True,
     )
     assert d.n_cycles == 10  # the motion has not ended (that cycle would be excluded)
-    a = np.concatenate(([0.02], d.a))
+    a = np.concatenate(([0.02], d.a_m))
     # the two losses add at the cycle's mean amplitude: a0 - a1 = C/f + d_m a_mean with
     # d_m = 2 delta/(2 - delta) (so that structural alone loses delta a0); an algebraic
     # identity of the quadratic, rounding only
     d_m = 2 * 0.01 / (2 - 0.01)
     np.testing.assert_allclose(-np.diff(a), c / 10.0 + d_m * 0.5 * (a[1:] + a[:-1]), rtol=1e-10)
-    np.testing.assert_allclose(d.xi_by_mechanism["structural"] + d.xi_by_mechanism["impact"], d.xi)
+    np.testing.assert_allclose(d.xi_mechanism["structural"] + d.xi_mechanism["impact"], d.xi)
 
 
 # --- energy="bilinear": E_I as the potential of Eq. (1)'s spring (physics.md §2.5) ------
@@ -386,7 +388,7 @@ def test_bilinear_energy_equals_the_paper_when_f0_is_zero() -> None:
     b = predict_single_joint(1e-3, 0.0, 10.0, 4e3, energy="bilinear", **kw)
     assert abs(p.n_cycles - b.n_cycles) <= 1  # two computations of a count: within one
     n = min(p.n_cycles, b.n_cycles)
-    np.testing.assert_allclose(b.a[:n], p.a[:n], rtol=1e-12, atol=1e-18)  # rounding only
+    np.testing.assert_allclose(b.a_m[:n], p.a_m[:n], rtol=1e-12, atol=1e-18)  # rounding only
     np.testing.assert_allclose(b.xi[:n], p.xi[:n], rtol=1e-10)
 
 
@@ -396,12 +398,12 @@ def test_bilinear_structural_loss_is_a_fraction_of_the_spring_energy() -> None:
     d = predict_single_joint(eps, f0, f1, k, a0=5e-3, delta_sl=dsl, n_cycles=50,
                              energy="bilinear")  # fmt: skip
     k0 = k * (f0 / f1) ** 2
-    v = _bilinear_v(np.r_[d.a0, d.a], eps, k0, k)
+    v = _bilinear_v(np.r_[d.a0, d.a_m], eps, k0, k)
     np.testing.assert_allclose(v[1:] / v[:-1], (1 - dsl) ** 2, rtol=1e-12)
     np.testing.assert_allclose(d.xi, 1 - (1 - dsl) ** 2, rtol=1e-12)
     # the paper's reading loses the same fraction of k a^2 / 2 only: a slower decay of V
     p = predict_single_joint(eps, f0, f1, k, a0=5e-3, delta_sl=dsl, n_cycles=50)
-    assert np.all(p.a > d.a)
+    assert np.all(p.a_m > d.a_m)
 
 
 def test_bilinear_impact_drop_is_eq29() -> None:
@@ -413,7 +415,8 @@ def test_bilinear_impact_drop_is_eq29() -> None:
     b = predict_single_joint(1e-3, 6.0, 10.0, 4e3, energy="bilinear", **kw)
     assert abs(p.n_cycles - b.n_cycles) <= 1 and p.ended and b.ended  # counts: within one
     n = min(p.n_cycles, b.n_cycles)
-    np.testing.assert_allclose(b.a[:n], p.a[:n], rtol=1e-9, atol=1e-15)  # rounding of the quadratic
+    # rounding of the quadratic
+    np.testing.assert_allclose(b.a_m[:n], p.a_m[:n], rtol=1e-9, atol=1e-15)
     # the same Eq. (2) on a's that agree to ~1e-12 relative (|d ln f / d ln a| < 1): 1e-11
     np.testing.assert_allclose(b.freq_hz[:n], p.freq_hz[:n], rtol=1e-11)
 

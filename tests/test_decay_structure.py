@@ -34,9 +34,9 @@ def _one_joint(eps, f1, m, f0=0.0, *, delta_sl=0.0, **mechs):
 def _prefix(s, n):
     from dataclasses import replace
 
-    mech = {k: v[:n] for k, v in s.xi_by_mechanism.items()}
-    cut = {f: getattr(s, f)[:n] for f in ("t", "peak", "a", "freq_hz", "xi")}
-    return replace(s, xi_by_mechanism=mech, n_cycles=n, **cut)
+    mech = {k: v[:n] for k, v in s.xi_mechanism.items()}
+    cut = {f: getattr(s, f)[:n] for f in ("t_s", "peak_m", "a_m", "freq_hz", "xi")}
+    return replace(s, xi_mechanism=mech, n_cycles=n, **cut)
 
 
 def _xi_resolution(w, a):
@@ -133,7 +133,7 @@ def test_one_joint_equals_the_single_joint_stepper(mechs, eps, f1, m, ratio, del
         # still see a loss below that resolution (Eq. 23 at its slip onset cancels to
         # ~1e-14): below _xi_resolution, and moving its peak by < 8 ulp a cycle
         tail = slice(d.n_cycles - 1, None)
-        w_tail, a_tail = s.peak[tail], s.a[tail]
+        w_tail, a_tail = s.peak_m[tail], s.a_m[tail]
         assert np.all(s.xi[tail] <= _xi_resolution(w_tail, a_tail))
         n_tail = w_tail.size
         assert np.all(np.abs(w_tail - w_tail[-1]) <= 8 * n_tail * np.spacing(w_tail[-1]))
@@ -141,7 +141,7 @@ def test_one_joint_equals_the_single_joint_stepper(mechs, eps, f1, m, ratio, del
     elif d.ended and d.n_cycles < s.n_cycles:
         # the overshoot fell below what the peak W = eps + a can hold (a few ulp of eps):
         # the structure stepper ends there, the single one goes on with a ~ 1e-16 eps
-        assert s.a[d.n_cycles - 1] <= 1e-14 * eps
+        assert s.a_m[d.n_cycles - 1] <= 1e-14 * eps
         s_n = d.n_cycles
     else:
         # two computations of a cycle count: within one cycle (a last cycle may end on
@@ -156,12 +156,12 @@ def test_one_joint_equals_the_single_joint_stepper(mechs, eps, f1, m, ratio, del
     # solves the impact step by a quadratic on the segment, the single one on u = a1/a0:
     # rounding only, accumulated over at most 300 cycles (measured <= 9.3e-13 over 4,000
     # examples: 10x margin)
-    np.testing.assert_allclose(d.peak_m[:n], s.peak, rtol=1e-11)
-    np.testing.assert_allclose(d.a_m[:n], s.a, rtol=1e-9, atol=1e-12 * eps)
+    np.testing.assert_allclose(d.peak_m[:n], s.peak_m, rtol=1e-11)
+    np.testing.assert_allclose(d.a_m[:n], s.a_m, rtol=1e-9, atol=1e-12 * eps)
     # the force law takes the peak W, which holds a only to ulp(W): relative ulp(W)/a
     # (docs/force-law.md); compare where a >= 1e-4 eps (a geometric friction decay
     # takes a far below that in 300 cycles, where both lose the digits differently)
-    a_start = np.concatenate(([peak0 - eps], s.a[:-1]))
+    a_start = np.concatenate(([peak0 - eps], s.a_m[:-1]))
     w_start = a_start + eps
     ok = a_start >= 1e-4 * eps
     # the frequency is a function of a with |d ln f / d ln a| < 1 (Eq. 2 with f0 = 0: the
@@ -176,7 +176,7 @@ def test_one_joint_equals_the_single_joint_stepper(mechs, eps, f1, m, ratio, del
     assert np.all(df[ok] <= f_tol[ok]), (df[ok] / f_tol[ok]).max()
     # the time is the running sum of the periods: within the largest period error so far
     n_ok = int(np.argmin(ok)) if not ok.all() else ok.size
-    dt = np.abs(d.t_s[:n_ok] - s.t[:n_ok]) / s.t[:n_ok]
+    dt = np.abs(d.t_s[:n_ok] - s.t_s[:n_ok]) / s.t_s[:n_ok]
     assert np.all(dt <= np.maximum.accumulate(f_tol[:n_ok])), dt.max()
     # on a cycle that ended the motion the single stepper reports the uncapped impact
     # term, this one the part that reaches the contact point: compare the others
@@ -186,16 +186,15 @@ def test_one_joint_equals_the_single_joint_stepper(mechs, eps, f1, m, ratio, del
         live[-1] = False
     xi_res = _xi_resolution(w_start, a_start)
     _assert_xi_close(d.xi[:n][live], s.xi[live], xi_res[live])
-    for name in ("gravity", "structural"):
-        single_name = "gravity_friction" if name == "gravity" else name
-        if single_name in s.xi_by_mechanism:
+    for name in ("gravity", "structural"):  # the same keys in both results
+        if name in s.xi_mechanism:
             _assert_xi_close(  # identical formulas, rounding only
-                d.xi_mechanism[name][:n][ok], s.xi_by_mechanism[single_name][ok], xi_res[ok]
+                d.xi_mechanism[name][:n][ok], s.xi_mechanism[name][ok], xi_res[ok]
             )
     fr = mechs["friction"]
     if fr is not None:
         _assert_xi_close(  # same formulas vectorised, rounding only
-            d.xi_mechanism["friction"][:n][ok], s.xi_by_mechanism[fr.name][ok], xi_res[ok]
+            d.xi_mechanism["friction"][:n][ok], s.xi_mechanism[fr.name][ok], xi_res[ok]
         )
 
 
@@ -210,7 +209,7 @@ def test_solved_effective_length_uses_the_single_joint_law() -> None:
     d = step_decay(inp, 5e-3, cycles=40)
     s = predict_single_joint(eps, 0.0, f1, k1, peak=5e-3, mechanisms=[fr], n_cycles=40)
     # the same closure evaluates Eq. (21)-(23) in both: rounding only
-    np.testing.assert_allclose(d.peak_m, s.peak, rtol=1e-12)
+    np.testing.assert_allclose(d.peak_m, s.peak_m, rtol=1e-12)
     np.testing.assert_allclose(d.xi, s.xi, rtol=1e-10)
 
 
@@ -451,9 +450,9 @@ def test_paper_configuration_1_fe_equals_the_single_joint_laws(tmp_path, root) -
         assert d.ended == s.ended
     # brief: the whole prediction equals the single-joint one to 1 %; measured 1e-6 with
     # 20 elements (the FE frequency, eps_ref, M0 and P against the Euler-beam values)
-    np.testing.assert_allclose(d.peak_m[:n], s.peak[:n], rtol=1e-2)
+    np.testing.assert_allclose(d.peak_m[:n], s.peak_m[:n], rtol=1e-2)
     np.testing.assert_allclose(d.freq_hz[:n], s.freq_hz[:n], rtol=1e-2)
-    np.testing.assert_allclose(d.t_s[:n], s.t[:n], rtol=1e-2)
+    np.testing.assert_allclose(d.t_s[:n], s.t_s[:n], rtol=1e-2)
     np.testing.assert_allclose(d.xi[:n], s.xi[:n], rtol=1e-2)
 
 
@@ -507,20 +506,20 @@ def test_paper_configuration_2_fe_equals_the_single_joint_laws(tmp_path, delta_s
     if delta_sl > 0:
         paper = predict_single_joint(sp.eps, f_ref, f1, k, **kw)
         m = min(n, paper.n_cycles)
-        assert np.max(np.abs(paper.peak[:m] / d.peak_m[:m] - 1)) > 0.02  # measured 8 %
+        assert np.max(np.abs(paper.peak_m[:m] / d.peak_m[:m] - 1)) > 0.02  # measured 8 %
     assert inp.impact_share.tolist() == [1.0] and inp.joints[0].impact_psi == 1.0
     np.testing.assert_allclose((jm.m_a + jm.m_b) / jm.m_star_contact, 1.0, rtol=2e-2)  # 1.1 %
     # brief's 1 %; measured 1.4e-5 with 20 elements (FE sides vs Euler beams)
-    np.testing.assert_allclose(d.peak_m[: n - 1], s.peak[: n - 1], rtol=1e-2)
+    np.testing.assert_allclose(d.peak_m[: n - 1], s.peak_m[: n - 1], rtol=1e-2)
     np.testing.assert_allclose(d.freq_hz[:n], s.freq_hz, rtol=1e-2)
     if n_d == s.n_cycles:
         # the same last contact cycle: the opening times agree (a cycle apart they
         # would differ by a period, ~4 %)
-        np.testing.assert_allclose(d.switch_t_s[0], s.t[-1], rtol=1e-2)
+        np.testing.assert_allclose(d.switch_t_s[0], s.t_s[-1], rtol=1e-2)
     # the last contact cycle: the single stepper ends it at the clearance (a = 0: its
     # overshoot coordinate cannot go inside); the structure lets that cycle's structural
     # loss take the peak on below eps, by about xi_SL V / F(eps) (measured 1.6 % of eps)
-    assert s.peak[-1] == sp.eps  # set, not computed: the stepper ends with a = 0, eps + 0
+    assert s.peak_m[-1] == sp.eps  # set, not computed: the stepper ends with a = 0, eps + 0
     xi_sl = 1 - (1 - delta_sl) ** 2
     # measured against that contact point, not sp.eps: the stepper snaps a peak within
     # 8 ulp above it onto it (decay.structure), so it is never more than 8 ulp above
@@ -610,7 +609,7 @@ def test_fe_configurations_against_the_single_joint_examples(tmp_path) -> None:
     n = min(d.n_cycles, s.n_cycles)
     assert abs(d.n_cycles - s.n_cycles) <= 1  # two computations of a count: within one
     # brief's 1 %; measured 3.7e-8 (40 elements against the Euler-beam mode)
-    np.testing.assert_allclose(d.peak_m[:n], s.a[:n] + case.peak_offset, rtol=1e-2)
+    np.testing.assert_allclose(d.peak_m[:n], s.a_m[:n] + case.peak_offset, rtol=1e-2)
     np.testing.assert_allclose(d.freq_hz[:n], s.freq_hz[:n], rtol=1e-2)
     # configuration 2, impact only: the example reads the reference as the tips' mass
     # centre (peak = a, f0 = f1), the FE model as the pin node (peak = a + eps, f0 of the
@@ -627,8 +626,8 @@ def test_fe_configurations_against_the_single_joint_examples(tmp_path) -> None:
     ww = np.concatenate(([d.peak0], d.peak_m))
     live = ww > 1.5 * case.clearance
     slope_fe = np.polyfit(tw[live], ww[live], 1)[0]
-    ta = np.concatenate(([0.0], s.t))[:-1]
-    aa = np.concatenate(([s.a0], s.a))[:-1]
+    ta = np.concatenate(([0.0], s.t_s))[:-1]
+    aa = np.concatenate(([s.a0], s.a_m))[:-1]
     slope_single = np.polyfit(ta, aa, 1)[0]
     np.testing.assert_allclose(slope_fe, slope_single, rtol=1e-2)  # brief's 1 %; measured 8e-8
 

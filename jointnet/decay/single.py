@@ -32,6 +32,7 @@ from types import MappingProxyType
 
 import numpy as np
 
+from jointnet._deprecated import renamed
 from jointnet.errors import InputError
 from jointnet.laws.friction import Reaction, _effective_length_scalar, printed_reaction
 from jointnet.laws.impact import (
@@ -278,7 +279,7 @@ class GravityFriction:
     g: float
     d: float
     theta0: float
-    name: str = "gravity_friction"
+    name: str = "gravity"
 
     def __post_init__(self) -> None:
         for item in ("mu", "m", "g", "d", "theta0"):
@@ -366,8 +367,11 @@ Mechanism = ConstrictedFriction | SmallClearanceFriction | GravityFriction | Imp
 class SingleJointDecay:
     """Result of :func:`predict_single_joint`: arrays with one entry per cycle.
 
-    Entry ``i`` describes cycle ``i + 1``: it starts at amplitude ``a[i-1]``
-    (``a0`` for the first) and ends at ``a[i]``.
+    Entry ``i`` describes cycle ``i + 1``: it starts at amplitude ``a_m[i-1]``
+    (``a0`` for the first) and ends at ``a_m[i]``. The names are the glossary's, as in
+    :class:`jointnet.decay.structure.Decay` and the CSV columns; the old ones (``t``,
+    ``peak``, ``a``, ``xi_by_mechanism``, ``delta_paper``, ``delta_exact``) still read,
+    with a ``DeprecationWarning``, for one release.
 
     Attributes
     ----------
@@ -377,11 +381,11 @@ class SingleJointDecay:
         Initial overshoot and peak displacement (m), ``peak0 = a0 + eps``.
     cycle : ndarray, shape (n_cycles,)
         Cycle numbers 1..n_cycles.
-    t : ndarray, shape (n_cycles,)
+    t_s : ndarray, shape (n_cycles,)
         Time at the end of each cycle (s), ``t^i = t^{i-1} + 1/f^i``.
-    peak : ndarray, shape (n_cycles,)
+    peak_m : ndarray, shape (n_cycles,)
         Peak displacement at the end of each cycle (m), ``a + eps``.
-    a : ndarray, shape (n_cycles,)
+    a_m : ndarray, shape (n_cycles,)
         Overshoot beyond the clearance at the end of each cycle (m).
     freq_hz : ndarray, shape (n_cycles,)
         Frequency of each cycle (Hz), Eq. (2) at the cycle's starting amplitude (times
@@ -389,12 +393,13 @@ class SingleJointDecay:
     xi : ndarray, shape (n_cycles,)
         Total loss factor of each cycle (-); >= 1 only on a last cycle that ended the
         motion.
-    xi_by_mechanism : Mapping[str, ndarray]
-        Loss factor of each mechanism, shape (n_cycles,) each; they sum to ``xi``.
-        ``"structural"`` holds ``xi_SL``.
-    delta_paper, delta_exact : ndarray, shape (n_cycles,)
-        Decrement ``1 - a^i/a^{i-1}`` and ``ln(a^{i-1}/a^i)`` (Eq. 36); on a cycle that
-        ended the motion they are 1 and ``inf``.
+    xi_mechanism : Mapping[str, ndarray]
+        Loss factor of each mechanism (by its ``name``), shape (n_cycles,) each; they
+        sum to ``xi``. ``"structural"`` holds ``xi_SL``.
+    delta_a_paper, delta_a_exact : ndarray, shape (n_cycles,)
+        Decrement of the overshoot ``a``, ``1 - a^i/a^{i-1}`` and ``ln(a^{i-1}/a^i)``
+        (Eq. 36); on a cycle that ended the motion they are 1 and ``inf``. (The
+        structure's ``delta_paper, delta_exact`` are those of the peak.)
     n_cycles : int
         Number of cycles computed.
     ended : bool
@@ -408,17 +413,25 @@ class SingleJointDecay:
     a0: float
     peak0: float
     cycle: np.ndarray
-    t: np.ndarray
-    peak: np.ndarray
-    a: np.ndarray
+    t_s: np.ndarray
+    peak_m: np.ndarray
+    a_m: np.ndarray
     freq_hz: np.ndarray
     xi: np.ndarray
-    xi_by_mechanism: Mapping[str, np.ndarray] = field(repr=False)
-    delta_paper: np.ndarray
-    delta_exact: np.ndarray
+    xi_mechanism: Mapping[str, np.ndarray] = field(repr=False)
+    delta_a_paper: np.ndarray
+    delta_a_exact: np.ndarray
     n_cycles: int
     ended: bool
     stop_reason: str
+
+    # the names before the glossary's, for one release
+    t = renamed("t_s")
+    peak = renamed("peak_m")
+    a = renamed("a_m")
+    xi_by_mechanism = renamed("xi_mechanism")
+    delta_paper = renamed("delta_a_paper")
+    delta_exact = renamed("delta_a_exact")
 
 
 def _next_ratio(x: float, s: float, xi_m: float) -> float:
@@ -562,7 +575,7 @@ def predict_single_joint(
     (1, True)
     >>> d = predict_single_joint(1e-3, 10.0, 10.0, 1000.0, a0=1e-2, n_cycles=100,
     ...                          mechanisms=[Impact(1.0, 10.0, 15.0, 0.0)])
-    >>> d.n_cycles, round(float(d.a[0]), 9)
+    >>> d.n_cycles, round(float(d.a_m[0]), 9)
     (9, 0.008867417)
     """
     eps = _num(clearance, "clearance")
@@ -722,14 +735,14 @@ def predict_single_joint(
         a0=amp0,
         peak0=amp0 + eps,
         cycle=frozen_array(np.arange(1, len(a_l) + 1), dtype=int),
-        t=frozen_array(t_l),
-        peak=frozen_array(a_arr + eps),
-        a=a_arr,
+        t_s=frozen_array(t_l),
+        peak_m=frozen_array(a_arr + eps),
+        a_m=a_arr,
         freq_hz=frozen_array(f_l),
         xi=frozen_array(xi_l),
-        xi_by_mechanism=MappingProxyType(by_mech),
-        delta_paper=frozen_array(dp_l),
-        delta_exact=frozen_array(de_l),
+        xi_mechanism=MappingProxyType(by_mech),
+        delta_a_paper=frozen_array(dp_l),
+        delta_a_exact=frozen_array(de_l),
         n_cycles=len(a_l),
         ended=ended,
         stop_reason=stop_reason,
@@ -772,14 +785,14 @@ def decay_time(decay: SingleJointDecay, fraction: float, *, quantity: str = "pea
     if phi > 1.0:
         raise InputError(f"must lie in (0, 1], got {phi!r}", item="fraction")
     if quantity == "peak":
-        y0, y = decay.peak0, decay.peak
+        y0, y = decay.peak0, decay.peak_m
     elif quantity == "a":
-        y0, y = decay.a0, decay.a
+        y0, y = decay.a0, decay.a_m
     else:
         raise InputError(f'must be "peak" or "a", got {quantity!r}', item="quantity")
     target = phi * y0
     ys = np.concatenate(([y0], y))
-    ts = np.concatenate(([0.0], decay.t))
+    ts = np.concatenate(([0.0], decay.t_s))
     hit = np.nonzero(ys <= target)[0]
     if hit.size == 0:
         return math.nan
