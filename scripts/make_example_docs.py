@@ -88,7 +88,7 @@ def _print_config1(r1: dict) -> None:
     for case, s in r1.items():
         print(
             f"| {case} | {s['n_cycles']} | {s['stop_reason']} | {s['freq_first_hz']:.4g} | "
-            f"{s['freq_last_hz']:.4g} | {_g(s['time_to_50pct_s'])} | {_g(s['time_to_10pct_s'])} | "
+            f"{s['freq_last_hz']:.4g} | {_g(s['t50_s'])} | {_g(s['t10_s'])} | "
             f"{s['reference']['max_freq_error']:.1e} |"
         )
 

@@ -23,8 +23,8 @@ COLUMNS_CONFIG2 = [
     "xi",
     "xi_impact",
     "xi_structural",
-    "log_decrement_paper",
-    "log_decrement_exact",
+    "delta_a_paper",
+    "delta_a_exact",
 ]
 
 
@@ -72,7 +72,7 @@ def test_json_output_is_consistent(tmp_path: Path, capsys) -> None:
     # the time to 50 % lies between the cycle ends that bracket half the initial peak
     p = np.array(cyc["peak_m"])
     k = int(np.argmax(p <= 0.5 * doc["inputs"]["peak0_m"]))
-    assert cyc["t_s"][k - 1] <= doc["time_to_50pct_s"] <= cyc["t_s"][k]
+    assert cyc["t_s"][k - 1] <= doc["t50_s"] <= cyc["t_s"][k]
 
 
 def test_impact_only_slope_is_c(tmp_path: Path, capsys) -> None:

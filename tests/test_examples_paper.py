@@ -108,7 +108,7 @@ def test_constricted_first_cycle_matches_eq23() -> None:
     # xi = 4 E_FL / (k a^2 / 2) from the public Eq. (23); the decay's float kernel
     # should agree to rounding
     np.testing.assert_allclose(
-        d.xi_by_mechanism["friction"][0], 8 * e_fl / (mode.k_star * a * a), rtol=1e-10
+        d.xi_mechanism["friction"][0], 8 * e_fl / (mode.k_star * a * a), rtol=1e-10
     )
 
 

@@ -14,7 +14,7 @@ Two ways to give the joint:
 Writes into ``-o DIR`` (default ``out/<name>``), all atomically:
 
 - ``decay.csv``: per cycle ``cycle, t_s, peak_m, a_m, freq_hz, xi, xi_<mechanism>...,
-  log_decrement_paper, log_decrement_exact``;
+  delta_a_paper, delta_a_exact`` (the decrement of the overshoot ``a``, Eq. 36);
 - ``summary.json``: the inputs, the readings used, times to decay to 50 % and 10 % of
   the initial peak, first and last frequency (and, with ``--reference``, the agreement
   with the time-domain reference);
@@ -264,7 +264,7 @@ def compute(case: Any, *, reference: bool = False) -> Run:
     t_ref = 0.0
     if reference:
         t1 = time.perf_counter()
-        ref = reference_curves(case, float(decay.t[-1]), decay=decay)
+        ref = reference_curves(case, float(decay.t_s[-1]), decay=decay)
         t_ref = time.perf_counter() - t1
         refs = (ref,)
         comparison = compare_curves(pred, ref, down_to=0.1)
@@ -318,12 +318,12 @@ def summary(run: Run) -> dict[str, Any]:
         "n_cycles": d.n_cycles,
         "stop_reason": d.stop_reason,
         "ended": d.ended,
-        "t_end_s": float(d.t[-1]),
-        "time_to_50pct_s": _time_to(run, 0.5),
-        "time_to_10pct_s": _time_to(run, 0.1),
+        "t_end_s": float(d.t_s[-1]),
+        "t50_s": _time_to(run, 0.5),
+        "t10_s": _time_to(run, 0.1),
         "freq_first_hz": float(d.freq_hz[0]),
         "freq_last_hz": float(d.freq_hz[-1]),
-        "peak_last_m": float(d.a[-1] + c.peak_offset),
+        "peak_end_m": float(d.a_m[-1] + c.peak_offset),
         "prediction_s": run.elapsed_s,
     }
     if run.comparison is not None:
@@ -342,16 +342,16 @@ def columns(run: Run) -> dict[str, np.ndarray]:
     d, c = run.decay, run.case
     cols: dict[str, np.ndarray] = {
         "cycle": np.asarray(d.cycle),
-        "t_s": np.asarray(d.t),
-        "peak_m": np.asarray(d.a) + c.peak_offset,
-        "a_m": np.asarray(d.a),
+        "t_s": np.asarray(d.t_s),
+        "peak_m": np.asarray(d.a_m) + c.peak_offset,
+        "a_m": np.asarray(d.a_m),
         "freq_hz": np.asarray(d.freq_hz),
         "xi": np.asarray(d.xi),
     }
-    for name, v in d.xi_by_mechanism.items():
+    for name, v in d.xi_mechanism.items():
         cols[f"xi_{name}"] = np.asarray(v)
-    cols["log_decrement_paper"] = np.asarray(d.delta_paper)
-    cols["log_decrement_exact"] = np.asarray(d.delta_exact)
+    cols["delta_a_paper"] = np.asarray(d.delta_a_paper)
+    cols["delta_a_exact"] = np.asarray(d.delta_a_exact)
     return cols
 
 
@@ -384,7 +384,7 @@ def write_outputs(run: Run, out: Path, *, plot: bool = True) -> dict[str, Path]:
                 run.pred,
                 run.refs,
                 extra=run.extra,
-                xi_by_mechanism=run.decay.xi_by_mechanism,
+                xi_mechanism=run.decay.xi_mechanism,
                 xi=run.decay.xi,
                 title=run.case.title,
             )
@@ -428,13 +428,13 @@ def run(args: argparse.Namespace) -> int:
     print(f"{case.title}")
     print(
         f"  {s['n_cycles']} cycles ({s['stop_reason']}), peak {case.peak0 * 1e3:.4g} mm -> "
-        f"{s['peak_last_m'] * 1e3:.4g} mm in {s['t_end_s']:.4g} s"
+        f"{s['peak_end_m'] * 1e3:.4g} mm in {s['t_end_s']:.4g} s"
     )
 
     def when(x: float) -> str:
         return "not reached" if not math.isfinite(x) else f"{x:.4g} s"
 
-    print(f"  time to 50 %: {when(s['time_to_50pct_s'])}, to 10 %: {when(s['time_to_10pct_s'])}")
+    print(f"  time to 50 %: {when(s['t50_s'])}, to 10 %: {when(s['t10_s'])}")
     print(f"  frequency: first {s['freq_first_hz']:.5g} Hz, last {s['freq_last_hz']:.5g} Hz")
     if "reference" in s:
         r = s["reference"]

@@ -650,8 +650,8 @@ def config1_case(cfg: Config1) -> SingleJointCase:
         "joint_l_m": cfg.l,
         "d_m": cfg.d,
         "gravity_m_s2": cfg.gravity,
-        "m_star_kg": mode.m_star,
-        "k_star_N_m": mode.k_star,
+        "m_star": mode.m_star,
+        "k_star": mode.k_star,
         "moment_per_amplitude_Nm_m": mode.moment_per_tip,
         "force_per_amplitude_N_m": mode.shear_per_tip,
     }
@@ -945,24 +945,24 @@ def prediction_curves(
     ``2 pi`` per predicted cycle, the peak interpolated linearly between cycle ends; it
     shows the envelope and the phase the prediction implies, not the waveform.
     """
-    peak = np.concatenate(([case.peak0], np.asarray(decay.a) + case.peak_offset))
-    t_peak = np.concatenate(([0.0], np.asarray(decay.t)))
+    peak = np.concatenate(([case.peak0], np.asarray(decay.a_m) + case.peak_offset))
+    t_peak = np.concatenate(([0.0], np.asarray(decay.t_s)))
     n = decay.n_cycles
     per_cycle = 48
     s = np.linspace(0.0, float(n), n * per_cycle + 1)
     t_imp = np.interp(s, np.arange(n + 1), t_peak)
     env = np.interp(s, np.arange(n + 1), peak)
     x = env * np.cos(2.0 * np.pi * s)
-    ok = np.isfinite(decay.delta_exact)
+    ok = np.isfinite(decay.delta_a_exact)
     return DecayCurves(
         label=label,
         t_peak=frozen_array(t_peak),
         peak=frozen_array(peak),
-        t_freq=frozen_array(decay.t),
+        t_freq=frozen_array(decay.t_s),
         freq_hz=frozen_array(decay.freq_hz),
         peak_at_freq=frozen_array(peak[:-1]),
         delta_peak=frozen_array(peak[:-1][ok]),
-        delta=frozen_array(np.asarray(decay.delta_exact)[ok]),
+        delta=frozen_array(np.asarray(decay.delta_a_exact)[ok]),
         t=frozen_array(t_imp),
         x=frozen_array(x),
     )
@@ -1032,7 +1032,7 @@ def reference_curves(
             raise InputError("the bilinear reference needs the prediction", item="decay")
         osc = replace(case.reference_system, damping_ratio=0.0)
         assert isinstance(osc, BilinearOscillator)
-        starts = np.concatenate(([case.a0], np.asarray(decay.a)[:-1]))
+        starts = np.concatenate(([case.a0], np.asarray(decay.a_m)[:-1]))
         pick = np.unique(
             np.linspace(0, decay.n_cycles - 1, min(max_cycles, decay.n_cycles)).astype(int)
         )
@@ -1047,13 +1047,13 @@ def reference_curves(
             if pk.t.size == 0:  # pragma: no cover - the span holds one full period
                 raise RuntimeError("no peak in the bilinear reference run")
             freq[j] = 1.0 / float(pk.t[0])
-        peak_pred = np.concatenate(([case.peak0], np.asarray(decay.a) + case.peak_offset))
-        t_pred = np.concatenate(([0.0], np.asarray(decay.t)))
+        peak_pred = np.concatenate(([case.peak0], np.asarray(decay.a_m) + case.peak_offset))
+        t_pred = np.concatenate(([0.0], np.asarray(decay.t_s)))
         return DecayCurves(
             label="bilinear Eq. (1) at the predicted amplitudes",
             t_peak=frozen_array(t_pred),
             peak=frozen_array(peak_pred),
-            t_freq=frozen_array(np.asarray(decay.t)[pick]),
+            t_freq=frozen_array(np.asarray(decay.t_s)[pick]),
             freq_hz=frozen_array(freq),
             peak_at_freq=frozen_array(peak_pred[pick]),
             delta_peak=frozen_array([]),
