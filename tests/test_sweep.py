@@ -143,7 +143,7 @@ def test_cli_sweep_and_model_table(mast, tmp_path):
     model = Path(path).with_name("swept.toml")
     model.write_text(text)
     out = tmp_path / "o"
-    assert main(["sweep", str(model), "-o", str(out), "--csv", "--no-plots", "--no-progress"]) == 0
+    assert main(["sweep", str(model), "-o", str(out), "--csv", "--no-plot", "--no-progress"]) == 0
     assert (out / "samples.csv").is_file() and (out / "joints.csv").is_file()
     summ = json.loads((out / "summary.json").read_text())
     assert summ["n"] == 8 and summ["sampler"] == "lhs"

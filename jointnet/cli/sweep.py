@@ -14,6 +14,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from jointnet._deprecated import RenamedFlag
 from jointnet.errors import InputError
 
 HELP = "tolerance / mode-switch study: sample joint, analysis and geometry parameters"
@@ -38,7 +39,10 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     h.add_argument("--workers", type=int, default=None, help="Dask LocalCluster with N workers")
     h.add_argument("--scheduler", default=None, help="Dask scheduler address (tcp://host:8786)")
     parser.add_argument("--csv", action="store_true", help="write CSV instead of Parquet")
-    parser.add_argument("--no-plots", action="store_true")
+    parser.add_argument("--no-plot", action="store_true", help="skip the PNG plots")
+    parser.add_argument(  # the old spelling, for one release
+        "--no-plots", dest="no_plot", action=RenamedFlag, new="--no-plot", help=argparse.SUPPRESS
+    )
     parser.add_argument("--no-progress", action="store_true")
 
 
@@ -102,7 +106,7 @@ def run(args: argparse.Namespace) -> int:
         if cluster is not None:
             cluster.close()
     files = write_tables(out, res, csv=args.csv)
-    if not args.no_plots:
+    if not args.no_plot:
         files += write_plots(out, res)
     if args.json:
         emit_json({**res.summary, "files": [str(p) for p in files]})
