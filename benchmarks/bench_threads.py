@@ -97,7 +97,7 @@ def run_case(case: dict, variant: str) -> float:
     env = env_for(variant)
     if case["kind"] == "cli":
         with tempfile.TemporaryDirectory() as out:
-            cmd = [sys.executable, "-m", "jointnet", "run", case["model"], "-o", out, "--no-plots"]
+            cmd = [sys.executable, "-m", "jointnet", "run", case["model"], "-o", out, "--no-plot"]
             t0 = time.perf_counter()
             res = subprocess.run(cmd, env=env, cwd=ROOT, capture_output=True, text=True)
             if res.returncode:

@@ -47,7 +47,7 @@ def add(after: str, lines: str) -> Callable[[str], str]:
 
 
 CHECK = ("check", "{model}")
-RUN = ("run", "{model}", "-o", "{out}", "--no-plots", "--cycles", "3")
+RUN = ("run", "{model}", "-o", "{out}", "--no-plot", "--cycles", "3")
 MAT = 'E = 71000000000.0'
 AN = "[analysis]"
 
@@ -115,7 +115,7 @@ CASES: list[Case] = [
     Case("unit-mm-on-metres", CHECK, 0, "is mesh.length_unit right", sub('length_unit = "m"', 'length_unit = "mm"')),
     # gravity on a mechanism, the reference DOF that does not move
     Case("mechanism-gravity", RUN, 2, "is a mechanism", lambda t: add(AN, "gravity = [0.0, -9.81, 0.0]")(sub('nodes = "ends"', "nodes = [1]")(t))),
-    Case("mode-ref-still", ("run", "{model}", "-o", "{out}", "--no-plots", "--mode", "4"), 2, "does not move in mode 4"),
+    Case("mode-ref-still", ("run", "{model}", "-o", "{out}", "--no-plot", "--mode", "4"), 2, "does not move in mode 4"),
     # the command line
     Case("no-such-model", ("check", "{tmp}/nothing.toml"), 2, "not found"),
     Case("model-is-folder", ("check", "{tmp}"), 2, "error"),
@@ -124,14 +124,14 @@ CASES: list[Case] = [
     Case("run-amplitude-zero", ("run", "{model}", "-o", "{out}", "--amplitude", "0"), 2, "--amplitude"),
     Case("run-amplitude-nan", ("run", "{model}", "-o", "{out}", "--amplitude", "nan"), 2, "--amplitude"),
     Case("run-mode-zero", ("run", "{model}", "-o", "{out}", "--mode", "0"), 2, "--mode"),
-    Case("run-mode-too-high", ("run", "{model}", "-o", "{out}", "--mode", "500", "--no-plots"), 2, "mode"),
+    Case("run-mode-too-high", ("run", "{model}", "-o", "{out}", "--mode", "500", "--no-plot"), 2, "mode"),
     Case("run-top-negative", ("run", "{model}", "-o", "{out}", "--top", "-1"), 2, "--top"),
     Case("run-bad-int", ("run", "{model}", "--cycles", "many"), 2, "invalid int"),
     Case("run-unknown-option", ("run", "{model}", "--colour"), 2, "unrecognized"),
     Case("run-example-and-model", ("run", "{model}", "--example", "mast"), 2, "one of them"),
     Case("out-is-file", ("run", "{model}", "-o", "{model}"), 2, "not a folder"),
     Case("out-under-file", ("run", "{model}", "-o", "{model}/sub"), 2, "is a file"),
-    Case("out-earlier-run", ("run", "{model}", "-o", "{tmp}/model", "--no-plots"), 2, "--force"),
+    Case("out-earlier-run", ("run", "{model}", "-o", "{tmp}/model", "--no-plot"), 2, "--force"),
     Case("simulate-n-modes-zero", ("simulate", "{model}", "-o", "{out}", "--n-modes", "0"), 2, "--n-modes"),
     Case("simulate-t-end-neg", ("simulate", "{model}", "-o", "{out}", "--t-end", "-1"), 2, "--t-end"),
     Case("simulate-mode-ref-still", ("simulate", "{model}", "-o", "{out}", "--mode", "4"), 2, "does not move in mode 4"),
@@ -241,7 +241,7 @@ def test_json_carries_the_warnings(example: Path, tmp_path: Path, capsys) -> Non
 
 def test_force_replaces_the_earlier_run(example: Path, tmp_path: Path, capsys) -> None:
     out = tmp_path / "run"
-    argv = ["run", str(example), "-o", str(out), "--no-plots", "--cycles", "3"]
+    argv = ["run", str(example), "-o", str(out), "--no-plot", "--cycles", "3"]
     assert main(argv) == 0
     stale = out / "decay.csv"
     assert stale.is_file() and (out / "manifest.json").is_file()
@@ -264,7 +264,7 @@ def test_amplitude_on_the_command_line_is_in_the_model_length_unit(
 
     from jointnet.cli import main as cli
 
-    assert cli(["run", str(example), "-o", str(tmp_path / "m"), "--no-plots", "--cycles", "2",
+    assert cli(["run", str(example), "-o", str(tmp_path / "m"), "--no-plot", "--cycles", "2",
                 "--amplitude", "0.02", "--json"]) == 0  # fmt: skip
     peak_m = json.loads(capsys.readouterr().out)["modes"][0]["peak0_m"]
     mm = tmp_path / "mm"
@@ -281,7 +281,7 @@ def test_amplitude_on_the_command_line_is_in_the_model_length_unit(
                    ("pin_diameter", 0.006), ("amplitude", 0.02), ("amplitude_floor", 0.0004)):
         text = text.replace(f"{key} = {v}\n", f"{key} = {v * 1e3:g}\n")  # fmt: skip
     (mm / example.name).write_text(text)
-    assert cli(["run", str(mm / example.name), "-o", str(tmp_path / "mmo"), "--no-plots",
+    assert cli(["run", str(mm / example.name), "-o", str(tmp_path / "mmo"), "--no-plot",
                 "--cycles", "2", "--amplitude", "20", "--json"]) == 0  # fmt: skip
     peak_mm = json.loads(capsys.readouterr().out)["modes"][0]["peak0_m"]
     # 20 (mm) on the mm model is 0.02 m on the metre model: the same start peak, SI inside

@@ -37,7 +37,7 @@ def test_writes_csv_json_vtu_png(mast, tmp_path, capsys):
     with open(out / "modes.csv", newline="") as fh:
         rows = list(csv.DictReader(fh))
     assert [int(r["mode"]) for r in rows] == [1, 2, 3, 4]
-    assert set(rows[0]) >= {"freq_hz", "modal_mass_kg", "modal_stiffness_N_per_m", "kind"}
+    assert set(rows[0]) >= {"freq_hz", "modal_mass", "modal_stiffness", "kind"}
     # CSV carries 10 significant digits.
     np.testing.assert_allclose([float(r["freq_hz"]) for r in rows], ref.freq_hz, rtol=1e-9)
     assert [r["kind"] for r in rows] == list(ref.kind)

@@ -55,7 +55,7 @@ def test_run_tables_agree_with_the_library(config2_run) -> None:
     ts = np.concatenate(([0.0], t))
     k = int(np.argmax(ys <= 0.5 * d.peak0))
     t50 = ts[k - 1] + (ts[k] - ts[k - 1]) * (ys[k - 1] - 0.5 * d.peak0) / (ys[k - 1] - ys[k])
-    np.testing.assert_allclose(m["t_50_s"], t50, rtol=1e-12)  # same interpolation
+    np.testing.assert_allclose(m["t50_s"], t50, rtol=1e-12)  # same interpolation
     joints = _read_csv(out / "joints.csv")
     assert [j["joint"] for j in joints] == list(d.joint_names)
     assert joints[0]["kind"] == "clearance"
@@ -75,12 +75,12 @@ def test_run_json_prints_summary_and_per_cycle_arrays(tmp_path, capsys) -> None:
     out = tmp_path / "c1"
     code = main(
         ["run", "--example", "paper-config1-small-clearance", "-o", str(out), "--json",
-         "--no-plots"]
+         "--no-plot"]
     )  # fmt: skip
     assert code == 0
     data = json.loads(capsys.readouterr().out)
     cyc = data["cycles"][0]
-    for key in ("t_s", "peak_m", "freq_hz", "log_decrement", "xi", "xi_joint", "contact"):
+    for key in ("t_s", "peak_m", "freq_hz", "delta_exact", "xi", "xi_joint", "contact"):
         assert key in cyc, key
     n = len(cyc["t_s"])
     assert np.shape(cyc["xi_joint"]) == (n, 1) and np.shape(cyc["contact"]) == (n, 1)
@@ -95,7 +95,7 @@ def test_run_json_prints_summary_and_per_cycle_arrays(tmp_path, capsys) -> None:
 def test_run_text_summary(config2_run, capsys, tmp_path) -> None:
     code = main(
         ["run", str(config2_run / "model" / "paper-config2.toml"), "-o", str(tmp_path / "o"),
-         "--no-plots", "--cycles", "50"]
+         "--no-plot", "--cycles", "50"]
     )  # fmt: skip
     assert code == 0
     text = capsys.readouterr().out
@@ -117,3 +117,14 @@ def test_run_bad_input_exits_2(argv, item, tmp_path, capsys) -> None:
     code = main([*argv, "-o", str(tmp_path / "x")])
     assert code == 2
     assert item in capsys.readouterr().err
+
+
+def test_run_old_no_plots_flag_still_works_with_a_warning_line(tmp_path, capsys) -> None:
+    # --no-plots was renamed --no-plot (the name of every other command); one release
+    out = tmp_path / "old"
+    argv = ["run", "--example", "paper-config1-small-clearance", "-o", str(out), "--cycles", "5",
+            "--no-plots"]  # fmt: skip
+    assert main(argv) == 0
+    err = capsys.readouterr().err
+    assert "warning: --no-plots is deprecated: use --no-plot" in err
+    assert not list(out.glob("*.png"))

@@ -2,7 +2,7 @@
 
 Writes into DIR (all atomically):
 
-- ``modes.csv``: mode, freq_hz, modal_mass_kg, modal_stiffness_N_per_m, kind,
+- ``modes.csv``: mode, freq_hz, modal_mass, modal_stiffness, kind,
   normalisation (units are kg m^2 and N m/rad for a rotation reference; a
   mass-normalised mode has modal mass 1);
 - ``modes.json``: the same and the zero-frequency modes named, the reference, the shift;
@@ -135,7 +135,7 @@ def csv_text(modes: Any) -> str:
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(
-        ["mode", "freq_hz", "modal_mass_kg", "modal_stiffness_N_per_m", "kind", "normalisation"]
+        ["mode", "freq_hz", "modal_mass", "modal_stiffness", "kind", "normalisation"]
     )
     for i in range(modes.n_modes):
         w.writerow(

@@ -29,6 +29,7 @@ from typing import Any
 
 import numpy as np
 
+from jointnet._deprecated import RenamedFlag
 from jointnet.errors import InputError
 
 HELP = "predict the free decay, frequency history and joint mode switches of a structure"
@@ -73,7 +74,10 @@ def add_args(parser: argparse.ArgumentParser) -> None:
         action="store_true",
         help="full eigen re-solves instead of the Ritz reduction (slow)",
     )
-    parser.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    parser.add_argument("--no-plot", action="store_true", help="skip the PNG plots")
+    parser.add_argument(  # the old spelling, for one release
+        "--no-plots", dest="no_plot", action=RenamedFlag, new="--no-plot", help=argparse.SUPPRESS
+    )
     parser.add_argument(
         "--progress", action="store_true", help="progress bars even when stderr is not a terminal"
     )
@@ -123,7 +127,7 @@ def options(args: argparse.Namespace) -> Options:
         cycles=args.cycles,
         top=args.top,
         exact=args.exact,
-        plots=not args.no_plots,
+        plots=not args.no_plot,
     )
 
 
@@ -246,8 +250,8 @@ def text(summ: dict[str, Any], files: list[Path]) -> str:
             f"end peak {_length(m['peak_end_m'], unit)} at {m['t_end_s']:.4g} s",
             f"  frequency: first cycle {m['freq_first_hz']:.4g} Hz, "
             f"last {m['freq_last_hz']:.4g} Hz",
-            f"  time to 50 % of the start peak: {_time(m['t_50_s'])}, "
-            f"to 10 %: {_time(m['t_10_s'])}",
+            f"  time to 50 % of the start peak: {_time(m['t50_s'])}, "
+            f"to 10 %: {_time(m['t10_s'])}",
             f"  {m['joints_switched']} joints stopped making contact"
             + (
                 "; with every joint floating the structure is a mechanism (0 Hz): the "

@@ -159,7 +159,7 @@ def summary(history: Any, model_path: Path) -> dict[str, Any]:
         "f_contact_hz": h.f_contact_hz,
         "w_centre_m": h.w_centre,
         "peak0_m": float(h.peak_w[0]),
-        "final_peak_m": float(h.peak_w[-1]),
+        "peak_end_m": float(h.peak_w[-1]),
         "joints": [
             {
                 "name": name,

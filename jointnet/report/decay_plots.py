@@ -16,12 +16,14 @@ times in s, frequencies in Hz.
 from __future__ import annotations
 
 import os
+import warnings
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from jointnet._deprecated import RenamedWarning
 from jointnet.report._figure import new_figure, save_tight
 
 __all__ = ["plot_log_decrement", "plot_frequency", "plot_envelope", "plot_decay"]
@@ -40,6 +42,19 @@ def _figure(title: str) -> tuple[Any, Any]:
     return fig, ax
 
 
+def _renamed_keyword(new: Any, old: Any) -> Any:
+    """``xi_mechanism``, or the deprecated ``xi_by_mechanism`` when only it is given."""
+    if old is None:
+        return new
+    warnings.warn(
+        "xi_by_mechanism= is deprecated: use xi_mechanism= (the old keyword goes in the "
+        "next release)",
+        RenamedWarning,
+        stacklevel=3,
+    )
+    return old if new is None else new
+
+
 def _save(fig: Any, path: str | os.PathLike[str]) -> Path:
     return save_tight(fig, path, dpi=100)
 
@@ -49,10 +64,11 @@ def plot_log_decrement(
     pred: Any,
     refs: Sequence[Any] = (),
     *,
-    xi_by_mechanism: Mapping[str, np.ndarray] | None = None,
+    xi_mechanism: Mapping[str, np.ndarray] | None = None,
     xi: np.ndarray | None = None,
     extra: Sequence[Any] = (),
     title: str = "",
+    xi_by_mechanism: Mapping[str, np.ndarray] | None = None,
 ) -> Path:
     """Log decrement ``ln(a0/a1)`` per cycle against the peak at the cycle's start.
 
@@ -64,25 +80,28 @@ def plot_log_decrement(
         The prediction (``delta_peak`` m, ``delta`` -).
     refs : sequence of DecayCurves
         References drawn as markers.
-    xi_by_mechanism, xi : mapping of str to ndarray, ndarray, optional
+    xi_mechanism, xi : mapping of str to ndarray, ndarray, optional
         Per-cycle loss factors of the prediction (shape (n_cycles,) each); when given,
         the decrement is split in proportion ``xi_m / xi`` (dashed lines).
     extra : sequence of DecayCurves
         Further predictions (e.g. with other constants), dash-dotted.
     title : str
+    xi_by_mechanism : mapping, optional
+        The old name of ``xi_mechanism`` (deprecated, for one release).
 
     Returns
     -------
     Path
     """
+    xi_mechanism = _renamed_keyword(xi_mechanism, xi_by_mechanism)
     fig, ax = _figure(title or "logarithmic decrement")
     x = np.asarray(pred.delta_peak) * 1e3
     d = np.asarray(pred.delta)
     ax.plot(x, d, "-", color="C0", lw=1.6, label=f"{pred.label}: total")
-    if xi_by_mechanism is not None and xi is not None and d.size:
+    if xi_mechanism is not None and xi is not None and d.size:
         xi_ = np.asarray(xi)[: d.size]
         with np.errstate(divide="ignore", invalid="ignore"):
-            for k, (name, v) in enumerate(xi_by_mechanism.items()):
+            for k, (name, v) in enumerate(xi_mechanism.items()):
                 share = np.where(xi_ > 0, np.asarray(v)[: d.size] / xi_, 0.0)
                 if np.any(share > 0):
                     ax.plot(x, d * share, "--", lw=1.0, color=f"C{k + 1}", label=name)
@@ -224,9 +243,10 @@ def plot_decay(
     refs: Sequence[Any] = (),
     *,
     extra: Sequence[Any] = (),
-    xi_by_mechanism: Mapping[str, np.ndarray] | None = None,
+    xi_mechanism: Mapping[str, np.ndarray] | None = None,
     xi: np.ndarray | None = None,
     title: str = "",
+    xi_by_mechanism: Mapping[str, np.ndarray] | None = None,
 ) -> dict[str, Path]:
     """All three figures into ``directory``: log_decrement.png, frequency.png, envelope.png.
 
@@ -235,13 +255,14 @@ def plot_decay(
     dict of str to Path
         ``{"log_decrement": ..., "frequency": ..., "envelope": ...}``.
     """
+    xi_mechanism = _renamed_keyword(xi_mechanism, xi_by_mechanism)
     d = Path(directory)
     return {
         "log_decrement": plot_log_decrement(
             d / "log_decrement.png",
             pred,
             refs,
-            xi_by_mechanism=xi_by_mechanism,
+            xi_mechanism=xi_mechanism,
             xi=xi,
             extra=extra,
             title=f"{title}: log decrement" if title else "",
