@@ -132,13 +132,9 @@ def reference_row(system: FESystem) -> np.ndarray:
     >>> float(reference_row(s).max())
     1.0
     """
-    ref = system.model.analysis.reference
-    if ref is None:
-        return np.zeros(system.n)
-    row = 6 * int(ref.node) + int(ref.dof)
-    if not 0 <= row < system.T.shape[0]:
-        raise InputError(f"node index {ref.node} out of range", item="analysis.reference")
-    return np.asarray(system.T[[row], :].toarray()).ravel()
+    from jointnet._reference import reference_row as _row
+
+    return _row(system, system.model.analysis.reference)
 
 
 def gravity_load(system: FESystem) -> np.ndarray:
