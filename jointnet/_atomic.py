@@ -95,20 +95,14 @@ def write_text(path: str | os.PathLike[str], text: str) -> Path:
 
 
 def write_json(path: str | os.PathLike[str], data: Any) -> Path:
-    """Write ``data`` as indented JSON to ``path`` atomically and return the path."""
-    return write_text(path, json.dumps(data, indent=2, default=_json_default) + "\n")
+    """Write ``data`` as indented JSON to ``path`` atomically and return the path.
 
+    Numpy values become numbers and lists, non-finite numbers ``null``
+    (:func:`jointnet._json.json_safe`): the file is valid JSON.
+    """
+    from jointnet._json import json_safe
 
-def _json_default(obj: Any) -> Any:
-    import numpy as np
-
-    if isinstance(obj, np.ndarray):
-        return obj.tolist()
-    if isinstance(obj, np.generic):
-        return obj.item()
-    if isinstance(obj, Path):
-        return str(obj)
-    raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
+    return write_text(path, json.dumps(json_safe(data), indent=2, allow_nan=False) + "\n")
 
 
 def save_figure(fig: Any, path: str | os.PathLike[str], **kwargs: Any) -> Path:

@@ -9,7 +9,7 @@ import networkx as nx
 import numpy as np
 import pytest
 
-from jointnet._atomic import _json_default
+from jointnet._json import json_safe
 from jointnet.graph import (
     bodies,
     check_connectivity,
@@ -177,7 +177,7 @@ def test_summary_mass_and_box():
     assert s["bodies"] == 2 and s["parts"] == 1 and s["supported"]
     assert s["bounding_box_m"] == {"min": [0, 0, 0], "max": [1, 0, 0]}
     np.testing.assert_allclose(s["total_length_m"], 1.0, rtol=1e-12)  # sum of 0.1 steps
-    json.dumps(s, default=_json_default)  # JSON-ready
+    json.dumps(json_safe(s), allow_nan=False)  # JSON-ready
 
 
 def test_summary_invariant_under_rotation():

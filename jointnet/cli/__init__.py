@@ -82,13 +82,13 @@ def emit_json(obj: Any) -> None:
 
     A dict gets a ``warnings`` list: the plausibility warnings met so far.
     """
-    from jointnet._atomic import _json_default
+    from jointnet._json import json_safe
 
     if isinstance(obj, dict) and _CAUGHT is not None:
         own = obj.get("warnings")
         own = list(own) if isinstance(own, list | tuple) else []
         obj = {**obj, "warnings": own + [w for w in _warning_lines() if w not in own]}
-    sys.stdout.write(json.dumps(obj, default=_json_default) + "\n")
+    sys.stdout.write(json.dumps(json_safe(obj), allow_nan=False) + "\n")
 
 
 def _build_parser() -> argparse.ArgumentParser:

@@ -185,10 +185,9 @@ def cli_length(value: float | None, model: Any, item: str) -> float | None:
     """A command-line length in the model's ``length_unit`` -> SI (m); rad stays rad."""
     if value is None:
         return None
-    import math
+    from jointnet._validate import number
 
-    if not (math.isfinite(value) and value > 0):
-        raise InputError(f"must be a finite number > 0, got {value}", item=item)
+    value = number(value, item, strict=True)
     ref = model.analysis.reference
     if getattr(model, "length_unit", "m") == "mm" and (ref is None or ref.dof < 3):
         return float(value) * 1e-3

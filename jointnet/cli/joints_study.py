@@ -30,15 +30,14 @@ DIR (all atomically):
 from __future__ import annotations
 
 import argparse
-import csv
-import io
-import math
 import re
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from jointnet._csv import csv_text
+from jointnet._json import finite_or_none
 from jointnet.errors import InputError
 
 __all__ = [
@@ -119,12 +118,6 @@ def check_joint_args(args: argparse.Namespace) -> None:
         return
     if args.mode < 1:
         raise InputError(f"must be at least 1, got {args.mode}", item="--mode")
-
-
-def _finite_or_none(x: Any) -> Any:
-    if isinstance(x, float) and not math.isfinite(x):
-        return None
-    return x
 
 
 def joint_table(model: Any, jm: Any) -> list[dict[str, Any]]:
@@ -210,12 +203,7 @@ def state_table(ns: Any) -> list[dict[str, Any]]:
 
 
 def _csv(rows: list[dict[str, Any]], columns: tuple[str, ...]) -> str:
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(columns)
-    for r in rows:
-        w.writerow([f"{r[c]:.10g}" if isinstance(r[c], float) else r[c] for c in columns])
-    return buf.getvalue()
+    return csv_text(columns, ([r[c] for c in columns] for r in rows))
 
 
 def _field_name(name: str) -> str:
@@ -320,14 +308,14 @@ def run_joint_study(args: argparse.Namespace, model: Any, outdir: str | Path) ->
         )
 
     def clean(rs: list[dict[str, Any]]) -> list[dict[str, Any]]:
-        return [{k: _finite_or_none(v) for k, v in r.items()} for r in rs]
+        return [{k: finite_or_none(v) for k, v in r.items()} for r in rs]
 
     return {
         "mode": int(jm.mode),
         "exact": exact,
         "f_contact_hz": float(jm.f_contact),
-        "m_star": _finite_or_none(float(jm.m_star_contact)),
-        "k_star": _finite_or_none(float(jm.k_star_contact)),
+        "m_star": finite_or_none(float(jm.m_star_contact)),
+        "k_star": finite_or_none(float(jm.k_star_contact)),
         "n_joints": len(rows),
         "not_switching": [model.joints[int(j)].name for j in jm.not_switching],
         "joints": clean(rows),

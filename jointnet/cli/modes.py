@@ -19,12 +19,11 @@ The handler is split into option parsing, solving and writing so that options
 from __future__ import annotations
 
 import argparse
-import csv
-import io
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from jointnet._csv import csv_text as _csv_text
 from jointnet.errors import InputError
 
 HELP = "natural frequencies and mode shapes (CSV, JSON, VTU, PNG)"
@@ -132,23 +131,15 @@ def summary(modes: Any, opts: Options) -> dict[str, Any]:
 
 
 def csv_text(modes: Any) -> str:
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(
-        ["mode", "freq_hz", "modal_mass", "modal_stiffness", "kind", "normalisation"]
-    )
-    for i in range(modes.n_modes):
-        w.writerow(
-            [
-                i + 1,
-                f"{modes.freq_hz[i]:.10g}",
-                f"{modes.modal_mass[i]:.10g}",
-                f"{modes.modal_stiffness[i]:.10g}",
-                modes.kind[i],
-                modes.normalisation[i],
-            ]
-        )
-    return buf.getvalue()
+    """``modes.csv``: one row per mode (module notes)."""
+    return _csv_text(
+        ["mode", "freq_hz", "modal_mass", "modal_stiffness", "kind", "normalisation"],
+        (
+            [i + 1, modes.freq_hz[i], modes.modal_mass[i], modes.modal_stiffness[i],
+             modes.kind[i], modes.normalisation[i]]
+            for i in range(modes.n_modes)
+        ),
+    )  # fmt: skip
 
 
 def write_outputs(modes: Any, opts: Options) -> dict[str, Path]:

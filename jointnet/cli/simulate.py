@@ -18,13 +18,14 @@ of the paper's laws) and writes into DIR, every file atomically:
 from __future__ import annotations
 
 import argparse
-import csv
 import io
+import math
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from jointnet._csv import csv_text
 from jointnet.errors import InputError
 
 HELP = "time-domain reference simulation of a mode's free decay (CSV/NPZ, JSON, PNG)"
@@ -176,45 +177,26 @@ def summary(history: Any, model_path: Path) -> dict[str, Any]:
 
 
 def cycles_csv(h: Any) -> str:
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(
-        [
-            "cycle",
-            "t_s",
-            "peak_m",
-            "amplitude_m",
-            "freq_hz",
-            "delta_exact",
-            "delta_paper",
-            "joints_in_contact",
-        ]
-    )
+    """``cycles.csv``: one row per peak (the first has no cycle before it)."""
+    header = ["cycle", "t_s", "peak_m", "amplitude_m", "freq_hz", "delta_exact", "delta_paper",
+              "joints_in_contact"]  # fmt: skip
+    rows = []
     for k in range(h.peak_t.size):
-        extra: list[str | int]
-        if k == 0:
-            extra = ["", "", "", ""]
-        else:
-            extra = [
-                f"{h.freq_hz[k - 1]:.10g}",
-                f"{h.delta_exact[k - 1]:.10g}",
-                f"{h.delta_paper[k - 1]:.10g}",
-                int(h.contact_cycle[k - 1].sum()),
-            ]
-        w.writerow(
-            [k, f"{h.peak_t[k]:.10g}", f"{h.peak_w[k]:.10g}", f"{h.amplitude[k]:.10g}", *extra]
-        )
-    return buf.getvalue()
+        before: list[Any] = [math.nan, math.nan, math.nan, ""]
+        if k:
+            before = [h.freq_hz[k - 1], h.delta_exact[k - 1], h.delta_paper[k - 1],
+                      int(h.contact_cycle[k - 1].sum())]  # fmt: skip
+        rows.append([k, h.peak_t[k], h.peak_w[k], h.amplitude[k], *before])
+    return csv_text(header, rows)
 
 
 def contacts_csv(h: Any) -> str:
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(["joint", "start_s", "end_s"])
-    for name, iv in zip(h.joint_names, h.contact_intervals, strict=True):
-        for s, e in iv:
-            w.writerow([name, f"{s:.10g}", f"{e:.10g}"])
-    return buf.getvalue()
+    """``contacts.csv``: one row per contact interval of a joint."""
+    return csv_text(
+        ["joint", "start_s", "end_s"],
+        ([name, s, e] for name, iv in zip(h.joint_names, h.contact_intervals, strict=True)
+         for s, e in iv),
+    )  # fmt: skip
 
 
 def history_csv(h: Any) -> str:

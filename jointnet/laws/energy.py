@@ -12,7 +12,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from jointnet.errors import InputError
+from jointnet._validate import finite, nonneg, positive, unit
 
 __all__ = [
     "LogDecrement",
@@ -22,51 +22,6 @@ __all__ = [
     "log_decrement",
     "structural_loss_factor",
 ]
-
-
-def _as_float(value: object, item: str) -> np.ndarray:
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise InputError(
-            f"must be a number or an array of numbers, got {value!r}", item=item
-        ) from exc
-    return arr
-
-
-def _check_finite(value: object, item: str) -> np.ndarray:
-    arr = _as_float(value, item)
-    if not np.all(np.isfinite(arr)):
-        raise InputError("must be finite", item=item)
-    return arr
-
-
-def _check_nonneg(value: object, item: str) -> np.ndarray:
-    arr = _as_float(value, item)
-    # written as "not (x >= 0)" so that NaN is rejected too
-    if not np.all(arr >= 0) or not np.all(np.isfinite(arr)):
-        raise InputError(f"must be finite and >= 0, got {_show(arr)}", item=item)
-    return arr
-
-
-def _check_pos(value: object, item: str) -> np.ndarray:
-    arr = _as_float(value, item)
-    if not np.all(arr > 0) or not np.all(np.isfinite(arr)):
-        raise InputError(f"must be finite and > 0, got {_show(arr)}", item=item)
-    return arr
-
-
-def _check_unit(value: object, item: str) -> np.ndarray:
-    arr = _as_float(value, item)
-    if not np.all((arr >= 0) & (arr <= 1)):
-        raise InputError(f"must lie in [0, 1], got {_show(arr)}", item=item)
-    return arr
-
-
-def _show(arr: np.ndarray) -> str:
-    if arr.ndim == 0:
-        return repr(float(arr))
-    return f"an array of shape {arr.shape} starting {arr.ravel()[:3].tolist()}"
 
 
 def _out(arr: np.ndarray) -> np.ndarray | float:
@@ -112,8 +67,8 @@ def internal_energy(stiffness: object, amplitude: object) -> np.ndarray | float:
     >>> internal_energy(1000.0, 0.01)
     0.05
     """
-    k = _check_nonneg(stiffness, "stiffness")
-    a = _check_nonneg(amplitude, "amplitude")
+    k = nonneg(stiffness, "stiffness")
+    a = nonneg(amplitude, "amplitude")
     return _out(0.5 * k * a**2)
 
 
@@ -146,11 +101,11 @@ def loss_factor(
     >>> round(loss_factor(0.001, 0.002, 0.1, xi_sl=0.02), 12)
     0.14
     """
-    efl = _check_finite(E_FL, "E_FL")
-    erl = _check_finite(E_RL, "E_RL")
-    eflg = _check_finite(E_FLg, "E_FLg")
-    ei = _check_pos(E_I, "E_I")
-    xs = _check_nonneg(xi_sl, "xi_sl")
+    efl = finite(E_FL, "E_FL")
+    erl = finite(E_RL, "E_RL")
+    eflg = finite(E_FLg, "E_FLg")
+    ei = positive(E_I, "E_I")
+    xs = nonneg(xi_sl, "xi_sl")
     return _out(4.0 * (efl + erl + eflg) / ei + xs)
 
 
@@ -176,8 +131,8 @@ def next_amplitude(a0: object, xi: object) -> np.ndarray | float:
     >>> round(next_amplitude(0.01, 0.19), 12)
     0.009
     """
-    a = _check_nonneg(a0, "a0")
-    x = _check_finite(xi, "xi")
+    a = nonneg(a0, "a0")
+    x = finite(xi, "xi")
     return _out(np.sqrt(np.clip(1.0 - x, 0.0, None)) * a)
 
 
@@ -204,8 +159,8 @@ def log_decrement(a0: object, a1: object) -> LogDecrement:
     >>> round(d.paper, 12), round(d.exact, 6)
     (0.1, 0.105361)
     """
-    x0 = _check_pos(a0, "a0")
-    x1 = _check_nonneg(a1, "a1")
+    x0 = positive(a0, "a0")
+    x1 = nonneg(a1, "a1")
     ratio = x1 / x0
     with np.errstate(divide="ignore"):
         exact = -np.log(ratio)
@@ -235,5 +190,5 @@ def structural_loss_factor(delta_sl: object) -> np.ndarray | float:
     >>> round(structural_loss_factor(0.01), 12)
     0.0199
     """
-    d = _check_unit(delta_sl, "delta_sl")
+    d = unit(delta_sl, "delta_sl")
     return _out(1.0 - (1.0 - d) ** 2)

@@ -19,8 +19,9 @@ from collections.abc import Callable
 
 import numpy as np
 
+from jointnet._validate import finite, nonneg, positive
 from jointnet.errors import InputError, NoRootError
-from jointnet.laws.energy import _check_finite, _check_nonneg, _check_pos, _out
+from jointnet.laws.energy import _out
 
 __all__ = [
     "contact_forces",
@@ -77,13 +78,13 @@ def contact_forces(
     >>> round(Q, 9), round(R, 9)
     (200.0, 201.0)
     """
-    m0 = _check_finite(M0, "M0")
-    p = _check_finite(P, "P")
-    mu_ = _check_nonneg(mu, "mu")
-    b_ = _check_pos(b, "b")
-    h_ = _check_pos(h, "h")
-    n_ = _check_nonneg(n, "n")
-    l_ = _check_pos(l, "l")
+    m0 = finite(M0, "M0")
+    p = finite(P, "P")
+    mu_ = nonneg(mu, "mu")
+    b_ = positive(b, "b")
+    h_ = positive(h, "h")
+    n_ = nonneg(n, "n")
+    l_ = positive(l, "l")
     den = l_ + mu_ * h_ / 2.0
     constrict = mu_ * b_ * h_ * n_ * l_
     q = (m0 - mu_ * h_ * p / 2.0 - constrict) / den
@@ -125,11 +126,11 @@ def contact_forces_tip_load(
     >>> round(Q, 9), round(R, 9)
     (20.0, 20.0)
     """
-    p = _check_finite(P, "P")
-    L_ = _check_pos(L, "L")
-    mu_ = _check_nonneg(mu, "mu")
-    h_ = _check_pos(h, "h")
-    l_ = _check_pos(l, "l")
+    p = finite(P, "P")
+    L_ = positive(L, "L")
+    mu_ = nonneg(mu, "mu")
+    h_ = positive(h, "h")
+    l_ = positive(l, "l")
     q = p * L_ / (l_ + mu_ * h_ / 2.0)
     return _out(q), _out(np.array(q, copy=True))
 
@@ -138,13 +139,13 @@ def _constricted_args(
     mu: object, b: object, h: object, n: object, E: object, I: object, l: object
 ) -> tuple[np.ndarray, ...]:
     """The checked ``mu, b, h, n, E, I, l`` of Eqs. (22)-(23), in that order."""
-    mu_ = _check_nonneg(mu, "mu")
-    b_ = _check_pos(b, "b")
-    h_ = _check_pos(h, "h")
-    n_ = _check_nonneg(n, "n")
-    E_ = _check_pos(E, "E")
-    I_ = _check_pos(I, "I")
-    l_ = _check_nonneg(l, "l")
+    mu_ = nonneg(mu, "mu")
+    b_ = positive(b, "b")
+    h_ = positive(h, "h")
+    n_ = nonneg(n, "n")
+    E_ = positive(E, "E")
+    I_ = positive(I, "I")
+    l_ = nonneg(l, "l")
     return mu_, b_, h_, n_, E_, I_, l_
 
 
@@ -185,7 +186,7 @@ def joint_deflection(
     >>> round(joint_deflection(600.0, 0.0, 0.01, 0.01, 0.0, 1e9, 1e-9, 0.01), 12)
     0.0001
     """
-    q = _check_finite(Q, "Q")
+    q = finite(Q, "Q")
     mu_, b_, h_, n_, E_, I_, l_ = _constricted_args(mu, b, h, n, E, I, l)
     return _out((q + mu_ * b_ * h_ * n_) / (E_ * I_) * l_**3 / 6.0 - mu_ * n_ / (h_ * E_) * l_**2)
 
@@ -246,8 +247,8 @@ def friction_loss_constricted(
     0.0005
     """
     mu_, b_, h_, n_, E_, I_, l_ = _constricted_args(mu, b, h, n, E, I, l)
-    q = _check_finite(Q, "Q")
-    r = _check_finite(R, "R")
+    q = finite(Q, "Q")
+    r = finite(R, "R")
     g = (q + mu_ * b_ * h_ * n_) / (E_ * I_)
     point = mu_ * r * (g * h_ * l_**2 / 4.0 - mu_ * n_ * l_ / E_)
     uniform = 2.0 * mu_ * b_ * n_ * (g * h_ * l_**3 / 12.0 - mu_ * n_ * l_**2 / (2.0 * E_))
@@ -288,13 +289,13 @@ def friction_loss_small_clearance(
     >>> round(friction_loss_small_clearance(0.2, 0.01, 0.01, 1e9, 1e-9, 100.0, 100.0), 12)
     0.0005
     """
-    mu_ = _check_nonneg(mu, "mu")
-    h_ = _check_pos(h, "h")
-    l_ = _check_nonneg(l, "l")
-    E_ = _check_pos(E, "E")
-    I_ = _check_pos(I, "I")
-    q = _check_finite(Q, "Q")
-    r = _check_finite(R, "R")
+    mu_ = nonneg(mu, "mu")
+    h_ = positive(h, "h")
+    l_ = nonneg(l, "l")
+    E_ = positive(E, "E")
+    I_ = positive(I, "I")
+    q = finite(Q, "Q")
+    r = finite(R, "R")
     return _out(mu_ * h_ * l_**2 * q * r / (4.0 * E_ * I_))
 
 
@@ -396,11 +397,11 @@ def gravity_friction_loss(
     >>> round(gravity_friction_loss(0.2, 1.0, 9.81, 0.01, 0.02), 12)
     0.0003924
     """
-    mu_ = _check_nonneg(mu, "mu")
-    m_ = _check_nonneg(m, "m")
-    g_ = _check_nonneg(g, "g")
-    d_ = _check_nonneg(d, "d")
-    t_ = _check_nonneg(theta0, "theta0")
+    mu_ = nonneg(mu, "mu")
+    m_ = nonneg(m, "m")
+    g_ = nonneg(g, "g")
+    d_ = nonneg(d, "d")
+    t_ = nonneg(theta0, "theta0")
     return _out(mu_ * m_ * g_ * d_ * t_)
 
 
@@ -585,21 +586,21 @@ def effective_length(
     0.02
     """
     arrays = {
-        "M0": _check_finite(M0, "M0"),
-        "P": _check_finite(P, "P"),
-        "mu": _check_nonneg(mu, "mu"),
-        "b": _check_pos(b, "b"),
-        "h": _check_pos(h, "h"),
-        "n": _check_nonneg(n, "n"),
-        "E": _check_pos(E, "E"),
-        "I": _check_pos(I, "I"),
-        "l_max": _check_pos(l_max, "l_max"),
+        "M0": finite(M0, "M0"),
+        "P": finite(P, "P"),
+        "mu": nonneg(mu, "mu"),
+        "b": positive(b, "b"),
+        "h": positive(h, "h"),
+        "n": nonneg(n, "n"),
+        "E": positive(E, "E"),
+        "I": positive(I, "I"),
+        "l_max": positive(l_max, "l_max"),
     }
     if reaction is None:
         if k_alpha is None:
             raise InputError("give k_alpha (and k_beta) or a reaction law", item="k_alpha")
-        arrays["k_alpha"] = _check_finite(k_alpha, "k_alpha")
-        arrays["k_beta"] = _check_finite(0.0 if k_beta is None else k_beta, "k_beta")
+        arrays["k_alpha"] = finite(k_alpha, "k_alpha")
+        arrays["k_beta"] = finite(0.0 if k_beta is None else k_beta, "k_beta")
     elif not callable(reaction):
         raise InputError("must be a callable reaction(w0, n) -> T", item="reaction")
     names = list(arrays)

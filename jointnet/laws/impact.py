@@ -20,8 +20,9 @@ from typing import Any
 import numpy as np
 
 from jointnet._atomic import write_json
+from jointnet._validate import nonneg, positive, unit
 from jointnet.errors import InputError
-from jointnet.laws.energy import _check_nonneg, _check_pos, _check_unit, _out
+from jointnet.laws.energy import _out
 
 __all__ = [
     "restitution_factor",
@@ -74,11 +75,11 @@ def restitution_factor(e: object, e_knee: float = 0.4, power: float = 1.0) -> np
     >>> round(restitution_factor(0.7), 12)
     0.5
     """
-    e_ = _check_unit(e, "restitution")
-    knee = float(_check_unit(e_knee, "e_knee"))
+    e_ = unit(e, "restitution")
+    knee = float(unit(e_knee, "e_knee"))
     if knee >= 1.0:
         raise InputError(f"must be < 1, got {knee!r}", item="e_knee")
-    p = float(_check_nonneg(power, "gamma_power"))
+    p = float(nonneg(power, "gamma_power"))
     above = np.clip((1.0 - e_) / (1.0 - knee), 0.0, 1.0) ** p
     return _out(np.where(e_ <= knee, 1.0, above))
 
@@ -132,13 +133,13 @@ def decrement_gradient(
     >>> round(decrement_gradient(1e-3, 1.0, 10.0, 15.0, 0.0), 9)
     0.011325826
     """
-    eps = _check_nonneg(clearance, "clearance")
-    rho = _check_unit(mass_ratio, "mass_ratio")
-    fa = _check_nonneg(f_a, "f_a")
-    fb = _check_nonneg(f_b, "f_b")
-    k_ = float(_check_nonneg(kappa, "kappa"))
-    al = float(_check_nonneg(alpha, "alpha"))
-    be = float(_check_pos(beta, "beta"))
+    eps = nonneg(clearance, "clearance")
+    rho = unit(mass_ratio, "mass_ratio")
+    fa = nonneg(f_a, "f_a")
+    fb = nonneg(f_b, "f_b")
+    k_ = float(nonneg(kappa, "kappa"))
+    al = float(nonneg(alpha, "alpha"))
+    be = float(positive(beta, "beta"))
     lo, hi = np.minimum(fa, fb), np.maximum(fa, fb)
     gam = restitution_factor(restitution, e_knee, gamma_power)
     spread = (hi**be - lo**be) ** (1.0 / be)
@@ -176,10 +177,10 @@ def impact_loss(
     >>> round(impact_loss(1000.0, 0.01, 0.02, 10.0), 12)
     0.005
     """
-    k = _check_nonneg(stiffness, "stiffness")
-    a = _check_nonneg(amplitude, "amplitude")
-    c = _check_nonneg(C, "C")
-    f = _check_pos(freq_hz, "freq_hz")
+    k = nonneg(stiffness, "stiffness")
+    a = nonneg(amplitude, "amplitude")
+    c = nonneg(C, "C")
+    f = positive(freq_hz, "freq_hz")
     return _out(k * a * c / (4.0 * f))
 
 
@@ -360,7 +361,7 @@ def _pair(m1: float, f1: float, m2: float, f2: float) -> tuple[float, float, flo
 def _check_pair(m1: object, f1: object, m2: object, f2: object) -> tuple[float, ...]:
     out = []
     for value, item in ((m1, "m1"), (f1, "f1"), (m2, "m2"), (f2, "f2")):
-        x = float(_check_pos(value, item))
+        x = float(positive(value, item))
         out.append(x)
     return tuple(out)
 
@@ -456,8 +457,8 @@ def gap_closing_parameter(
     >>> round(gap_closing_parameter(0.01, 1e-3, 1.0, 10.0, 1.0, 15.0), 6)
     7.692308
     """
-    a = _check_nonneg(amplitude, "amplitude")
-    eps = float(_check_pos(clearance, "clearance"))
+    a = nonneg(amplitude, "amplitude")
+    eps = float(positive(clearance, "clearance"))
     spread = _pair(*_check_pair(m1, f1, m2, f2))[1]
     return _out(a / eps * spread)
 
@@ -479,9 +480,9 @@ class _PairLawMethods:
     ) -> np.ndarray | float:
         """``f / f_c = max(1 - q eps H(s) / a, f_low / f_c)`` (-) at the mass-centre peak
         ``amplitude`` (m) > 0."""
-        a = _check_pos(amplitude, "amplitude")
+        a = positive(amplitude, "amplitude")
         _, ratio = self._scalar(*_check_pair(m1, f1, m2, f2))
-        eps = float(_check_pos(clearance, "clearance"))
+        eps = float(positive(clearance, "clearance"))
         return _out(np.vectorize(lambda x: ratio(float(x), eps), otypes=[float])(a))
 
     def __call__(
@@ -562,7 +563,7 @@ class ImpactAmplitudeLaw(_PairLawMethods):
 
     def shape(self, s: object) -> np.ndarray | float:
         """``G(s)`` (-), any shape of ``s >= 0``; ``G(0) = 0``."""
-        s_ = _check_nonneg(s, "s")
+        s_ = nonneg(s, "s")
         with np.errstate(divide="ignore", invalid="ignore"):
             g = (
                 GAP_CLOSING_CONSTANT
@@ -574,7 +575,7 @@ class ImpactAmplitudeLaw(_PairLawMethods):
 
     def frequency_shape(self, s: object) -> np.ndarray | float:
         """``H(s)`` (-), ``s > 0``."""
-        s_ = _check_pos(s, "s")
+        s_ = positive(s, "s")
         return _out(self.h0 + self.h1 * np.log(s_ / self.s_h) ** 2)
 
     def decrement_per_cycle(
@@ -795,9 +796,9 @@ class ImpactAmplitudeTable(_PairLawMethods):
         self, amplitude: object, clearance: float, m1: float, f1: float, m2: float, f2: float
     ) -> np.ndarray | float:
         """``Delta a`` (m) at the mass-centre peak ``amplitude`` (m), e = 0."""
-        a = _check_nonneg(amplitude, "amplitude")
+        a = nonneg(amplitude, "amplitude")
         da, _ = self._scalar(*_check_pair(m1, f1, m2, f2))
-        eps = float(_check_pos(clearance, "clearance"))
+        eps = float(positive(clearance, "clearance"))
         return _out(np.vectorize(lambda x: da(float(x), eps), otypes=[float])(a))
 
     def to_dict(self) -> dict[str, object]:

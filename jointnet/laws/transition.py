@@ -12,7 +12,8 @@ import math
 
 import numpy as np
 
-from jointnet.laws.energy import _check_nonneg, _check_pos, _out
+from jointnet._validate import nonneg, positive
+from jointnet.laws.energy import _out
 
 __all__ = ["transition_frequency", "bilinear_period"]
 
@@ -63,10 +64,10 @@ def transition_frequency(
     >>> round(transition_frequency(0.0, 20.0, 1e-3, 1e-3), 6)
     12.220309
     """
-    f0a = _check_nonneg(f0, "f0")
-    f1a = _check_pos(f1, "f1")
-    eps = _check_nonneg(clearance, "clearance")
-    a = _check_nonneg(amplitude, "amplitude")
+    f0a = nonneg(f0, "f0")
+    f1a = positive(f1, "f1")
+    eps = nonneg(clearance, "clearance")
+    a = nonneg(amplitude, "amplitude")
     f0a, f1a, eps, a = np.broadcast_arrays(f0a, f1a, eps, a)
 
     w0 = 2.0 * np.pi * f0a

@@ -8,8 +8,6 @@ to read each one.
 
 from __future__ import annotations
 
-import csv
-import io
 import math
 import os
 from collections.abc import Sequence
@@ -19,6 +17,8 @@ from typing import Any
 import numpy as np
 
 from jointnet._atomic import write_json, write_text
+from jointnet._csv import csv_text
+from jointnet._json import finite_or_none
 from jointnet.decay.force_law import potential_energy
 from jointnet.decay.prediction import ModePrediction
 from jointnet.decay.structure import MECHANISMS, Decay
@@ -135,27 +135,6 @@ def joint_rows(res: ModeResult) -> list[list[Any]]:
     return rows
 
 
-def _csv(header: Sequence[str], rows: list[list[Any]]) -> str:
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(header)
-    for r in rows:
-        w.writerow([_fmt(v) for v in r])
-    return buf.getvalue()
-
-
-def _fmt(v: Any) -> Any:
-    if isinstance(v, float):
-        if math.isnan(v):
-            return ""
-        return repr(v)
-    return v
-
-
-def _finite(x: float) -> float | None:
-    return float(x) if math.isfinite(x) else None
-
-
 def mode_summary(res: ModeResult, top: int = 10) -> dict[str, Any]:
     """The summary of one mode (a ``summary.json`` entry; also printed on the terminal)."""
     d, inp = res.decay, res.inp
@@ -169,8 +148,8 @@ def mode_summary(res: ModeResult, top: int = 10) -> dict[str, Any]:
             "joint": d.joint_names[j],
             "kind": res.kinds[j],
             "loss_share": float(e["total"][j] / all_loss) if all_loss > 0 else 0.0,
-            "eps_ref_m": _finite(float(inp.eps_ref[j])),
-            "switch_t_s": _finite(float(d.switch_t_s[j])),
+            "eps_ref_m": finite_or_none(float(inp.eps_ref[j])),
+            "switch_t_s": finite_or_none(float(d.switch_t_s[j])),
         }
         for j in order
         if e["total"][j] > 0
@@ -189,8 +168,8 @@ def mode_summary(res: ModeResult, top: int = 10) -> dict[str, Any]:
         "ended": d.ended,
         "t_end_s": float(d.t_s[-1]) if d.n_cycles else 0.0,
         "peak_end_m": float(d.peak_m[-1]) if d.n_cycles else d.peak0,
-        "t50_s": _finite(time_to_fraction(d, 0.5)),
-        "t10_s": _finite(time_to_fraction(d, 0.1)),
+        "t50_s": finite_or_none(time_to_fraction(d, 0.5)),
+        "t10_s": finite_or_none(time_to_fraction(d, 0.1)),
         "freq_first_hz": float(d.freq_hz[0]) if d.n_cycles else None,
         "freq_last_hz": float(d.freq_hz[-1]) if d.n_cycles else None,
         "energy_dissipated_J": all_loss,
@@ -218,8 +197,8 @@ def per_cycle_json(res: ModeResult) -> dict[str, Any]:
         "xi": d.xi,
         "xi_mechanism": dict(d.xi_mechanism),
         "joints": list(d.joint_names),
-        "eps_ref_m": [_finite(float(x)) for x in d.eps_ref],
-        "switch_t_s": [_finite(float(x)) for x in d.switch_t_s],
+        "eps_ref_m": [finite_or_none(float(x)) for x in d.eps_ref],
+        "switch_t_s": [finite_or_none(float(x)) for x in d.switch_t_s],
         "xi_joint": d.xi_joint,
         "contact": d.contact.astype(np.int8),
     }
@@ -228,13 +207,13 @@ def per_cycle_json(res: ModeResult) -> dict[str, Any]:
 def write_decay_csv(path: str | os.PathLike[str], results: Sequence[ModeResult]) -> Path:
     """Write ``decay.csv``: one row per cycle and mode (atomic)."""
     rows = [r for res in results for r in decay_rows(res.decay)]
-    return write_text(path, _csv(DECAY_COLUMNS, rows))
+    return write_text(path, csv_text(DECAY_COLUMNS, rows))
 
 
 def write_joints_csv(path: str | os.PathLike[str], results: Sequence[ModeResult]) -> Path:
     """Write ``joints.csv``: one row per joint and mode (atomic)."""
     rows = [r for res in results for r in joint_rows(res)]
-    return write_text(path, _csv(JOINT_COLUMNS, rows))
+    return write_text(path, csv_text(JOINT_COLUMNS, rows))
 
 
 def write_summary_json(path: str | os.PathLike[str], summary: dict[str, Any]) -> Path:
