@@ -37,8 +37,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from jointnet._validate import finite
 from jointnet.errors import InputError
-from jointnet.laws.energy import _check_finite
 from jointnet.model import frozen_array
 
 __all__ = [
@@ -271,7 +271,7 @@ def force(law: ForceLaw, w: object) -> np.ndarray | float:
     >>> round(force(law, -3e-3), 12)  # -(k1 w - (k1 - k0) eps) at w = 3 mm
     -0.9
     """
-    w = _check_finite(w, "w")
+    w = finite(w, "w")
     f = _force_abs(law._seg_lo, law._seg_force, law._seg_k, np.abs(w))
     return _out(np.sign(w) * f)
 
@@ -302,7 +302,7 @@ def potential_energy(law: ForceLaw, peak: object) -> np.ndarray | float:
     >>> round(potential_energy(law, 3e-3), 12)  # 400 * (2 mm)^2 / 2
     0.0008
     """
-    w = np.abs(_check_finite(peak, "peak"))
+    w = np.abs(finite(peak, "peak"))
     return _out(_energy_abs(law._seg_lo, law._seg_force, law._seg_energy, law._seg_k, w))
 
 
@@ -341,7 +341,7 @@ def peak_for_energy(law: ForceLaw, energy: object) -> np.ndarray | float:
     >>> round(peak_for_energy(law, 8e-4), 12)
     0.003
     """
-    e = _check_finite(energy, "energy")
+    e = finite(energy, "energy")
     if not np.all(e >= 0):
         raise InputError("must be >= 0 (J)", item="energy")
     if law._seg_k[-1] == 0 and law._seg_force[-1] == 0 and np.any(e > 0):
@@ -377,7 +377,7 @@ def contact_count(law: ForceLaw, peak: object) -> np.ndarray | int:
     >>> contact_count(law, 1.5e-3)
     2
     """
-    w = np.abs(_check_finite(peak, "peak"))
+    w = np.abs(finite(peak, "peak"))
     n = np.searchsorted(law.breakpoints, w, side="left")
     return int(n) if np.ndim(n) == 0 else n
 
@@ -484,7 +484,7 @@ def period(law: ForceLaw, peak: object) -> np.ndarray | float:
     >>> round(1.0 / period(law, 2e-3), 6)
     12.220309
     """
-    w = np.abs(_check_finite(peak, "peak"))
+    w = np.abs(finite(peak, "peak"))
     shape = w.shape
     w = w.ravel()
     lo, acc, phi, om, width = (

@@ -33,6 +33,7 @@ from types import MappingProxyType
 import numpy as np
 
 from jointnet._deprecated import renamed
+from jointnet._validate import number
 from jointnet.errors import InputError
 from jointnet.laws.friction import Reaction, _effective_length_scalar, printed_reaction
 from jointnet.laws.impact import (
@@ -58,14 +59,7 @@ __all__ = [
 _MAX_CYCLES = 1_000_000
 
 
-def _num(value: object, item: str, *, low: float = 0.0, strict: bool = False) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float | np.floating | np.integer):
-        raise InputError(f"must be a number, got {value!r}", item=item)
-    x = float(value)
-    if not math.isfinite(x) or x < low or (strict and x == low):
-        rel = ">" if strict else ">="
-        raise InputError(f"must be finite and {rel} {low:g}, got {x!r}", item=item)
-    return x
+_num = number  # the one scalar validator (jointnet._validate)
 
 
 @dataclass(frozen=True)
