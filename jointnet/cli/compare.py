@@ -41,6 +41,7 @@ from typing import Any
 
 import numpy as np
 
+from jointnet._json import finite_or_none
 from jointnet.cli.simulate import add_common, check_common, run_simulation, write_outputs
 
 HELP = "compare the cycle-by-cycle prediction with the time-domain reference (JSON, PNG)"
@@ -96,8 +97,7 @@ def _rel(pred: float, ref: float) -> float:
     return (pred - ref) / ref
 
 
-def _num(x: float) -> float | None:
-    return float(x) if x is not None and math.isfinite(x) else None
+_num = finite_or_none  # the one NaN-to-None helper
 
 
 def compare_metrics(history: Any, decay: Any) -> dict[str, Any]:

@@ -29,8 +29,6 @@ arrays on stdout.
 from __future__ import annotations
 
 import argparse
-import csv
-import io
 import math
 import time
 from dataclasses import dataclass, replace
@@ -39,6 +37,9 @@ from typing import Any
 
 import numpy as np
 
+from jointnet._csv import csv_text as _csv_text
+from jointnet._json import json_safe as _json_safe  # the examples' old import
+from jointnet._validate import number
 from jointnet.errors import InputError
 
 HELP = "free decay of a single joint, cycle by cycle (paper examples or explicit parameters)"
@@ -106,12 +107,7 @@ class Run:
 
 
 def _finite(value: float | None, item: str, *, positive: bool = False) -> float | None:
-    if value is None:
-        return None
-    if not math.isfinite(value) or value < 0.0 or (positive and value == 0.0):
-        rel = "> 0" if positive else ">= 0"
-        raise InputError(f"must be finite and {rel}, got {value!r}", item=item)
-    return float(value)
+    return None if value is None else number(value, item, strict=positive)
 
 
 def _calibration(args: argparse.Namespace) -> Any:
@@ -358,13 +354,8 @@ def columns(run: Run) -> dict[str, np.ndarray]:
 def csv_text(run: Run) -> str:
     """``decay.csv`` as text (``inf`` for the decrement of a cycle that ended the motion)."""
     cols = columns(run)
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(list(cols))
     n = len(cols["cycle"])
-    for i in range(n):
-        w.writerow([int(v[i]) if k == "cycle" else f"{float(v[i]):.10g}" for k, v in cols.items()])
-    return buf.getvalue()
+    return _csv_text(list(cols), ([v[i] for v in cols.values()] for i in range(n)))
 
 
 def write_outputs(run: Run, out: Path, *, plot: bool = True) -> dict[str, Path]:
@@ -390,20 +381,6 @@ def write_outputs(run: Run, out: Path, *, plot: bool = True) -> dict[str, Path]:
             )
         )
     return files
-
-
-def _json_safe(obj: Any) -> Any:
-    if isinstance(obj, dict):
-        return {k: _json_safe(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [_json_safe(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return _json_safe(obj.tolist())
-    if isinstance(obj, float | np.floating) and not math.isfinite(float(obj)):
-        return None
-    if isinstance(obj, np.generic):
-        return obj.item()
-    return obj
 
 
 def run(args: argparse.Namespace) -> int:

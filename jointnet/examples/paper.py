@@ -86,6 +86,7 @@ from typing import Any
 
 import numpy as np
 
+from jointnet._validate import number
 from jointnet.decay.single import (
     ConstrictedFriction,
     GravityFriction,
@@ -143,21 +144,11 @@ EXAMPLE_NAMES: tuple[str, ...] = ("config1-constricted", "config1-small-clearanc
 
 
 def _pos(value: float, item: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float | np.floating | np.integer):
-        raise InputError(f"must be a number, got {value!r}", item=item)
-    x = float(value)
-    if not (math.isfinite(x) and x > 0.0):
-        raise InputError(f"must be finite and > 0, got {x!r}", item=item)
-    return x
+    return number(value, item, strict=True)
 
 
 def _nonneg(value: float, item: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float | np.floating | np.integer):
-        raise InputError(f"must be a number, got {value!r}", item=item)
-    x = float(value)
-    if not (math.isfinite(x) and x >= 0.0):
-        raise InputError(f"must be finite and >= 0, got {x!r}", item=item)
-    return x
+    return number(value, item)
 
 
 @dataclass(frozen=True)
