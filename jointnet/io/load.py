@@ -45,6 +45,7 @@ from jointnet.model import (
     Model,
     PointMass,
     Reference,
+    Section,
     Support,
     frozen_array,
 )
@@ -118,13 +119,142 @@ def _hint(name: str, known: list[str]) -> str:
     return f"{hint} (tags in the mesh: {listed or 'none'})"
 
 
+@dataclass(frozen=True)
+class _Lines:
+    """The line cells classified: the section (``sec_of``) or joint type
+    (``joint_of_line``) of each, -1 for none; the joint types on node tags."""
+
+    sections: tuple[Section, ...]
+    sec_of: np.ndarray
+    jt_names: tuple[str, ...]
+    joint_of_line: np.ndarray
+    node_joint_types: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class _Beams:
+    """The beam elements on the file's node indices, with their sections and ids."""
+
+    elements: np.ndarray
+    element_section: np.ndarray
+    element_ids: np.ndarray
+    line_index: np.ndarray
+
+
+@dataclass(frozen=True)
+class _Anchors:
+    """Supports, masses and the reference on the file's node indices."""
+
+    support_nodes: tuple[np.ndarray, ...]
+    mass_nodes: tuple[np.ndarray, ...]
+    ref_index: int | None
+    grounded: np.ndarray
+
+
+@dataclass(frozen=True)
+class _Nodes:
+    """The nodes after the joints on node tags are split: the file's nodes and the
+    copies (appended), the elements on them and every joint as ``(a, b, type)``."""
+
+    points: np.ndarray
+    point_ids: np.ndarray
+    grounded: np.ndarray
+    elements: np.ndarray
+    joint_pairs: tuple[tuple[int, int, str], ...]
+
+
 def build_model(settings: ModelSettings, mesh: MeshData) -> Model:
-    """Apply validated settings to a read mesh; see the module notes for the rules."""
+    """Apply validated settings to a read mesh; see the module notes for the rules.
+
+    The stages, each a function of this module: the line cells classified
+    (:func:`_classify_lines`), the beam elements (:func:`_beam_elements`), supports,
+    masses and the reference on nodes (:func:`_anchors`), the joints of two-node cells
+    (:func:`_cell_joints`) and of node tags, whose nodes are split
+    (:func:`_split_joint_nodes`), the unused nodes dropped (:func:`_used_nodes`), the
+    joints' frames (:func:`_joints`), the node tags on the final indices
+    (:func:`_node_tags`) and the checks across tables (:func:`_cross_checks`).
+    """
     err = _Err(str(settings.path), str(mesh.file))
+    lines = _classify_lines(settings, mesh, err)
+    beams = _beam_elements(mesh, lines, err)
+    anchors = _anchors(settings, mesh, lines, err)
+    cell_pairs = _cell_joints(mesh, lines, err)
+    nodes = _split_joint_nodes(settings, mesh, lines, beams, anchors, cell_pairs, err)
+    used, new_index = _used_nodes(nodes, err)
+
+    def remap(idx: np.ndarray, item: str) -> np.ndarray:
+        bad = idx[~used[idx]]
+        if bad.size:
+            raise err.model(
+                item,
+                f"node {nodes.point_ids[bad[0]]} is used by no element or joint "
+                f"({bad.size} such node{'s' if bad.size > 1 else ''})",
+            )
+        return frozen_array(new_index[idx], dtype=np.int64)
+
+    supports = tuple(
+        Support(name=s.name, nodes=remap(idx, f"supports.{s.name}.nodes"), fixed=s.fixed)
+        for s, idx in zip(settings.supports, anchors.support_nodes, strict=True)
+    )
+    masses = tuple(
+        PointMass(
+            name=m.name, nodes=remap(idx, f"masses.{m.name}.nodes"), mass=m.mass,
+            inertia=m.inertia,
+        )
+        for m, idx in zip(settings.masses, anchors.mass_nodes, strict=True)
+    )  # fmt: skip
+    an = settings.analysis
+    reference = None
+    if anchors.ref_index is not None:
+        r = remap(np.array([anchors.ref_index]), "analysis.reference.node")
+        # the parser sets the reference direction whenever it sets the node
+        assert an.reference_dof is not None
+        reference = Reference(node=int(r[0]), dof=int(an.reference_dof))
+
+    nodes_si = nodes.points[used]
+    elements = new_index[nodes.elements]
+    node_ids = nodes.point_ids[used]
+    joints = _joints(settings, nodes_si, node_ids, elements, nodes.joint_pairs, new_index)
+    node_tags = _node_tags(mesh, lines, beams, elements, joints, new_index)
+    _cross_checks(settings, lines, beams, nodes_si, node_ids, elements, joints, supports, err)
+    analysis = Analysis(
+        modes=an.modes,
+        reference=reference,
+        decay_modes=an.decay_modes,
+        amplitude=an.amplitude,
+        cycles=an.cycles,
+        amplitude_floor=an.amplitude_floor,
+        gravity=an.gravity,
+        delta_sl=an.delta_sl,
+        impact_calibration=an.impact_calibration,
+        impact_law=an.impact_law,
+        lumped_mass=an.lumped_mass,
+        shear_deformation=an.shear_deformation,
+    )
+    return Model(
+        nodes=frozen_array(nodes_si),
+        node_ids=frozen_array(node_ids, dtype=np.int64),
+        elements=frozen_array(elements, dtype=np.int64),
+        element_section=frozen_array(beams.element_section, dtype=np.int64),
+        sections=lines.sections,
+        materials=dict(settings.materials),
+        supports=supports,
+        masses=masses,
+        joint_types=dict(settings.joint_types),
+        joints=tuple(joints),
+        analysis=analysis,
+        node_tags=node_tags,
+        source=settings.path.resolve(),
+        element_ids=frozen_array(beams.element_ids, dtype=np.int64),
+        title=settings.title,
+        length_unit=settings.mesh.length_unit,
+    )
+
+
+def _classify_lines(settings: ModelSettings, mesh: MeshData, err: _Err) -> _Lines:
+    """Each line cell a beam (its tag names a section) or a joint (a joint type)."""
     n_lines = len(mesh.lines)
     tags = mesh.tags
-
-    # --- classify line cells: beam (section) or joint cell -------------------------
     sections = list(settings.sections.values())
     sec_of = np.full(n_lines, -1, dtype=np.int64)
     for k, sec in enumerate(sections):
@@ -162,7 +292,12 @@ def build_model(settings: ModelSettings, mesh: MeshData) -> Model:
         else:
             why = f"no cells or nodes in {mesh.file.name} carry this tag" + _hint(name, tags)
             raise err.model(f"joints.{name}", why)
+    return _Lines(tuple(sections), sec_of, tuple(jt_names), joint_of_line, tuple(node_joint_types))
 
+
+def _beam_elements(mesh: MeshData, lines: _Lines, err: _Err) -> _Beams:
+    """The beam elements: every line cell has a section or a joint, none has zero length."""
+    sec_of, joint_of_line = lines.sec_of, lines.joint_of_line
     orphan = np.flatnonzero((sec_of < 0) & (joint_of_line < 0))
     if orphan.size:
         i = int(orphan[0])
@@ -173,20 +308,14 @@ def build_model(settings: ModelSettings, mesh: MeshData) -> Model:
         raise err.mesh(
             f"line cell {mesh.line_ids[i]} (nodes {a}-{b})", f"has no section: {what}{more}"
         )
-
     is_beam = sec_of >= 0
     if not is_beam.any():
         raise err.model(
             "sections", f"no beam elements: no line cell of {mesh.file.name} has a section"
         )
     elements = mesh.lines[is_beam].copy()
-    element_section = sec_of[is_beam]
     element_ids = mesh.line_ids[is_beam]
-    beam_line_index = np.flatnonzero(is_beam)
-    points = mesh.points
-    point_ids = mesh.point_ids
-
-    # zero-length elements
+    points, point_ids = mesh.points, mesh.point_ids
     lengths = np.linalg.norm(points[elements[:, 1]] - points[elements[:, 0]], axis=1)
     span = float(np.ptp(points[np.unique(elements)], axis=0).max()) if len(elements) else 0.0
     short = np.flatnonzero(lengths <= 1e-12 * max(span, 1e-300))
@@ -194,42 +323,56 @@ def build_model(settings: ModelSettings, mesh: MeshData) -> Model:
         i = int(short[0])
         a, b = point_ids[elements[i]].tolist()
         raise err.mesh(f"line cell {element_ids[i]} (nodes {a}-{b})", "has zero length")
+    return _Beams(elements, sec_of[is_beam], element_ids, np.flatnonzero(is_beam))
 
-    # --- resolve node specs on file indices --------------------------------------
-    id_to_index = {int(v): i for i, v in enumerate(point_ids.tolist())}
-    line_node_sets = {
-        t: np.unique(mesh.lines[idx]) for t, idx in mesh.line_sets.items() if idx.size
-    }
 
-    def resolve(spec: NodeSpec, item: str) -> np.ndarray:
+class _Resolver:
+    """Node specs (a tag of nodes or of line cells, or node ids) -> file node indices."""
+
+    def __init__(self, mesh: MeshData, err: _Err):
+        self.mesh, self.err = mesh, err
+        self.id_to_index = {int(v): i for i, v in enumerate(mesh.point_ids.tolist())}
+        self.line_node_sets = {
+            t: np.unique(mesh.lines[idx]) for t, idx in mesh.line_sets.items() if idx.size
+        }
+
+    def __call__(self, spec: NodeSpec, item: str) -> np.ndarray:
+        mesh = self.mesh
         if spec.tag is not None:
             if spec.tag in mesh.point_sets:
                 return mesh.point_sets[spec.tag]
-            if spec.tag in line_node_sets:
-                return line_node_sets[spec.tag]
-            raise err.model(item, f"node tag {spec.tag!r} not found" + _hint(spec.tag, tags))
+            if spec.tag in self.line_node_sets:
+                return self.line_node_sets[spec.tag]
+            raise self.err.model(
+                item, f"node tag {spec.tag!r} not found" + _hint(spec.tag, mesh.tags)
+            )
         out = []
         for nid in spec.ids:
-            if nid not in id_to_index:
-                raise err.model(
+            if nid not in self.id_to_index:
+                raise self.err.model(
                     item,
                     f"node id {nid} is not in {mesh.file.name} "
-                    f"(ids {int(point_ids.min())}..{int(point_ids.max())})",
+                    f"(ids {int(mesh.point_ids.min())}..{int(mesh.point_ids.max())})",
                 )
-            out.append(id_to_index[nid])
+            out.append(self.id_to_index[nid])
         return np.unique(np.array(out, dtype=np.int64))
 
+
+def _anchors(settings: ModelSettings, mesh: MeshData, lines: _Lines, err: _Err) -> _Anchors:
+    """Supports (their ``joint_nodes`` rule applied), masses and the reference on nodes."""
+    resolve = _Resolver(mesh, err)
+    point_ids = mesh.point_ids
     support_nodes = [resolve(s.nodes, f"supports.{s.name}.nodes") for s in settings.supports]
     # A support on a node that a joint tag splits would ground every member there and
     # turn the joint into member-to-ground joints: never silently (docs/model-file.md).
     joint_node_of: dict[int, str] = {}
-    for name in node_joint_types:
+    for name in lines.node_joint_types:
         for p in mesh.point_sets[name].tolist():
             joint_node_of.setdefault(int(p), name)
     # the two end nodes of each joint cell (a two-node joint element) too
-    for li in np.flatnonzero(joint_of_line >= 0).tolist():
+    for li in np.flatnonzero(lines.joint_of_line >= 0).tolist():
         for p in mesh.lines[li].tolist():
-            joint_node_of.setdefault(int(p), jt_names[int(joint_of_line[li])])
+            joint_node_of.setdefault(int(p), lines.jt_names[int(lines.joint_of_line[li])])
     for k, s in enumerate(settings.supports):
         nodes = support_nodes[k]
         hit = [int(p) for p in nodes.tolist() if int(p) in joint_node_of]
@@ -260,7 +403,7 @@ def build_model(settings: ModelSettings, mesh: MeshData) -> Model:
             "nodes free or 'ground' to ground them",
         )
     mass_nodes = [resolve(m.nodes, f"masses.{m.name}.nodes") for m in settings.masses]
-    grounded = np.zeros(len(points), dtype=bool)
+    grounded = np.zeros(len(mesh.points), dtype=bool)
     for nodes in support_nodes:
         grounded[nodes] = True
     an = settings.analysis
@@ -272,11 +415,14 @@ def build_model(settings: ModelSettings, mesh: MeshData) -> Model:
                 "analysis.reference.node", f"tag names {ref.size} nodes; give a single node"
             )
         ref_index = int(ref[0])
+    return _Anchors(tuple(support_nodes), tuple(mass_nodes), ref_index, grounded)
 
-    # --- joints: two-node cells -------------------------------------------------
-    joint_pairs: list[tuple[int, int, str]] = []  # (a, b, type) on file/copy indices
-    for i in np.flatnonzero(joint_of_line >= 0).tolist():
-        name = jt_names[joint_of_line[i]]
+
+def _cell_joints(mesh: MeshData, lines: _Lines, err: _Err) -> list[tuple[int, int, str]]:
+    """The joints of two-node line cells, ``(a, b, type)`` on file node indices."""
+    pairs: list[tuple[int, int, str]] = []
+    for i in np.flatnonzero(lines.joint_of_line >= 0).tolist():
+        name = lines.jt_names[lines.joint_of_line[i]]
         if mesh.line_kind[i] != "line":
             raise err.mesh(
                 f"line cell {mesh.line_ids[i]}", f"joint {name!r} must be a two-node line cell"
@@ -285,11 +431,20 @@ def build_model(settings: ModelSettings, mesh: MeshData) -> Model:
         if a == b:
             raise err.mesh(
                 f"line cell {mesh.line_ids[i]}",
-                f"joint {name!r} joins node {point_ids[a]} to itself; tag the node instead",
+                f"joint {name!r} joins node {mesh.point_ids[a]} to itself; tag the node instead",
             )
-        joint_pairs.append((a, b, name))
+        pairs.append((a, b, name))
+    return pairs
 
-    # --- joints on node tags: split ------------------------------------------------
+
+def _split_joint_nodes(
+    settings: ModelSettings, mesh: MeshData, lines: _Lines, beams: _Beams, anchors: _Anchors,
+    cell_pairs: list[tuple[int, int, str]], err: _Err,
+) -> _Nodes:  # fmt: skip
+    """Split every node of a joint's node tag (module notes): copies and their joints."""
+    points, point_ids, grounded = mesh.points, mesh.point_ids, anchors.grounded
+    elements = beams.elements.copy()
+    joint_pairs = list(cell_pairs)
     n_file = len(points)
     new_points: list[np.ndarray] = []
     next_id = int(point_ids.max()) + 1
@@ -298,7 +453,7 @@ def build_model(settings: ModelSettings, mesh: MeshData) -> Model:
     flat_nodes = elements.reshape(-1)[order]
     flat_elem = order // 2
     joint_node_owner: dict[int, str] = {}
-    for name in node_joint_types:
+    for name in lines.node_joint_types:
         rule = settings.joint_split[name]
         for p in mesh.point_sets[name].tolist():
             if p in joint_node_owner:
@@ -317,7 +472,7 @@ def build_model(settings: ModelSettings, mesh: MeshData) -> Model:
                     f"joint {name!r}: only one element meets at the node, so there is "
                     "nothing to join (to join a member to the ground, support the node)",
                 )
-            groups = split_node(incident, element_section[incident], rule)
+            groups = split_node(incident, beams.element_section[incident], rule)
             moved = groups if grounded[p] else groups[1:]
             for group in moved:
                 q = n_file + len(new_points)
@@ -328,66 +483,39 @@ def build_model(settings: ModelSettings, mesh: MeshData) -> Model:
                 sub[sub == p] = q
                 elements[group] = sub
                 joint_pairs.append((p, q, name))
-
     if new_points:
         points = np.vstack([points, np.array(new_points)])
         point_ids = np.concatenate([point_ids, np.array(new_ids, dtype=point_ids.dtype)])
         grounded = np.concatenate([grounded, np.zeros(len(new_points), dtype=bool)])
+    return _Nodes(points, point_ids, grounded, elements, tuple(joint_pairs))
 
-    # --- drop unused nodes --------------------------------------------------------
-    in_element = np.zeros(len(points), dtype=bool)
-    in_element[elements.reshape(-1)] = True
-    for a, b, name in joint_pairs:
+
+def _used_nodes(nodes: _Nodes, err: _Err) -> tuple[np.ndarray, np.ndarray]:
+    """The nodes kept (used by an element or a joint) and each node's new index (-1)."""
+    in_element = np.zeros(len(nodes.points), dtype=bool)
+    in_element[nodes.elements.reshape(-1)] = True
+    for a, b, name in nodes.joint_pairs:
         for end in (a, b):
-            if not in_element[end] and not grounded[end]:
+            if not in_element[end] and not nodes.grounded[end]:
                 raise err.mesh(
-                    f"node {point_ids[end]}",
+                    f"node {nodes.point_ids[end]}",
                     f"joint {name!r}: no element uses the node and it has no support",
                 )
     used = in_element.copy()
-    for a, b, _ in joint_pairs:
+    for a, b, _ in nodes.joint_pairs:
         used[a] = used[b] = True
-    new_index = np.full(len(points), -1, dtype=np.int64)
+    new_index = np.full(len(nodes.points), -1, dtype=np.int64)
     new_index[used] = np.arange(int(used.sum()))
+    return used, new_index
 
-    def remap(nodes: np.ndarray, item: str) -> np.ndarray:
-        bad = nodes[~used[nodes]]
-        if bad.size:
-            raise err.model(
-                item,
-                f"node {point_ids[bad[0]]} is used by no element or joint "
-                f"({bad.size} such node{'s' if bad.size > 1 else ''})",
-            )
-        return frozen_array(new_index[nodes], dtype=np.int64)
 
-    supports = tuple(
-        Support(name=s.name, nodes=remap(nodes, f"supports.{s.name}.nodes"), fixed=s.fixed)
-        for s, nodes in zip(settings.supports, support_nodes, strict=True)
-    )
-    masses = tuple(
-        PointMass(
-            name=m.name,
-            nodes=remap(nodes, f"masses.{m.name}.nodes"),
-            mass=m.mass,
-            inertia=m.inertia,
-        )
-        for m, nodes in zip(settings.masses, mass_nodes, strict=True)
-    )
-    reference = None
-    if ref_index is not None:
-        r = remap(np.array([ref_index]), "analysis.reference.node")
-        # the parser sets the reference direction whenever it sets the node
-        assert an.reference_dof is not None
-        reference = Reference(node=int(r[0]), dof=int(an.reference_dof))
-
-    nodes_si = points[used]
-    elements_new = new_index[elements]
-    node_ids = point_ids[used]
-
-    # --- joints with frames ----------------------------------------------------------
-    n_new = int(used.sum())
-    order = np.argsort(elements_new.reshape(-1), kind="stable")
-    flat_nodes = elements_new.reshape(-1)[order]
+def _joints(
+    settings: ModelSettings, nodes_si: np.ndarray, node_ids: np.ndarray, elements: np.ndarray,
+    joint_pairs: tuple[tuple[int, int, str], ...], new_index: np.ndarray,
+) -> list[Joint]:  # fmt: skip
+    """The joints on the final node indices, named ``type:id_a-id_b``, with their frames."""
+    order = np.argsort(elements.reshape(-1), kind="stable")
+    flat_nodes = elements.reshape(-1)[order]
     flat_pos = order  # element * 2 + end
     joints = []
     seen: dict[str, int] = {}
@@ -395,7 +523,7 @@ def build_model(settings: ModelSettings, mesh: MeshData) -> Model:
     for a_old, b_old, name in joint_pairs:
         a, b = int(new_index[a_old]), int(new_index[b_old])
         jt = settings.joint_types[name]
-        axes = _joint_frame(nodes_si, elements_new, flat_nodes, flat_pos, a, b, jt.axis, size)
+        axes = _joint_frame(nodes_si, elements, flat_nodes, flat_pos, a, b, jt.axis, size)
         label = f"{name}:{node_ids[a]}-{node_ids[b]}"
         if label in seen:
             seen[label] += 1
@@ -403,8 +531,14 @@ def build_model(settings: ModelSettings, mesh: MeshData) -> Model:
         else:
             seen[label] = 1
         joints.append(Joint(name=label, type=name, node_a=a, node_b=b, axes=axes))
+    return joints
 
-    # --- node tags (final indices) ---------------------------------------------------
+
+def _node_tags(
+    mesh: MeshData, lines: _Lines, beams: _Beams, elements: np.ndarray, joints: list[Joint],
+    new_index: np.ndarray,
+) -> dict[str, np.ndarray]:  # fmt: skip
+    """Every tag of the mesh as the final node indices it touches (joint ends included)."""
     node_tags: dict[str, np.ndarray] = {}
     for t, idx in mesh.point_sets.items():
         kept = new_index[idx]
@@ -412,82 +546,56 @@ def build_model(settings: ModelSettings, mesh: MeshData) -> Model:
     joint_ends: dict[str, list[int]] = {}
     for j in joints:
         joint_ends.setdefault(j.type, []).extend([j.node_a, j.node_b])
-    beam_line_pos = np.full(n_lines, -1, dtype=np.int64)
-    beam_line_pos[beam_line_index] = np.arange(len(beam_line_index))
+    beam_line_pos = np.full(len(mesh.lines), -1, dtype=np.int64)
+    beam_line_pos[beams.line_index] = np.arange(len(beams.line_index))
     for t, idx in mesh.line_sets.items():
         pos = beam_line_pos[idx]
         pos = pos[pos >= 0]
-        parts = [elements_new[pos].reshape(-1)]
+        parts = [elements[pos].reshape(-1)]
         if t in joint_ends:
             parts.append(np.array(joint_ends[t], dtype=np.int64))
         if t in node_tags:
             parts.append(node_tags[t])
         node_tags[t] = np.concatenate(parts)
-    for t in node_joint_types:
+    for t in lines.node_joint_types:
         ends = np.array(joint_ends.get(t, []), dtype=np.int64)
         node_tags[t] = np.concatenate([node_tags.get(t, np.array([], np.int64)), ends])
-    node_tags = {t: frozen_array(np.unique(v), dtype=np.int64) for t, v in node_tags.items()}
+    return {t: frozen_array(np.unique(v), dtype=np.int64) for t, v in node_tags.items()}
 
-    # --- cross checks ------------------------------------------------------------------
-    for k, sec in enumerate(sections):
+
+def _cross_checks(
+    settings: ModelSettings, lines: _Lines, beams: _Beams, nodes_si: np.ndarray,
+    node_ids: np.ndarray, elements: np.ndarray, joints: list[Joint],
+    supports: tuple[Support, ...], err: _Err,
+) -> None:  # fmt: skip
+    """Checks across tables: section orientations, gravity's support and d."""
+    for k, sec in enumerate(lines.sections):
         if sec.orientation is None:
             continue
-        sel = np.flatnonzero(element_section == k)
-        d = nodes_si[elements_new[sel, 1]] - nodes_si[elements_new[sel, 0]]
+        sel = np.flatnonzero(beams.element_section == k)
+        d = nodes_si[elements[sel, 1]] - nodes_si[elements[sel, 0]]
         d /= np.linalg.norm(d, axis=1)[:, None]
         par = np.flatnonzero(np.linalg.norm(np.cross(d, sec.orientation), axis=1) < 1e-6)
         if par.size:
             e = sel[par[0]]
             raise err.model(
                 f"sections.{sec.name}.orientation",
-                f"is parallel to line cell {element_ids[e]} (nodes "
-                f"{node_ids[elements_new[e, 0]]}-{node_ids[elements_new[e, 1]]})",
+                f"is parallel to line cell {beams.element_ids[e]} (nodes "
+                f"{node_ids[elements[e, 0]]}-{node_ids[elements[e, 1]]})",
             )
+    an = settings.analysis
     if an.gravity is not None and np.any(an.gravity != 0) and not supports:
         raise err.model(
             "analysis.gravity", "gravity needs a support to carry the weight; add [supports]"
         )
     if an.gravity is not None and np.any(an.gravity != 0):
+        used_types = {j.type for j in joints}
         for name, jt in settings.joint_types.items():
-            if jt.kind == "small_clearance" and "d" not in jt.params and name in joint_ends:
+            if jt.kind == "small_clearance" and "d" not in jt.params and name in used_types:
                 raise err.model(
                     f"joints.{name}.d",
                     "missing: the gravity friction of a small_clearance joint (Eq. 37) needs d",
                 )
-
-    analysis = Analysis(
-        modes=an.modes,
-        reference=reference,
-        decay_modes=an.decay_modes,
-        amplitude=an.amplitude,
-        cycles=an.cycles,
-        amplitude_floor=an.amplitude_floor,
-        gravity=an.gravity,
-        delta_sl=an.delta_sl,
-        impact_calibration=an.impact_calibration,
-        impact_law=an.impact_law,
-        lumped_mass=an.lumped_mass,
-        shear_deformation=an.shear_deformation,
-    )
-    assert n_new == len(nodes_si)
-    return Model(
-        nodes=frozen_array(nodes_si),
-        node_ids=frozen_array(node_ids, dtype=np.int64),
-        elements=frozen_array(elements_new, dtype=np.int64),
-        element_section=frozen_array(element_section, dtype=np.int64),
-        sections=tuple(sections),
-        materials=dict(settings.materials),
-        supports=supports,
-        masses=masses,
-        joint_types=dict(settings.joint_types),
-        joints=tuple(joints),
-        analysis=analysis,
-        node_tags=node_tags,
-        source=settings.path.resolve(),
-        element_ids=frozen_array(element_ids, dtype=np.int64),
-        title=settings.title,
-        length_unit=settings.mesh.length_unit,
-    )
 
 
 def _joint_frame(
