@@ -32,6 +32,7 @@ import io
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -168,10 +169,49 @@ def read_mesh(
     >>> read_mesh(p).line_sets["beam"].tolist()
     [0, 1]
     """
+    path = Path(path)
+    mesh = _read_file(path, model_file)
+    points, point_ids = _points(mesh, path, length_scale)
+    used_field = _tag_field(mesh, tag_field, model_file)
+    tag_map = {v: k for k, v in (tag_names or {}).items()}
+    cells = _line_cells(mesh, used_field, tag_map)
+    set_lines, set_points = _cell_sets(mesh, cells.offsets)
+    line_sets = _merged(cells.line_sets, set_lines)
+    point_sets = _merged(cells.point_sets, set_points)
+    if cells.n_lines == 0:
+        found = ", ".join(sorted({cb.type for cb in mesh.cells})) or "none"
+        raise InputError(
+            f"no line cells (beam elements) in the mesh; cells: {found}", file=str(path)
+        )
+    lines = np.concatenate(cells.blocks)
+    if lines.min() < 0 or lines.max() >= len(points):
+        raise InputError("a line cell refers to a node that does not exist", file=str(path))
+    pset = {k: np.unique(np.concatenate(v)) for k, v in point_sets.items()}
+    # Order nodes by id so that every format gives the same model.
+    perm = np.argsort(point_ids, kind="stable")
+    if np.any(perm != np.arange(len(perm))):
+        inv = np.empty_like(perm)
+        inv[perm] = np.arange(len(perm))
+        points, point_ids = points[perm], point_ids[perm]
+        lines = inv[lines]
+        pset = {k: np.unique(inv[v]) for k, v in pset.items()}
+    return MeshData(
+        file=path,
+        points=points,
+        point_ids=point_ids,
+        lines=lines,
+        line_ids=np.concatenate(cells.block_ids),
+        line_kind=np.concatenate(cells.block_kind),
+        line_sets={k: np.unique(np.concatenate(v)) for k, v in line_sets.items()},
+        point_sets=pset,
+        ignored=cells.ignored,
+    )
+
+
+def _read_file(path: Path, model_file: str | None) -> Any:
+    """The meshio mesh of ``path`` (a missing or unreadable file is an InputError)."""
     import meshio
 
-    path = Path(path)
-    fname = str(path)
     if not path.is_file():
         raise InputError(f"mesh file not found: {path}", file=model_file, item="mesh.file")
     try:
@@ -179,10 +219,14 @@ def read_mesh(
         # for `--json` output.
         with warnings.catch_warnings(), contextlib.redirect_stdout(io.StringIO()):
             warnings.simplefilter("ignore")
-            mesh = meshio.read(path)
+            return meshio.read(path)
     except Exception as exc:  # meshio raises many types (ReadError, KeyError, ValueError)
-        raise InputError(f"meshio cannot read it: {exc}", file=fname) from None
+        raise InputError(f"meshio cannot read it: {exc}", file=str(path)) from None
 
+
+def _points(mesh: Any, path: Path, length_scale: float) -> tuple[np.ndarray, np.ndarray]:
+    """Coordinates (m, 3D, finite) and node ids of the file's points, in file order."""
+    fname = str(path)
     points = np.asarray(mesh.points, dtype=float)
     if points.ndim != 2 or points.shape[1] not in (2, 3):
         raise InputError(f"points have shape {points.shape}, expected (n, 3)", file=fname)
@@ -197,30 +241,60 @@ def read_mesh(
             file=fname,
             item=f"node {ids[0]}" if len(ids) == 1 else f"nodes {ids}",
         )
-    points = points * length_scale
+    return points * length_scale, point_ids
 
-    if tag_field is not None:
-        if tag_field not in mesh.cell_data:
-            known = ", ".join(mesh.cell_data) or "none"
-            raise InputError(
-                f"no cell-data array {tag_field!r} (arrays in the file: {known})",
-                file=model_file,
-                item="mesh.tag_field",
-            )
-        used_field: str | None = tag_field
-    else:
-        used_field = next((f for f in TAG_FIELDS if f in mesh.cell_data), None)
-    tag_map = {v: k for k, v in (tag_names or {}).items()}
+
+def _tag_field(mesh: Any, tag_field: str | None, model_file: str | None) -> str | None:
+    """The cell-data array of integer tags: the one named, else the first of TAG_FIELDS."""
+    if tag_field is None:
+        return next((f for f in TAG_FIELDS if f in mesh.cell_data), None)
+    if tag_field not in mesh.cell_data:
+        known = ", ".join(mesh.cell_data) or "none"
+        raise InputError(
+            f"no cell-data array {tag_field!r} (arrays in the file: {known})",
+            file=model_file,
+            item="mesh.tag_field",
+        )
+    return tag_field
+
+
+@dataclass(frozen=True)
+class _Cells:
+    """The line cells of the file's cell blocks and the tags of their cell data.
+
+    ``offsets[ib]``: ``(first line index, lines per cell)`` of block ``ib``, None for a
+    block that is not of line cells. The tags map a name to index arrays, one per block
+    (concatenated at the end).
+    """
+
+    blocks: tuple[np.ndarray, ...]
+    block_ids: tuple[np.ndarray, ...]
+    block_kind: tuple[np.ndarray, ...]
+    line_sets: dict[str, list[np.ndarray]]
+    point_sets: dict[str, list[np.ndarray]]
+    ignored: dict[str, int]
+    offsets: tuple[tuple[int, int] | None, ...]
+    n_lines: int
+
+
+def _merged(a: dict[str, list[np.ndarray]], b: dict[str, list[np.ndarray]]):
+    """Tag maps ``a`` and ``b`` merged (a's names first), as new lists."""
+    out = {k: list(v) for k, v in a.items()}
+    for k, v in b.items():
+        out.setdefault(k, []).extend(v)
+    return out
+
+
+def _line_cells(mesh: Any, used_field: str | None, tag_map: dict[int, str]) -> _Cells:
+    """Line cells (``line3`` split in two), their integer tags and the vertex tags."""
     field_data = dict(mesh.field_data)
-
     blocks: list[np.ndarray] = []
     block_ids: list[np.ndarray] = []
     block_kind: list[np.ndarray] = []
     line_sets: dict[str, list[np.ndarray]] = {}
     point_sets: dict[str, list[np.ndarray]] = {}
     ignored: dict[str, int] = {}
-    # cell index in block -> first element index, per block (None: not a line block)
-    block_offsets: list[tuple[int, int] | None] = []
+    offsets: list[tuple[int, int] | None] = []
     n_lines = 0
     n_cells_line = 0
     for ib, cb in enumerate(mesh.cells):
@@ -239,16 +313,16 @@ def read_mesh(
             ids = np.repeat(n_cells_line + 1 + np.arange(len(data)), 2)
             per_cell = 2
         elif cb.type == "vertex":
-            block_offsets.append(None)
+            offsets.append(None)
             if tags_here is not None:
                 for name, idx in _group(_name_tags(tags_here, 0, tag_map, field_data, used_field)):
                     point_sets.setdefault(name, []).append(data[idx, 0])
             continue
         else:
             ignored[cb.type] = ignored.get(cb.type, 0) + len(data)
-            block_offsets.append(None)
+            offsets.append(None)
             continue
-        block_offsets.append((n_lines, per_cell))
+        offsets.append((n_lines, per_cell))
         blocks.append(elems)
         block_ids.append(ids)
         block_kind.append(np.full(len(elems), cb.type))
@@ -257,17 +331,28 @@ def read_mesh(
                 line_sets.setdefault(name, []).append(_expand(n_lines, per_cell, idx))
         n_lines += len(elems)
         n_cells_line += len(data)
+    return _Cells(
+        tuple(blocks), tuple(block_ids), tuple(block_kind), line_sets, point_sets, ignored,
+        tuple(offsets), n_lines,
+    )  # fmt: skip
 
+
+def _cell_sets(
+    mesh: Any, offsets: tuple[tuple[int, int] | None, ...]
+) -> tuple[dict[str, list[np.ndarray]], dict[str, list[np.ndarray]]]:
+    """The file's named cell sets (line and vertex cells) and point sets, as tag maps."""
+    line_sets: dict[str, list[np.ndarray]] = {}
+    point_sets: dict[str, list[np.ndarray]] = {}
     for name, per_block in (mesh.cell_sets or {}).items():
         if name.startswith("gmsh:"):
             continue
         for ib, idx in enumerate(per_block):
-            if idx is None or ib >= len(block_offsets):
+            if idx is None or ib >= len(offsets):
                 continue
             idx = np.asarray(idx, dtype=np.int64).reshape(-1)
             if idx.size == 0:
                 continue
-            off = block_offsets[ib]
+            off = offsets[ib]
             if off is None:
                 cb = mesh.cells[ib]
                 if cb.type == "vertex":
@@ -276,33 +361,7 @@ def read_mesh(
             line_sets.setdefault(name, []).append(_expand(off[0], off[1], idx))
     for name, idx in (mesh.point_sets or {}).items():
         point_sets.setdefault(name, []).append(np.asarray(idx, dtype=np.int64).reshape(-1))
-
-    if n_lines == 0:
-        found = ", ".join(sorted({cb.type for cb in mesh.cells})) or "none"
-        raise InputError(f"no line cells (beam elements) in the mesh; cells: {found}", file=fname)
-    lines = np.concatenate(blocks)
-    if lines.min() < 0 or lines.max() >= len(points):
-        raise InputError("a line cell refers to a node that does not exist", file=fname)
-    pset = {k: np.unique(np.concatenate(v)) for k, v in point_sets.items()}
-    # Order nodes by id so that every format gives the same model.
-    perm = np.argsort(point_ids, kind="stable")
-    if np.any(perm != np.arange(len(perm))):
-        inv = np.empty_like(perm)
-        inv[perm] = np.arange(len(perm))
-        points, point_ids = points[perm], point_ids[perm]
-        lines = inv[lines]
-        pset = {k: np.unique(inv[v]) for k, v in pset.items()}
-    return MeshData(
-        file=path,
-        points=points,
-        point_ids=point_ids,
-        lines=lines,
-        line_ids=np.concatenate(block_ids),
-        line_kind=np.concatenate(block_kind),
-        line_sets={k: np.unique(np.concatenate(v)) for k, v in line_sets.items()},
-        point_sets=pset,
-        ignored=ignored,
-    )
+    return line_sets, point_sets
 
 
 def _file_node_ids(path: Path, n_points: int) -> np.ndarray:
