@@ -22,7 +22,6 @@ full re-solves with ``exact=True`` for verification.
 
 from __future__ import annotations
 
-import abc
 from dataclasses import dataclass
 from typing import Any
 
@@ -33,17 +32,14 @@ from jointnet._reference import reference_row
 from jointnet._threads import limits_blas
 from jointnet.errors import InputError
 from jointnet.fe import assemble, joint_forces, with_contact
-from jointnet.model import Model, Reference, read_only
-from jointnet.reduction.basis import ReducedBasis, eig_lowest, reduced_basis, zero_modes
+from jointnet.model import Model, read_only
+from jointnet.reduction.basis import ReducedBasis, eig_lowest, reduced_basis
+from jointnet.reduction.contact import contact_group, contact_vector, exact_contact_modes
 from jointnet.reduction.joint_frame import joint_rows, joint_rows_compact, m0_p, sparse_row
-from jointnet.reduction.ritz import (
-    cluster_labels,
-    group_of,
-    projected,
-    small_eig,
-    track,
-)
+from jointnet.reduction.joint_results import ExactJointModes, JointModes, ReducedJointModes
+from jointnet.reduction.ritz import projected, small_eig
 from jointnet.reduction.sides import SIDE_BAND, ordered, side_vectors, sides_exact, sides_reduced
+from jointnet.reduction.tracking import cluster_labels, track
 
 __all__ = [
     "MECHANISM_RTOL",
@@ -77,183 +73,6 @@ REF_TOL = 1e-6
 #: with the pin at mid-span) it comes out at 4e-13 to 9e-13 of them, rounding; the
 #: smallest genuine opening measured (100-bay mast pins) is ~1e-5 of it.
 OPEN_TOL = 1e-9
-
-
-@dataclass(frozen=True)
-class JointModes(abc.ABC):
-    """Contact mode and per-joint noncontact modes, per unit reference amplitude.
-
-    What both solvers give: :class:`ReducedJointModes` (Rayleigh-Ritz, the default)
-    and :class:`ExactJointModes` (full re-solves) add how the released shapes are held.
-    Arrays indexed ``[p]`` run over the joints that have clearance entries, in model
-    order (``joints[p]`` is the index into ``model.joints``). Rigid or hinge joints
-    without a clearance DOF never switch: they are listed in ``not_switching``.
-
-    Attributes
-    ----------
-    mode : int
-        1-based number of the contact mode among the elastic contact modes.
-    joints : ndarray of int, shape (J,)
-    names : tuple of str, length J
-    not_switching : ndarray of int
-        Joints without clearance entries.
-    entries : tuple of ndarray of int, length J
-        Clearance entries (columns of ``system.clearance.B``) of each joint.
-    f_contact : float
-        Hz.
-    m_star_contact, k_star_contact : float
-        Modal mass (kg, or kg m^2 for a rotation reference) and stiffness (N/m or
-        N m/rad) in the reference coordinate.
-    shape_contact : ndarray, shape (n,)
-        Contact mode in reduced DOFs, reference DOF = 1 (or unit modal mass, see
-        ``normalisation_contact``).
-    normalisation_contact : str
-        ``"reference"`` or ``"mass"``.
-    f_noncontact : ndarray, shape (J,)
-        Hz; 0 when the tracked mode is a mechanism (``floating``).
-    m_star, k_star : ndarray, shape (J,)
-        Modal mass and stiffness of each noncontact mode in the reference coordinate.
-    mac : ndarray, shape (J,)
-        MAC of each noncontact shape against the contact shape.
-    mechanism : ndarray of bool, shape (J,)
-        Releasing the joint adds a zero-frequency mode.
-    floating : ndarray of bool, shape (J,)
-        The tracked mode is that zero-frequency mode (the paper's f0 = 0).
-    normalisation : tuple of str, length J
-    delta : ndarray, shape (J, 6)
-        Relative displacement across the joint in its frame (m or rad) per unit
-        reference amplitude in its own noncontact shape; NaN on non-clearance DOFs.
-    eps : ndarray, shape (J, 6)
-        Half clearances, NaN on non-clearance DOFs.
-    eps_ref : ndarray, shape (J,)
-        Reference amplitude at which the joint reaches contact, m (or rad), read in
-        the released mode that carries the contact mode's reference motion
-        (:func:`joint_modes` Notes): ``inf`` when the joint does not open in it, NaN
-        only without a reference DOF that moves in the contact mode.
-    f_switch : ndarray, shape (J,)
-        Frequency (Hz) of that released mode (``f_noncontact`` when it is the
-        followed one; 0 for a mechanism).
-    joint_force : ndarray, shape (J, 6)
-        Force (N) and moment (N m) across the joint in its frame in the contact mode
-        per unit reference amplitude, inertia included (:func:`jointnet.fe.joint_forces`).
-    M0, P : ndarray, shape (J,)
-        The paper's joint moment (N m) and shear force (N) per unit reference
-        amplitude (Eqs. 16-25): see :func:`joint_modes` Notes.
-    m_side, f_side : ndarray, shape (J, 2)
-        Mass (kg) and noncontact frequency (Hz) of the side of node a and of node b
-        (Notes); ``inf`` and NaN for a side that cannot move (a support).
-    m_a, m_b, f_a, f_b : ndarray, shape (J,)
-        The same ordered for Eq. (28): ``m_a <= m_b``.
-    system : FESystem
-    reference : Reference or None
-    """
-
-    mode: int
-    joints: np.ndarray
-    names: tuple[str, ...]
-    not_switching: np.ndarray
-    entries: tuple[np.ndarray, ...]
-    f_contact: float
-    m_star_contact: float
-    k_star_contact: float
-    shape_contact: np.ndarray
-    normalisation_contact: str
-    f_noncontact: np.ndarray
-    m_star: np.ndarray
-    k_star: np.ndarray
-    mac: np.ndarray
-    mechanism: np.ndarray
-    floating: np.ndarray
-    normalisation: tuple[str, ...]
-    delta: np.ndarray
-    eps: np.ndarray
-    eps_ref: np.ndarray
-    f_switch: np.ndarray
-    joint_force: np.ndarray
-    M0: np.ndarray
-    P: np.ndarray
-    m_side: np.ndarray
-    f_side: np.ndarray
-    m_a: np.ndarray
-    m_b: np.ndarray
-    f_a: np.ndarray
-    f_b: np.ndarray
-    system: Any
-    reference: Reference | None
-
-    @property
-    @abc.abstractmethod
-    def exact(self) -> bool:
-        """Whether the released states were solved by full re-solves."""
-
-    @abc.abstractmethod
-    def shape(self, p: int) -> np.ndarray:
-        """Noncontact shape of joint position ``p`` in reduced DOFs, shape (n,)."""
-
-    def index(self, joint: int | str) -> int:
-        """Position ``p`` of a joint given by name or model index."""
-        key = self.names.index(joint) if isinstance(joint, str) else None
-        if key is None:
-            hits = np.flatnonzero(self.joints == int(joint))
-            if not hits.size:
-                raise InputError(f"joint {joint} has no clearance entry", item="joint")
-            key = int(hits[0])
-        return key
-
-    def nodal_shape(self, p: int) -> np.ndarray:
-        """Noncontact shape on all nodes, shape (n_nodes, 6): m and rad per unit reference."""
-        return self.system.expand(self.shape(p))
-
-
-@dataclass(frozen=True)
-class ReducedJointModes(JointModes):
-    """:class:`JointModes` solved on the Ritz basis ``[Phi, Psi_S]`` (the default).
-
-    Attributes
-    ----------
-    contact_coef : ndarray, shape (m,)
-        The contact mode as a combination of the basis' contact modes ``Phi`` (one 1
-        unless it lies in a cluster of repeated modes).
-    coords : tuple of ndarray, length J
-        Noncontact shapes in the coordinates of ``[Phi, Psi_S]`` of each joint's ``S``.
-    basis : ReducedBasis
-    """
-
-    contact_coef: np.ndarray
-    coords: tuple[np.ndarray, ...]
-    basis: ReducedBasis
-
-    @property
-    def exact(self) -> bool:
-        """False: Rayleigh-Ritz."""
-        return False
-
-    def shape(self, p: int) -> np.ndarray:
-        """Noncontact shape of joint position ``p`` in reduced DOFs, shape (n,)."""
-        y, b = self.coords[p], self.basis
-        return b.Phi @ y[: b.m] + b.Psi[:, b.columns(self.entries[p])] @ y[b.m :]
-
-
-@dataclass(frozen=True)
-class ExactJointModes(JointModes):
-    """:class:`JointModes` from full re-solves of every released state (verification).
-
-    Attributes
-    ----------
-    shapes : ndarray, shape (n, J)
-        Noncontact shapes in reduced DOFs.
-    """
-
-    shapes: np.ndarray
-
-    @property
-    def exact(self) -> bool:
-        """True: full re-solves."""
-        return True
-
-    def shape(self, p: int) -> np.ndarray:
-        """Noncontact shape of joint position ``p`` in reduced DOFs, shape (n,)."""
-        return self.shapes[:, p]
 
 
 def default_n_base(model: Model, mode: int) -> int:
@@ -340,104 +159,6 @@ def _switch_point(eps, rel, d, r, sides, has_ref, model, j, r_scale) -> float:
             item=f"joints.{joint}",
         )
     return _eps_ref(eps, rel, d, r)
-
-
-def contact_vector(lam, zero, tX, mode: int) -> tuple[float, np.ndarray]:
-    """The contact mode ``mode`` as a combination of eigenvectors, clusters resolved.
-
-    Inside a cluster of repeated eigenvalues (a symmetric structure's pairs) the
-    eigensolver's basis is arbitrary; as :mod:`jointnet.modes` does, the cluster is
-    rotated so that its first vector alone moves the reference DOF, and the others
-    follow orthogonally. Both the reduced and the exact solvers then follow the same
-    contact shape.
-
-    Parameters
-    ----------
-    lam : ndarray, shape (m,)
-        Ascending eigenvalues, rad^2/s^2.
-    zero : ndarray of bool, shape (m,)
-    tX : ndarray, shape (m,)
-        Reference DOF of each (mass-normalised) eigenvector.
-    mode : int
-        1-based among the elastic ones.
-
-    Returns
-    -------
-    lam_c : float
-    coef : ndarray, shape (m,)
-        Unit-norm coefficients: the contact mode is ``X @ coef``.
-
-    Examples
-    --------
-    >>> lam = np.array([4.0, 4.0, 9.0])
-    >>> _, coef = contact_vector(lam, np.zeros(3, bool), np.array([3.0, 4.0, 1.0]), 1)
-    >>> np.abs(coef).round(2).tolist()
-    [0.6, 0.8, 0.0]
-    """
-    from jointnet.reduction.ritz import CLUSTER_RTOL
-
-    elastic = np.flatnonzero(~zero)
-    idx = int(elastic[mode - 1])
-    near = np.abs(lam - lam[idx]) <= CLUSTER_RTOL * abs(lam[idx])
-    cl = np.flatnonzero(near & ~zero)
-    coef = np.zeros(lam.size)
-    r = tX[cl]
-    if cl.size == 1 or not np.any(r):
-        coef[idx] = 1.0
-        return float(lam[idx]), coef
-    Q, _ = np.linalg.qr(np.column_stack([r, np.eye(cl.size)])[:, : cl.size])
-    coef[cl] = Q[:, int(np.searchsorted(cl, idx))]
-    return float(np.mean(lam[cl])), coef
-
-
-def contact_group(lam, zero, mode: int) -> np.ndarray:
-    """Elastic contact modes in the (near-)degenerate group of mode ``mode``.
-
-    The chain of neighbours within :data:`jointnet.reduction.ritz.PAIR_RTOL` of the
-    ``mode``-th elastic eigenvalue (:func:`jointnet.reduction.ritz.group_of`).
-
-    Examples
-    --------
-    >>> contact_group(np.array([0.0, 1.0, 1.01, 2.0]), np.array([1, 0, 0, 0], bool), 1).tolist()
-    [1, 2]
-    """
-    lam = np.asarray(lam, float)
-    elastic = np.flatnonzero(~np.asarray(zero, bool))
-    idx = int(elastic[mode - 1])
-    g = group_of(lam, idx)
-    return g[~np.asarray(zero, bool)[g]]
-
-
-def _exact_contact_modes(system, m: int, sigma: float | None):
-    """Lowest ``m`` modes of the penalty-contact system and the shift for re-solves.
-
-    The shift of the re-solves is ``-1e-4`` times the lowest elastic eigenvalue, so
-    that released mechanisms and rigid-body modes factorise; the contact solve itself
-    starts at 0 for a supported structure (else at ``-1e-6`` of an element's squared
-    frequency) and is repeated about the final shift when it finds zero modes.
-    """
-    K, M = system.K, system.M
-    kd, md = K.diagonal(), M.diagonal()
-    ok = (kd > 0) & (md > 0)
-    scale = float(np.median(kd[ok] / md[ok])) if ok.any() else 1.0
-    model = system.model
-    supported = any(np.any(sp_.fixed) and np.size(sp_.nodes) for sp_ in model.supports)
-    s0 = (0.0 if supported else -1e-6 * scale) if sigma is None else float(sigma)
-    m = min(m, K.shape[0] - (0 if K.shape[0] <= 600 else 2))
-    try:
-        lam, X, _ = eig_lowest(K, M, m, s0)
-    except (RuntimeError, np.linalg.LinAlgError):
-        s0 = -1e-6 * scale
-        lam, X, _ = eig_lowest(K, M, m, s0)
-    zero = zero_modes(K, lam, X)
-    if not np.any(~zero):
-        raise InputError(f"the contact structure has no elastic mode among its {m} lowest")
-    shift = -1e-4 * float(lam[~zero].min())
-    if zero.any() and s0 == 0.0:
-        lam, X, _ = eig_lowest(K, M, m, shift)
-        zero = zero_modes(K, lam, X)
-    return lam, X, zero, shift
-
 
 
 @dataclass(frozen=True)
@@ -745,7 +466,7 @@ def _exact_joint_modes(
     cs = system.clearance
     t = reference_row(system, system.model.analysis.reference)
     # a full solve of the penalty-contact system, as a user's own re-solve would do
-    lam_all, Xc, zero_all, sig_e = _exact_contact_modes(system, n_base, sigma)
+    lam_all, Xc, zero_all, sig_e = exact_contact_modes(system, n_base, sigma)
     _check_mode(zero_all, mode)
     lam_c, coef_x = contact_vector(lam_all, zero_all, t @ Xc, mode)
     contact = _contact(system, lam_all, zero_all, lam_c, Xc @ coef_x, t, mode)
