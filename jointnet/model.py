@@ -42,9 +42,12 @@ __all__ = [
     "frozen_array",
     "read_only",
     "IMPACT_LAWS",
+    "JOINT_DOF_NAMES",
 ]
 
 DOF_NAMES: tuple[str, ...] = ("ux", "uy", "uz", "rx", "ry", "rz")
+#: Names of a joint's relative DOFs in its own frame (e1, e2, e3; e3 = axis).
+JOINT_DOF_NAMES: tuple[str, ...] = ("u1", "u2", "u3", "r1", "r2", "r3")
 #: Values of ``analysis.impact_law`` (docs/theory.md, "Impact"): ``auto`` measures the
 #: drop of joints that are graph bridges on their own sides and uses Eq. (28) for joints
 #: inside loops; ``structure`` measures every joint; ``paper`` is Eq. (28) everywhere.

@@ -38,7 +38,7 @@ import scipy.sparse.linalg
 from jointnet._reference import reference_row
 from jointnet._threads import limits_blas
 from jointnet.errors import InputError
-from jointnet.model import Model, Reference, read_only
+from jointnet.model import JOINT_DOF_NAMES, Model, Reference, read_only
 
 __all__ = [
     "Mechanism",
@@ -57,7 +57,6 @@ __all__ = [
 ]
 
 #: Names of a joint's relative DOFs in its own frame (e1, e2, e3), as in the model file.
-_JOINT_DOF_NAMES = ("u1", "u2", "u3", "r1", "r2", "r3")
 #: Below this many DOFs the eigenproblem is solved densely (LAPACK), all modes at once.
 _DENSE_MAX = 600
 
@@ -548,7 +547,7 @@ def _name_zero_mode(model: Model | None, u: np.ndarray, rel: np.ndarray, mode: i
         j, k = np.unravel_index(int(np.argmax(shares)), shares.shape)
         # joints' relative DOFs exist only for a model with joints
         assert model is not None
-        joint_name, rel_dof, share = model.joints[j].name, _JOINT_DOF_NAMES[k], float(shares[j, k])
+        joint_name, rel_dof, share = model.joints[j].name, JOINT_DOF_NAMES[k], float(shares[j, k])
     if body is None:
         body = np.zeros(u.shape[0], dtype=np.int64)
     motion = trans / (t_max or 1.0) + rot / (r_max or 1.0)
