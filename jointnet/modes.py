@@ -1,5 +1,8 @@
 """Natural modes of the assembled frame: shift-invert Lanczos, normalisation, mechanisms.
 
+The eigensolver is :mod:`jointnet._eigen`, the naming of zero-frequency modes
+:mod:`jointnet._zero_modes` (their public names are importable from here too).
+
 :func:`solve_modes` solves the generalised eigenproblem of the reduced system
 
 .. math::
@@ -30,15 +33,31 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-import scipy.linalg
 import scipy.sparse as sp
-import scipy.sparse.csgraph
-import scipy.sparse.linalg
 
+from jointnet._eigen import (
+    DENSE_MAX,
+    arpack_start,
+    choose_shift,
+    eigsh_shift_invert,
+    solve,
+    stiffness_scale,
+)
 from jointnet._reference import reference_row
 from jointnet._threads import limits_blas
+from jointnet._zero_modes import (
+    Mechanism,
+    bodies_of,
+    can_move_freely,
+    canonical_rigid,
+    joint_relative,
+    name_zero_mode,
+)
 from jointnet.errors import InputError
-from jointnet.model import JOINT_DOF_NAMES, Model, Reference, read_only
+from jointnet.model import Model, Reference, read_only
+
+#: Below this many DOFs the eigenproblem is solved densely (the old private name).
+_DENSE_MAX = DENSE_MAX
 
 __all__ = [
     "Mechanism",
@@ -55,60 +74,6 @@ __all__ = [
     "reference_fraction",
     "reference_moves",
 ]
-
-#: Names of a joint's relative DOFs in its own frame (e1, e2, e3), as in the model file.
-#: Below this many DOFs the eigenproblem is solved densely (LAPACK), all modes at once.
-_DENSE_MAX = 600
-
-
-def arpack_start(n: int) -> np.ndarray:
-    """A fixed starting vector for ARPACK (``eigsh(..., v0=)``), shape (n,).
-
-    Without one, ARPACK draws its start from a generator whose state persists between
-    calls in a process, so the same eigenproblem returns modes that differ at its
-    convergence tolerance (~1e-8) depending on what ran before. A contact simulation
-    amplifies such a difference (the 6-bay mast's reference moved its time to 10 % from
-    17.6 s to 3.4 s between two runs): every solve here starts from this vector instead.
-
-    Examples
-    --------
-    >>> bool(np.array_equal(arpack_start(4), arpack_start(4)))
-    True
-    """
-    return np.random.default_rng(0).standard_normal(n)
-
-
-@dataclass(frozen=True)
-class Mechanism:
-    """A zero-frequency mode, named.
-
-    Attributes
-    ----------
-    mode : int
-        Index (0-based) of the mode in :class:`Modes`.
-    kind : str
-        ``"rigid_body"`` (a body, or the whole structure, moves rigidly and no joint
-        opens) or ``"mechanism"`` (a joint's relative DOF moves).
-    body : int
-        Body (connected component of the beam elements, joints cut) that moves most.
-    body_nodes : int
-        Number of nodes of that body.
-    joint : str or None
-        Name of the joint whose relative DOF moves most (``kind == "mechanism"``).
-    rel_dof : str or None
-        That relative DOF in the joint frame: ``u1 u2 u3 r1 r2 r3``.
-    description : str
-        One line for a user.
-    """
-
-    mode: int
-    kind: str
-    body: int
-    body_nodes: int
-    joint: str | None
-    rel_dof: str | None
-    description: str
-
 
 @dataclass(frozen=True)
 class Modes:
@@ -176,143 +141,6 @@ class Modes:
     @property
     def n_modes(self) -> int:
         return int(self.freq_hz.shape[0])
-
-
-def _stiffness_scale(K: sp.spmatrix, M: sp.spmatrix) -> float:
-    """Median of K_ii / M_ii: the squared angular frequency of one element, rad^2/s^2."""
-    kd, md = K.diagonal(), M.diagonal()
-    ok = (kd > 0) & (md > 0)
-    if not np.any(ok):
-        raise InputError("the mass matrix has no positive diagonal entry", item="M")
-    return float(np.median(kd[ok] / md[ok]))
-
-
-def _eig_dense(K, M, n, sigma):
-    """All modes by LAPACK: eigh(M, K - sigma M) gives mu = 1 / (lambda - sigma)."""
-    A = (K - sigma * M).toarray()
-    B = M.toarray()
-    mu, V = scipy.linalg.eigh(B, A)
-    order = np.argsort(-mu)[:n]
-    mu, V = mu[order], V[:, order]
-    return sigma + 1.0 / mu, V
-
-
-def eigsh_shift_invert(K, M, n, sigma, v0=None, lu=None, ncv=None, maxiter=None):
-    """``n`` eigenpairs of ``K x = lam M x`` nearest ``sigma`` by shift-invert ARPACK.
-
-    The one ARPACK call of the package: started from :func:`arpack_start` unless ``v0``
-    is given, so the same problem always gives the same modes.
-
-    Parameters
-    ----------
-    K, M : sparse, shape (N, N)
-    n : int
-    sigma : float
-        Shift, rad^2/s^2.
-    v0 : ndarray, shape (N,), optional
-    lu : object with ``solve``, optional
-        Factorisation of ``K - sigma M`` (made here if omitted).
-    ncv, maxiter : int, optional
-        ARPACK's Krylov size (default ``max(2 n + 1, 20)``) and iteration limit.
-
-    Returns
-    -------
-    lam : ndarray, shape (n,)
-        Unordered, as ARPACK returns them.
-    V : ndarray, shape (N, n)
-    """
-    N = K.shape[0]
-    lu = _factor(K - sigma * M) if lu is None else lu
-    op = scipy.sparse.linalg.LinearOperator(K.shape, matvec=lu.solve, dtype=float)
-    ncv = min(N, max(2 * n + 1, 20)) if ncv is None else ncv
-    v0 = arpack_start(N) if v0 is None else v0
-    lam, V = scipy.sparse.linalg.eigsh(
-        K, k=n, M=M, sigma=sigma, which="LM", OPinv=op, ncv=ncv, mode="normal", v0=v0,
-        maxiter=maxiter,
-    )  # fmt: skip
-    return lam, V
-
-
-def _is_zero(K, V, zero_tol):
-    """Zero-frequency columns: strain energy at round-off level of the energy sum.
-
-    ``zero_tol = 0`` (a structure that cannot move freely) marks none."""
-    if zero_tol <= 0:
-        return np.zeros(V.shape[1], dtype=bool)
-    strain = np.einsum("im,im->m", V, K @ V)
-    gross = np.einsum("im,im->m", np.abs(V), abs(K) @ np.abs(V))
-    return strain <= zero_tol * gross
-
-
-def _factor(A):
-    # K - sigma M is symmetric: a symmetric fill-reducing ordering keeps the LU sparse.
-    return scipy.sparse.linalg.splu(
-        A.tocsc(),
-        permc_spec="MMD_AT_PLUS_A",
-        diag_pivot_thresh=0.0,
-        options={"SymmetricMode": True},
-    )
-
-
-def _orthonormal(X):
-    """Orthonormal basis of the columns of a tall X from its Gram matrix.
-
-    Far cheaper than a Householder QR of a tall matrix here (0.04 s vs 2 s for
-    140,000 x 12 on the test machine); the basis is only the start of a Rayleigh-Ritz
-    step, so the squared condition number of the Gram matrix does no harm.
-    """
-    w, U = scipy.linalg.eigh(X.T @ X)
-    keep = w > 1e-14 * w.max()
-    return X @ (U[:, keep] / np.sqrt(w[keep]))
-
-
-def _choose_shift(K, M, n, shift0, zero_tol, rounds=4, iterations=3):
-    """Move the shift to 1 % of the lowest elastic eigenvalue, estimated cheaply.
-
-    ``shift0`` scales with one element's stiffness, which on a fine or slender mesh lies
-    many decades above the lowest modes; shift-invert then sees them clustered near
-    ``1 / |shift0|``, Lanczos crawls and the residuals grow. A few block inverse
-    iterations with the LU of ``K - shift M`` and a Rayleigh-Ritz step give upper bounds
-    ``theta`` of the lowest eigenvalues (zero-frequency Ritz vectors left out); the shift
-    moves to ``-0.01 min(theta)``, and the estimate is repeated (up to ``rounds``
-    times) until the shift is below the estimated lowest eigenvalue. Measured: on a
-    494,400-DOF mast one round moved the shift to -386 (lowest eigenvalue 0.055), four
-    rounds to -0.0025; on the 1,022,400-DOF mast a one-round shift left ARPACK crawling
-    for 400 s.
-
-    Returns the shift, its LU and a start vector for ARPACK (the sum of the Ritz vectors).
-    """
-    shift = shift0
-    lu = _factor(K - shift * M)
-    p = min(K.shape[0] - 1, n + 6)
-    X = np.random.default_rng(0).standard_normal((K.shape[0], p))
-    for _ in range(rounds):
-        for _ in range(iterations):
-            X = _orthonormal(lu.solve(np.asarray(M @ X)))
-        theta, C = scipy.linalg.eigh(X.T @ (K @ X), X.T @ (M @ X))
-        X = X @ C
-        elastic = ~_is_zero(K, X, zero_tol) & (theta > 0)
-        if not np.any(elastic):
-            break
-        new = -1e-2 * float(theta[elastic].min())
-        # A shift below the (estimated) lowest elastic eigenvalue no longer clusters it.
-        if abs(shift) <= 100 * abs(new):
-            break
-        shift = new
-        lu = _factor(K - shift * M)
-    return shift, lu, X.sum(axis=1)
-
-
-def _solve(K, M, n, shift, zero_tol, v0=None, lu=None):
-    """Eigenpairs sorted ascending, M-normalised, and which of them have zero frequency."""
-    if K.shape[0] <= _DENSE_MAX:
-        lam, V = _eig_dense(K, M, n, shift)
-    else:
-        lam, V = eigsh_shift_invert(K, M, n, shift, v0, lu)
-    order = np.argsort(lam)
-    lam, V = lam[order], V[:, order]
-    V = V / np.sqrt(np.einsum("im,im->m", V, M @ V))
-    return lam, V, _is_zero(K, V, zero_tol)
 
 
 def _span(model: Model) -> float:
@@ -390,179 +218,6 @@ def _rotate_clusters(lam, V, t, rel_gap=1e-6):
                 V[:, i:j] = V[:, i:j] @ Q
         i = j
     return V
-
-
-def bodies_of(model: Model) -> np.ndarray:
-    """Body index of every node: connected components of the beam elements, joints cut.
-
-    Parameters
-    ----------
-    model : Model
-
-    Returns
-    -------
-    ndarray of int, shape (n_nodes,)
-        Body label of each node, 0-based, ordered by the lowest node index in the body.
-
-    Examples
-    --------
-    >>> from jointnet.model import Model, Section, Material
-    >>> m = Model(nodes=np.zeros((4, 3)), node_ids=np.arange(1, 5),
-    ...           elements=np.array([[0, 1], [2, 3]]), element_section=np.zeros(2, int),
-    ...           sections=(), materials={})
-    >>> bodies_of(m).tolist()
-    [0, 0, 1, 1]
-    """
-    from jointnet.graph import bodies
-
-    labels = np.empty(model.n_nodes, dtype=np.int64)
-    for k, nodes in enumerate(bodies(model)):  # ordered by their smallest node
-        labels[nodes] = k
-    return labels
-
-
-def _joint_relative(system, model: Model | None, q: np.ndarray, u: np.ndarray) -> np.ndarray:
-    """Relative DOFs of every joint in its frame, shape (n_joints, 6): m and rad."""
-    if model is None or not model.joints:
-        return np.zeros((0, 6))
-    dofs = getattr(system, "dofs", None)
-    if dofs is not None:
-        # The assembly keeps each joint's relative DOFs as reduced DOFs (0 where rigid).
-        qi = dofs.q_of_slot[dofs.joint_slot]
-        return np.where(qi >= 0, q[np.maximum(qi, 0)], 0.0)
-    rel = np.zeros((len(model.joints), 6))
-    for j, joint in enumerate(model.joints):
-        a, b = joint.node_a, joint.node_b
-        arm = model.nodes[b] - model.nodes[a]
-        rel[j, :3] = joint.axes @ (u[b, :3] - u[a, :3] - np.cross(u[a, 3:], arm))
-        rel[j, 3:] = joint.axes @ (u[b, 3:] - u[a, 3:])
-    return rel
-
-
-def can_move_freely(system: Any, model: Model | None) -> bool:
-    """Whether the system can have zero-frequency modes at all, from its topology.
-
-    A frame of rigidly connected beams (joints locked or in contact) is stable as soon as
-    each connected piece has one node with all six DOFs fixed. Only then is the answer
-    ``False``; a free joint DOF, a floating clearance without stiffness, a piece without
-    a clamped node or an unknown model give ``True``. This settles the zero-frequency
-    question where the strain-energy test cannot: on very fine, slender meshes the lowest
-    elastic modes sit within a few decades of round-off (docs/modes.md).
-
-    Parameters
-    ----------
-    system : FESystem
-    model : Model or None
-
-    Returns
-    -------
-    bool
-    """
-    if model is None or system.T.shape[0] != 6 * model.n_nodes:
-        return True
-    for joint in model.joints:
-        jt = model.joint_types.get(joint.type)
-        if jt is None or "free" in jt.dof_states:
-            return True
-    clearance = getattr(system, "clearance", None)
-    contact = getattr(system, "contact", None)
-    if clearance is not None and contact is not None and len(contact):
-        floating = ~np.asarray(contact, bool)
-        if np.any(floating & (np.asarray(clearance.k0, float) <= 0)):
-            return True
-    n = model.n_nodes
-    edges = [np.asarray(model.elements, np.int64).reshape(-1, 2)]
-    if model.joints:
-        edges.append(np.array([[j.node_a, j.node_b] for j in model.joints], np.int64))
-    e = np.concatenate(edges)
-    g = sp.coo_matrix((np.ones(e.shape[0]), (e[:, 0], e[:, 1])), shape=(n, n))
-    n_comp, labels = scipy.sparse.csgraph.connected_components(g, directed=False)
-    clamped = np.zeros(n, dtype=bool)
-    for sup in model.supports:
-        if all(sup.fixed):
-            clamped[np.asarray(sup.nodes, np.int64)] = True
-    return bool(np.bincount(labels, weights=clamped, minlength=n_comp).min() == 0)
-
-
-_RIGID_NAMES = (
-    "translation along x",
-    "translation along y",
-    "translation along z",
-    "rotation about x",
-    "rotation about y",
-    "rotation about z",
-)
-
-
-def _canonical_rigid(system, model, M, V, zero):
-    """For an unsupported single-body structure, replace the six rigid-body modes (an
-    arbitrary basis from the eigensolver) by the pure motions: translations along x, y,
-    z, then rotations about x, y, z through the centre of mass (M-orthonormal). Returns
-    the new shapes and the name of each replaced column, or ``None`` if not applicable.
-    """
-    if model is None or model.supports or np.count_nonzero(zero) < 6:
-        return None
-    if not hasattr(system, "dofs") or int(bodies_of(model).max()) != 0:
-        return None
-    from jointnet.fe import rigid_body_q
-
-    R = np.asarray(rigid_body_q(system), float)
-    Z = V[:, zero]
-    # The six rigid motions must lie in the zero-frequency eigenspace (M-orthonormal Z).
-    C = Z.T @ (M @ R)
-    miss = R - Z @ C
-    if np.any(np.einsum("ij,ij->j", miss, M @ miss) > 1e-12 * np.einsum("ij,ij->j", R, M @ R)):
-        return None
-    # Gram-Schmidt in the M inner product, in this order: rotations lose their
-    # translation part, i.e. turn about the centre of mass.
-    Q = np.empty_like(R)
-    for k in range(6):
-        q = R[:, k] - Q[:, :k] @ (Q[:, :k].T @ (M @ R[:, k]))
-        Q[:, k] = q / np.sqrt(q @ (M @ q))
-    cols = np.flatnonzero(zero)
-    out = V.copy()
-    out[:, cols[:6]] = Q
-    if cols.size > 6:
-        # What remains of the zero space beyond the rigid motions (M-orthogonal to them).
-        rest = Z - Q @ (Q.T @ (M @ Z))
-        w, U = scipy.linalg.eigh(rest.T @ (M @ rest))
-        keep = np.argsort(w)[::-1][: cols.size - 6]
-        B = rest @ U[:, keep] / np.sqrt(w[keep])
-        out[:, cols[6:]] = B
-    return out, {int(c): _RIGID_NAMES[k] for k, c in enumerate(cols[:6])}
-
-
-def _name_zero_mode(model: Model | None, u: np.ndarray, rel: np.ndarray, mode: int, body):
-    """Name a zero-frequency mode from its full shape ``u`` (n_nodes, 6) and the joints'
-    relative DOFs ``rel`` (n_joints, 6)."""
-    trans = np.linalg.norm(u[:, :3], axis=1)
-    rot = np.linalg.norm(u[:, 3:], axis=1)
-    t_max, r_max = trans.max(), rot.max()
-    joint_name, rel_dof, share = None, None, 0.0
-    if rel.size:
-        # Translations compare with the largest nodal translation, rotations likewise.
-        scale = np.array([t_max] * 3 + [r_max] * 3)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            shares = np.where(scale > 0, np.abs(rel) / scale, 0.0)
-        j, k = np.unravel_index(int(np.argmax(shares)), shares.shape)
-        # joints' relative DOFs exist only for a model with joints
-        assert model is not None
-        joint_name, rel_dof, share = model.joints[j].name, JOINT_DOF_NAMES[k], float(shares[j, k])
-    if body is None:
-        body = np.zeros(u.shape[0], dtype=np.int64)
-    motion = trans / (t_max or 1.0) + rot / (r_max or 1.0)
-    per_body = np.bincount(body, weights=motion**2)
-    b = int(np.argmax(per_body))
-    nb = int(np.count_nonzero(body == b))
-    who = "the whole structure" if int(body.max()) == 0 else f"body {b} ({nb} nodes)"
-    # A joint DOF that moves by more than 1 % of the largest motion is what is free.
-    if joint_name is not None and share > 1e-2:
-        desc = (
-            f"mechanism: joint {joint_name} relative DOF {rel_dof} moves freely ({who} moves most)"
-        )
-        return Mechanism(mode, "mechanism", b, nb, joint_name, rel_dof, desc)
-    desc = f"rigid-body mode: {who} moves rigidly"
-    return Mechanism(mode, "rigid_body", b, nb, None, None, desc)
 
 
 @limits_blas
@@ -649,19 +304,19 @@ def solve_modes(
         n = model.analysis.modes if model is not None else 6
     if not isinstance(n, int | np.integer) or isinstance(n, bool) or n < 1:
         raise InputError(f"must be a positive integer, got {n!r}", item="n")
-    if n > n_dof or (n >= n_dof - 1 and n_dof > _DENSE_MAX):
+    if n > n_dof or (n >= n_dof - 1 and n_dof > DENSE_MAX):
         raise InputError(f"asks for {n} modes of a system with only {n_dof} DOFs", item="n")
 
     if not can_move_freely(system, model):
         zero_tol = 0.0
-    s = _stiffness_scale(K, M)
+    s = stiffness_scale(K, M)
     shift = -1e-6 * s if sigma is None else float(sigma)
     v0 = lu = None
-    if sigma is None and n_dof > _DENSE_MAX:
-        shift, lu, v0 = _choose_shift(K, M, n, shift, zero_tol)
-    lam, V, zero = _solve(K, M, n, shift, zero_tol, v0, lu)
+    if sigma is None and n_dof > DENSE_MAX:
+        shift, lu, v0 = choose_shift(K, M, n, shift, zero_tol)
+    lam, V, zero = solve(K, M, n, shift, zero_tol, v0, lu)
 
-    canonical = _canonical_rigid(system, model, M, V, zero) if np.any(zero) else None
+    canonical = canonical_rigid(system, model, M, V, zero) if np.any(zero) else None
     rigid_names: dict[int, str] = {}
     if canonical is not None:
         V, rigid_names = canonical
@@ -724,8 +379,8 @@ def solve_modes(
             u_i = np.asarray(system.T @ V[:, i])
             # A system that is not nodal (a bare K, M) is named as one body of "nodes" = DOFs.
             u_i = u_i.reshape(-1, 6) if nodal else np.column_stack([u_i, np.zeros((u_i.size, 5))])
-            rel = _joint_relative(system, model if nodal else None, V[:, i], u_i)
-            mech = _name_zero_mode(model if nodal else None, u_i, rel, i, body)
+            rel = joint_relative(system, model if nodal else None, V[:, i], u_i)
+            mech = name_zero_mode(model if nodal else None, u_i, rel, i, body)
             if i in rigid_names:
                 desc = f"rigid-body mode: the whole structure, {rigid_names[i]}"
                 mech = dataclasses.replace(mech, description=desc)
@@ -967,7 +622,7 @@ def mechanisms(model: Model, *, max_modes: int = 256) -> tuple[Mechanism, ...]:
     n_dof = system.K.shape[0]
     k = 12
     while True:
-        k = min(k, n_dof if n_dof <= _DENSE_MAX else n_dof - 2)
+        k = min(k, n_dof if n_dof <= DENSE_MAX else n_dof - 2)
         modes = solve_modes(system, k, model=model)
         if np.any(modes.elastic) or k >= min(max_modes, n_dof - 2):
             return modes.mechanisms
