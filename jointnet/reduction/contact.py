@@ -67,8 +67,8 @@ def contact_vector(lam, zero, tX, mode: int) -> tuple[float, np.ndarray]:
 def contact_group(lam, zero, mode: int) -> np.ndarray:
     """Elastic contact modes in the (near-)degenerate group of mode ``mode``.
 
-    The chain of neighbours within :data:`jointnet.reduction.ritz.PAIR_RTOL` of the
-    ``mode``-th elastic eigenvalue (:func:`jointnet.reduction.ritz.group_of`).
+    The chain of neighbours within :data:`jointnet.reduction.tracking.PAIR_RTOL` of the
+    ``mode``-th elastic eigenvalue (:func:`jointnet.reduction.tracking.group_of`).
 
     Examples
     --------

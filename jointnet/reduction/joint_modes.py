@@ -11,7 +11,7 @@ alone (its clearance entries floating, stiffness ``k0``; the others in contact):
     \\varepsilon_{ref,j} = \\varepsilon_j \\frac{|\\phi_j(\\mathrm{ref})|}{|\\Delta_j(\\phi_j)|}
 
 with ``theta_j, phi_j`` the mode of the released state that continues the contact mode
-(largest MAC at or below the contact eigenvalue, :func:`jointnet.reduction.ritz.track`)
+(largest MAC at or below the contact eigenvalue, :func:`jointnet.reduction.tracking.track`)
 and ``Delta_j`` the relative displacement across joint ``j`` in its clearance
 direction(s); when the reference does not move in ``phi_j``, ``eps_ref`` is read in
 the released mode that carries the contact mode's reference motion instead
@@ -117,7 +117,7 @@ def _switch_modes(theta, part, lam_c: float, mech_rtol: float, lam_mid: float) -
 
     ``part[i]`` is mode ``i``'s share of the contact mode's reference displacement,
     ``(x_i^T M phi_c) x_i(ref)`` (the shares add up to ``phi_c(ref)``). Clusters of
-    repeated eigenvalues (:func:`jointnet.reduction.ritz.cluster_labels`) add their
+    repeated eigenvalues (:func:`jointnet.reduction.tracking.cluster_labels`) add their
     members' shares; only modes up to ``lam_mid`` (where the Ritz vectors are accurate)
     compete, zero-frequency ones included.
 
@@ -208,7 +208,7 @@ def _contact(system, lam_all, zero_all, lam_c: float, q_c: np.ndarray, t, mode: 
     # of the band they are not: 1e-2 on a mast).
     lam_mid = float(lam_all[n_zero + (n_modes - n_zero) // 2])
     # The followed contact mode's (near-)degenerate group: released states rank their
-    # candidates by the overlap with it when the shape splits (ritz.track).
+    # candidates by the overlap with it when the shape splits (tracking.track).
     grp = contact_group(lam_all, zero_all, mode)
     return _Contact(
         lam_all=lam_all,
@@ -275,7 +275,7 @@ def _selection(idx: np.ndarray, n: int) -> sp.csr_matrix:
 def _follow(system, contact: _Contact, j: int, S, st: _Released, mech_rtol: float) -> _JointRow:
     """Track the contact mode into joint ``j``'s released state and read it (both paths).
 
-    The followed mode (:func:`jointnet.reduction.ritz.track`), its normalisation, the
+    The followed mode (:func:`jointnet.reduction.tracking.track`), its normalisation, the
     opening across the joint, and the switch point ``eps_ref`` read in the followed
     shape or in the released mode that carries the contact mode's reference motion.
     """
@@ -585,7 +585,7 @@ def joint_modes(
     *Tracking.* The contact mode is ``e_mode`` in the Ritz coordinates; in each released
     state the mode (or cluster of repeated modes) with the largest MAC, computed with the
     projected mass, continues it, so the same mode is followed when frequencies cross;
-    never above the contact eigenvalue (interlacing, :func:`jointnet.reduction.ritz.track`:
+    never above the contact eigenvalue (interlacing, :func:`jointnet.reduction.tracking.track`:
     a turned near-degenerate pair keeps the shape with its frequency capped, a mode
     above the contact pair is never followed).
 
