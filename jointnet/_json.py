@@ -8,6 +8,7 @@ reached, a joint that never opens) is written as ``null``.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -38,7 +39,7 @@ def finite_or_none(x: Any) -> Any:
 
 
 def json_safe(obj: Any) -> Any:
-    """``obj`` with dicts, lists, tuples and arrays walked; numbers by :func:`finite_or_none`.
+    """``obj`` with mappings, lists, tuples and arrays walked; numbers by :func:`finite_or_none`.
 
     Paths become strings, tuples lists.
 
@@ -47,7 +48,7 @@ def json_safe(obj: Any) -> Any:
     >>> json_safe({"t": np.array([1.0, np.inf]), "n": np.int64(3), "p": Path("a")})
     {'t': [1.0, None], 'n': 3, 'p': 'a'}
     """
-    if isinstance(obj, dict):
+    if isinstance(obj, Mapping):
         return {k: json_safe(v) for k, v in obj.items()}
     if isinstance(obj, list | tuple):
         return [json_safe(v) for v in obj]
