@@ -16,7 +16,7 @@ Two ways to give the joint:
 Writes into ``-o DIR`` (default ``out/<name>``), all atomically:
 
 - ``decay.csv``: per cycle ``cycle, t_s, peak_m, a_m, freq_hz, xi, xi_<mechanism>...,
-  log_decrement_paper, log_decrement_exact``;
+  delta_a_paper, delta_a_exact`` (the decrement of the overshoot ``a``, Eq. 36);
 - ``summary.json``: the inputs, the readings used, times to decay to 50 % and 10 % of
   the initial peak, first and last frequency (and, with ``--reference``, the agreement
   with the time-domain reference);
@@ -37,6 +37,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+from jointnet._validate import number
 from jointnet.errors import InputError
 
 HELP = "free decay of a single joint, cycle by cycle (paper examples or explicit parameters)"
@@ -98,12 +99,7 @@ def add_args(parser: argparse.ArgumentParser) -> None:
 
 
 def _finite(value: float | None, item: str, *, positive: bool = False) -> float | None:
-    if value is None:
-        return None
-    if not math.isfinite(value) or value < 0.0 or (positive and value == 0.0):
-        rel = "> 0" if positive else ">= 0"
-        raise InputError(f"must be finite and {rel}, got {value!r}", item=item)
-    return float(value)
+    return None if value is None else number(value, item, strict=positive)
 
 
 def _calibration(args: argparse.Namespace) -> Any:
@@ -266,13 +262,13 @@ def run(args: argparse.Namespace) -> int:
     print(f"{case.title}")
     print(
         f"  {s['n_cycles']} cycles ({s['stop_reason']}), peak {case.peak0 * 1e3:.4g} mm -> "
-        f"{s['peak_last_m'] * 1e3:.4g} mm in {s['t_end_s']:.4g} s"
+        f"{s['peak_end_m'] * 1e3:.4g} mm in {s['t_end_s']:.4g} s"
     )
 
     def when(x: float) -> str:
         return "not reached" if not math.isfinite(x) else f"{x:.4g} s"
 
-    print(f"  time to 50 %: {when(s['time_to_50pct_s'])}, to 10 %: {when(s['time_to_10pct_s'])}")
+    print(f"  time to 50 %: {when(s['t50_s'])}, to 10 %: {when(s['t10_s'])}")
     print(f"  frequency: first {s['freq_first_hz']:.5g} Hz, last {s['freq_last_hz']:.5g} Hz")
     if "reference" in s:
         r = s["reference"]

@@ -86,7 +86,7 @@ from jointnet.decay.single import (
 )
 from jointnet.errors import InputError
 from jointnet.impact.measure import ImpactDrop
-from jointnet.model import frozen_array
+from jointnet.model import IMPACT_LAWS, frozen_array  # IMPACT_LAWS: re-exported here
 
 __all__ = [
     "JointDecayInput",
@@ -100,10 +100,6 @@ __all__ = [
     "impact_gradient_ref",
 ]
 
-#: Values of ``analysis.impact_law`` (docs/theory.md, "Impact"): ``auto`` measures the
-#: drop of joints that are graph bridges on their own sides and uses Eq. (28) for joints
-#: inside loops; ``structure`` measures every joint; ``paper`` is Eq. (28) everywhere.
-IMPACT_LAWS = ("auto", "structure", "paper")
 
 #: Keys of :attr:`Decay.xi_mechanism`.
 MECHANISMS: tuple[str, ...] = ("friction", "impact", "gravity", "structural")
@@ -1216,7 +1212,7 @@ def _contact_psi(jm, p: int) -> float:
     side masses; the motion is that of node b (in contact, side a's rigid extension at
     node b moves the same along the clearance entries). Per unit reference amplitude.
     """
-    from jointnet.reduction.joint_modes import joint_rows_compact
+    from jointnet.reduction.joint_frame import joint_rows_compact
 
     S = jm.entries[p]
     rel = jm.system.clearance.rel_dof[S]
@@ -1269,7 +1265,7 @@ def _constricted_m0_p(model, jm, joints: np.ndarray) -> tuple[np.ndarray, np.nda
     pin axis ``e3``: the bending moment about ``e3`` and the shear across it.
     """
     from jointnet.fe import joint_forces
-    from jointnet.reduction.joint_modes import _m0_p
+    from jointnet.reduction.joint_frame import m0_p
 
     if not joints.size:
         return np.zeros(0), np.zeros(0)
@@ -1278,7 +1274,7 @@ def _constricted_m0_p(model, jm, joints: np.ndarray) -> tuple[np.ndarray, np.nda
     m0 = np.zeros(joints.size)
     p = np.zeros(joints.size)
     for i, j in enumerate(joints):
-        m0[i], p[i] = _m0_p(model, int(j), np.array([5]), forces[int(j)])
+        m0[i], p[i] = m0_p(model, int(j), np.array([5]), forces[int(j)])
     return m0, p
 
 

@@ -34,8 +34,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numpy as np
-
+from jointnet._validate import number
 from jointnet.errors import InputError
 
 __all__ = [
@@ -64,24 +63,12 @@ G_STANDARD = 9.80665
 
 def positive(value: float, item: str) -> float:
     """``value`` as a float, checked finite and > 0 (:class:`InputError` naming ``item``)."""
-    x = _number(value, item)
-    if not (math.isfinite(x) and x > 0.0):
-        raise InputError(f"must be finite and > 0, got {x!r}", item=item)
-    return x
+    return number(value, item, strict=True)
 
 
 def nonnegative(value: float, item: str) -> float:
     """``value`` as a float, checked finite and >= 0 (:class:`InputError` naming ``item``)."""
-    x = _number(value, item)
-    if not (math.isfinite(x) and x >= 0.0):
-        raise InputError(f"must be finite and >= 0, got {x!r}", item=item)
-    return x
-
-
-def _number(value: float, item: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float | np.floating | np.integer):
-        raise InputError(f"must be a number, got {value!r}", item=item)
-    return float(value)
+    return number(value, item)
 
 
 @dataclass(frozen=True)

@@ -274,8 +274,8 @@ def config1_case(cfg: Config1) -> SingleJointCase:
         "joint_l_m": cfg.l,
         "d_m": cfg.d,
         "gravity_m_s2": cfg.gravity,
-        "m_star_kg": mode.m_star,
-        "k_star_N_m": mode.k_star,
+        "m_star": mode.m_star,
+        "k_star": mode.k_star,
         "moment_per_amplitude_Nm_m": mode.moment_per_tip,
         "force_per_amplitude_N_m": mode.shear_per_tip,
     }

@@ -56,7 +56,7 @@ The element knows nothing of Eqs. (16)-(25): tests check its loop against them.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -113,6 +113,8 @@ class MicroslipJoint:
     mu: float
     R_fixed: float | None
     params: dict
+    _kc: np.ndarray = field(init=False, repr=False, compare=False)
+    _kcc: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         nf = self.c.size - 1
@@ -158,9 +160,10 @@ class MicroslipJoint:
         Examples
         --------
         >>> el = microslip_joint(0.3, 0.02, 0.002, 1.25e6, 71e9, 0.01, segments=4)
-        >>> m, s, kt = el.response(0.0, np.zeros(el.n_sliders))
-        >>> m, bool(kt == el.stick_stiffness())
-        (0.0, True)
+        >>> # a small rotation: at exactly 0 the mouth's friction limit mu R is still 0
+        >>> m, s, kt = el.response(1e-9, np.zeros(el.n_sliders))
+        >>> bool(np.isclose(kt, el.stick_stiffness(), rtol=1e-12))  # same sums, other order
+        True
         """
         c, k = self.c, self.k
         nf = c.size - 1

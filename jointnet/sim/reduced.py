@@ -132,13 +132,9 @@ def reference_row(system: FESystem) -> np.ndarray:
     >>> float(reference_row(s).max())
     1.0
     """
-    ref = system.model.analysis.reference
-    if ref is None:
-        return np.zeros(system.n)
-    row = 6 * int(ref.node) + int(ref.dof)
-    if not 0 <= row < system.T.shape[0]:
-        raise InputError(f"node index {ref.node} out of range", item="analysis.reference")
-    return np.asarray(system.T[[row], :].toarray()).ravel()
+    from jointnet._reference import reference_row as _row
+
+    return _row(system, system.model.analysis.reference)
 
 
 def gravity_load(system: FESystem) -> np.ndarray:
@@ -253,7 +249,7 @@ def craig_bampton(
     K_ib = K[interior][:, b].toarray()
     try:
         lu = sla.splu(K_ii) if interior.size else None
-        Psi = -lu.solve(K_ib) if interior.size and b.size else np.zeros((interior.size, b.size))
+        Psi = -lu.solve(K_ib) if lu is not None and b.size else np.zeros((interior.size, b.size))
     except RuntimeError:
         lu = None
     if interior.size and (lu is None or not np.all(np.isfinite(Psi))):

@@ -6,7 +6,8 @@
 the two (:func:`jointnet.validation.compare_curves`), as a :class:`SingleJointRun`.
 :func:`summary` and :func:`columns` are its machine-readable forms, :func:`write_run`
 writes them (``decay.csv``, ``summary.json``, the plots) atomically. ``jointnet
-decay-single`` and the example scripts under ``examples/`` call these.
+decay-single`` and the example scripts under ``examples/`` call these; ``json_safe`` is
+:func:`jointnet._json.json_safe` (the one JSON helper), re-exported for those scripts.
 
 Units: the columns and summary keys carry theirs (``t_s``, ``peak_m``, ``freq_hz``, ...);
 ``xi`` and the log decrements are per cycle (-).
@@ -14,9 +15,6 @@ Units: the columns and summary keys carry theirs (``t_s``, ``peak_m``, ``freq_hz
 
 from __future__ import annotations
 
-import csv
-import io
-import math
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -24,6 +22,8 @@ from typing import Any
 
 import numpy as np
 
+from jointnet._csv import csv_text as _csv_text
+from jointnet._json import json_safe
 from jointnet.validation.structure import time_to_fraction
 
 __all__ = [
@@ -102,7 +102,7 @@ def run_case(case: Any, *, reference: bool = False) -> SingleJointRun:
     t_ref = 0.0
     if reference:
         t1 = time.perf_counter()
-        ref = reference_curves(case, float(decay.t[-1]), decay=decay)
+        ref = reference_curves(case, float(decay.t_s[-1]), decay=decay)
         t_ref = time.perf_counter() - t1
         refs = (ref,)
         comparison = compare_curves(pred, ref, down_to=0.1)
@@ -145,12 +145,12 @@ def summary(run: SingleJointRun) -> dict[str, Any]:
         "n_cycles": d.n_cycles,
         "stop_reason": d.stop_reason,
         "ended": d.ended,
-        "t_end_s": float(d.t[-1]),
-        "time_to_50pct_s": time_to_fraction(run.pred.t_peak, run.pred.peak, 0.5),
-        "time_to_10pct_s": time_to_fraction(run.pred.t_peak, run.pred.peak, 0.1),
+        "t_end_s": float(d.t_s[-1]),
+        "t50_s": time_to_fraction(run.pred.t_peak, run.pred.peak, 0.5),
+        "t10_s": time_to_fraction(run.pred.t_peak, run.pred.peak, 0.1),
         "freq_first_hz": float(d.freq_hz[0]),
         "freq_last_hz": float(d.freq_hz[-1]),
-        "peak_last_m": float(d.a[-1] + c.peak_offset),
+        "peak_end_m": float(d.a_m[-1] + c.peak_offset),
         "prediction_s": run.elapsed_s,
     }
     if run.comparison is not None:
@@ -169,29 +169,24 @@ def columns(run: SingleJointRun) -> dict[str, np.ndarray]:
     d, c = run.decay, run.case
     cols: dict[str, np.ndarray] = {
         "cycle": np.asarray(d.cycle),
-        "t_s": np.asarray(d.t),
-        "peak_m": np.asarray(d.a) + c.peak_offset,
-        "a_m": np.asarray(d.a),
+        "t_s": np.asarray(d.t_s),
+        "peak_m": np.asarray(d.a_m) + c.peak_offset,
+        "a_m": np.asarray(d.a_m),
         "freq_hz": np.asarray(d.freq_hz),
         "xi": np.asarray(d.xi),
     }
-    for name, v in d.xi_by_mechanism.items():
+    for name, v in d.xi_mechanism.items():
         cols[f"xi_{name}"] = np.asarray(v)
-    cols["log_decrement_paper"] = np.asarray(d.delta_paper)
-    cols["log_decrement_exact"] = np.asarray(d.delta_exact)
+    cols["delta_a_paper"] = np.asarray(d.delta_a_paper)
+    cols["delta_a_exact"] = np.asarray(d.delta_a_exact)
     return cols
 
 
 def csv_text(run: SingleJointRun) -> str:
     """``decay.csv`` as text (``inf`` for the decrement of a cycle that ended the motion)."""
     cols = columns(run)
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(list(cols))
     n = len(cols["cycle"])
-    for i in range(n):
-        w.writerow([int(v[i]) if k == "cycle" else f"{float(v[i]):.10g}" for k, v in cols.items()])
-    return buf.getvalue()
+    return _csv_text(list(cols), ([v[i] for v in cols.values()] for i in range(n)))
 
 
 def write_run(run: SingleJointRun, out: Path, *, plot: bool = True) -> dict[str, Path]:
@@ -211,30 +206,9 @@ def write_run(run: SingleJointRun, out: Path, *, plot: bool = True) -> dict[str,
                 run.pred,
                 run.refs,
                 extra=run.extra,
-                xi_by_mechanism=run.decay.xi_by_mechanism,
+                xi_mechanism=run.decay.xi_mechanism,
                 xi=run.decay.xi,
                 title=run.case.title,
             )
         )
     return files
-
-
-def json_safe(obj: Any) -> Any:
-    """``obj`` with numpy values as Python ones and non-finite floats as None (for JSON).
-
-    Examples
-    --------
-    >>> json_safe({"a": np.float64("nan"), "b": np.arange(2)})
-    {'a': None, 'b': [0, 1]}
-    """
-    if isinstance(obj, dict):
-        return {k: json_safe(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [json_safe(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return json_safe(obj.tolist())
-    if isinstance(obj, float | np.floating) and not math.isfinite(float(obj)):
-        return None
-    if isinstance(obj, np.generic):
-        return obj.item()
-    return obj

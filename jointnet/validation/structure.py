@@ -37,6 +37,8 @@ from typing import Any
 
 import numpy as np
 
+from jointnet._json import finite_or_none
+
 __all__ = [
     "TARGETS",
     "PRED_REPEATS",
@@ -90,8 +92,7 @@ def _rel(pred: float, ref: float) -> float:
     return (pred - ref) / ref
 
 
-def _num(x: float | None) -> float | None:
-    return float(x) if x is not None and math.isfinite(x) else None
+_num = finite_or_none  # the one NaN-to-None helper
 
 
 def compare_metrics(history: Any, decay: Any) -> dict[str, Any]:
