@@ -18,8 +18,8 @@ from pathlib import Path
 
 import pytest
 
+from jointnet.catalogue import write_structure_files
 from jointnet.cli import main
-from jointnet.examples_data import write_example
 
 GLOSSARY = Path(__file__).resolve().parents[1] / "docs" / "glossary.md"
 
@@ -61,7 +61,7 @@ def _run(argv: list[str]) -> str:
 @pytest.fixture(scope="module")
 def emitted(tmp_path_factory) -> dict[str, set[str]]:
     root = tmp_path_factory.mktemp("glossary")
-    model = write_example("paper-config2", root / "ex", options={"elements": 10})["model"]
+    model = write_structure_files("paper-config2", root / "ex", options={"elements": 10})["model"]
     swept = Path(model).with_name("swept.toml")
     swept.write_text(
         Path(model).read_text(encoding="utf-8")
