@@ -87,7 +87,9 @@ from jointnet.reduction.ritz import (
 
 __all__ = [
     "NestedStates",
+    "Projection",
     "nested_states",
+    "projection",
     "EIGENSOLVERS",
     "WARM_SHIFT",
     "WARM_MIN_SIZE",
@@ -145,6 +147,38 @@ class NestedStates:
     exact: bool
 
 
+@dataclass(frozen=True)
+class Projection:
+    """``Psi^T K0 Psi`` and ``Psi^T M Psi`` of every static vector of a basis, once.
+
+    The largest state's projected matrices are these blocks in the release order's
+    column order (module notes); a caller that solves the states of many release orders
+    on one basis (a clearance sweep, :mod:`jointnet.sweeps`) computes them once and
+    passes them to :func:`nested_states`, which then only permutes them.
+
+    Attributes
+    ----------
+    KSS, MSS : ndarray, shape (k n_blocks, k n_blocks)
+        In the basis' column order (``Psi``'s), N/m and kg in the basis' units.
+    """
+
+    KSS: np.ndarray
+    MSS: np.ndarray
+
+
+def projection(jm: JointModes) -> Projection:
+    """The :class:`Projection` of ``jm``'s reduced basis.
+
+    Cost: two sparse products with all ``k n_blocks`` static vectors and two dense
+    ``(k n_blocks)^2 n`` products (about 50 ms on the 72-joint mast, 1,008 DOF).
+    """
+    b = jm.basis
+    cols = np.arange(b.Psi.shape[1])
+    KPs, MPs = b.products(cols)
+    Ps = np.ascontiguousarray(b.Psi)
+    return Projection(KSS=read_only(Ps.T @ KPs), MSS=read_only(Ps.T @ MPs))
+
+
 def _followed_group(theta, tr, lam_c: float, mech_rtol: float) -> np.ndarray:
     """Indices of the followed mode's group among a state's ascending ``theta``.
 
@@ -183,6 +217,8 @@ def nested_states(
     mech_rtol: float = MECHANISM_RTOL,
     eigensolver: str = "warm",
     progress=None,
+    projected: Projection | None = None,
+    stats: dict | None = None,
 ) -> NestedStates:
     """Each nested release state's tracked frequency and modal stiffness (module notes).
 
@@ -208,7 +244,15 @@ def nested_states(
         Reduced states' eigensolver: ``"warm"`` (default) iterates from the previous
         state (:func:`jointnet.reduction.ritz.warm_lowest`, dense where it does not
         settle); ``"dense"`` solves every state from scratch
-        (:func:`jointnet.reduction.ritz.lowest_eigh`), for verification.
+        (:func:`jointnet.reduction.ritz.lowest_eigh`), for verification and for
+        bases whose warm states take many iterations (``stats``).
+    projected : Projection, optional
+        :func:`projection` of ``jm``'s basis, computed once by a caller that solves
+        many release orders on it; the same matrices as computed here, permuted.
+    stats : dict, optional
+        Filled with ``warm_iterations``: the subspace iterations of each state the warm
+        solver settled (empty for ``"dense"``), and ``dense_states``: states solved
+        densely.
 
     Returns
     -------
@@ -315,12 +359,17 @@ def nested_states(
         S_all = np.concatenate([jm.entries[p] for p in order_p])
         cols_all = np.concatenate([b.columns(jm.entries[p]) for p in order_p])
         Ps = b.Psi[:, cols_all]
-        KPs, MPs = b.products(cols_all)
+        if projected is None:
+            KPs, MPs = b.products(cols_all)
+            KSS, MSS = Ps.T @ KPs, Ps.T @ MPs
+        else:
+            sel = np.ix_(cols_all, cols_all)
+            KSS, MSS = projected.KSS[sel], projected.MSS[sel]
         m = b.m
         # The largest state's projected matrices, ordered state by state: state s is a
         # leading block of them (springs aside, added below as each entry is released).
-        Kv = np.block([[b.PKP, b.PKS[:, cols_all]], [b.PKS[:, cols_all].T, Ps.T @ KPs]])
-        Mv = np.block([[b.PMP, b.PMS[:, cols_all]], [b.PMS[:, cols_all].T, Ps.T @ MPs]])
+        Kv = np.block([[b.PKP, b.PKS[:, cols_all]], [b.PKS[:, cols_all].T, KSS]])
+        Mv = np.block([[b.PMP, b.PMS[:, cols_all]], [b.PMS[:, cols_all].T, MSS]])
         rows_all = np.hstack([b.row_Phi[S_all], b.row_Psi[S_all][:, cols_all]])
         tv_all = np.concatenate([t @ b.Phi, t @ Ps])
         nb = nested_cholesky(0.5 * (Kv + Kv.T), 0.5 * (Mv + Mv.T))
@@ -344,6 +393,8 @@ def nested_states(
         E[grp_c, np.arange(grp_c.size)] = 1.0
         G = nb.L.T @ (E[nb.keep] * nb.scale[:, None])  # the contact group's coordinates
         Zp = np.zeros((m, 0))
+        iterations: list[int] = []
+        n_dense = 0
         ns = 0
         d_full = m
         for s in range(1, J + 1):
@@ -387,7 +438,9 @@ def nested_states(
                 )
             if out is not None and np.count_nonzero(out[0] <= mech_rtol * lam_c) <= p - m:
                 theta, Z, tr = out[0], out[1], out[2]
+                iterations.append(int(out[3]))
             else:
+                n_dense += 1
                 theta, Z = lowest_eigh(A[:dk_, :dk_], p)
                 while p < dk_ and np.count_nonzero(theta <= mech_rtol * lam_c) > p - m:
                     # More near-zero modes than released entries (soft springs): widen.
@@ -409,6 +462,8 @@ def nested_states(
             freq[s] = np.sqrt(tr.theta) / (2 * np.pi)
             mech[s], floating[s] = tr.mechanism, tr.floating
             prev = last
+        if stats is not None:
+            stats.update(warm_iterations=iterations, dense_states=n_dense)
     return NestedStates(
         order=read_only(jm.joints[order_p]),
         names=tuple(jm.names[p] for p in order_p),
