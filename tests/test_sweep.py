@@ -1,5 +1,6 @@
 """Tolerance sweeps: specs, the lockstep stepper against step_decay, serial vs Dask, CLI."""
 
+import dataclasses
 import json
 import runpy
 import sys
@@ -117,6 +118,40 @@ def test_clearance_sample_law_matches_decay_input(mast):
     vals2 = {k: 2 * v for k, v in vals.items()}
     inp2 = apply_sample(base, vals2)
     np.testing.assert_allclose(inp2.eps_ref, 2 * base.inp.eps_ref, rtol=1e-12)
+
+
+def test_projection_reused_across_orders(mast):
+    from jointnet.reduction.nested import nested_states
+
+    _, _, base = mast
+    jm = base.jm
+    eps = jm.eps_ref * np.random.default_rng(4).uniform(0.5, 2.0, jm.eps_ref.size)
+    j2 = dataclasses.replace(jm, eps_ref=eps)
+    a = nested_states(j2, eigensolver="dense")
+    b = nested_states(j2, eigensolver="dense", projected=base.projected)
+    # the precomputed blocks are the same products, permuted: measured bit-identical;
+    # 1e-12 allows a BLAS that blocks the products by position
+    np.testing.assert_allclose(b.freq_hz, a.freq_hz, rtol=1e-12)
+    np.testing.assert_array_equal(b.order, a.order)
+    # the sample's law, solved by the base's sample solver, against the warm solver (as
+    # jointnet run): frequencies measured 1.4e-9 apart on the mast, 1e-7 for another BLAS
+    assert base.eigensolver in ("warm", "dense")
+    vals = {f"joints.{nm}.clearance": base.inp.joints[j].eps * eps[list(jm.names).index(nm)]
+            / jm.eps_ref[list(jm.names).index(nm)] for j, nm in enumerate(base.names)}  # fmt: skip
+    inp = apply_sample(base, vals)
+    w = nested_states(j2, eigensolver="warm")
+    law = law_from_states(w, float(jm.m_star_contact))
+    np.testing.assert_allclose(inp.law.breakpoints, law.breakpoints, rtol=1e-12)
+    np.testing.assert_allclose(inp.law.stiffness, law.stiffness, rtol=1e-7)
+
+
+def test_sample_solver_rule():
+    from jointnet.sweeps.base import WARM_ITERATIONS_MAX, _sample_solver
+
+    assert _sample_solver({"warm_iterations": [1, 1, 2]}) == "warm"
+    assert _sample_solver({"warm_iterations": [3, 4, 3]}) == "dense"
+    assert _sample_solver({"warm_iterations": []}) == "warm"  # all states dense anyway
+    assert 2 < WARM_ITERATIONS_MAX < 3.2  # between the antenna's 2.1 and the mast's 3.2
 
 
 def test_serial_equals_dask(mast):

@@ -15,7 +15,10 @@ where a sample's values become a decay input:
 - **clearances**: a joint's ``eps_ref`` scales linearly with its clearance (the contact and
   noncontact shapes do not change), so the order in which the joints release changes and
   the nested states are recomputed on the base's reduced basis (no FE assembly, no
-  eigensolve of the full model), cached by release order;
+  eigensolve of the full model), cached by release order. What does not depend on the
+  order is computed once in :func:`prepare`: the basis' projected static vectors
+  (:func:`jointnet.reduction.nested.projection`) and the choice of the states'
+  eigensolver (:func:`_sample_solver`);
 - **sections and materials**: the FE model is rebuilt from the model file's tables (the mesh
   is read once) and goes through the reduction (:func:`joint_modes`, Ritz, never a full
   re-solve per joint), then the joint values are applied to that sample's input.
@@ -57,6 +60,11 @@ __all__ = [
 
 #: Release orders whose nested states a base keeps (clearance sweeps), most recent first.
 STATE_CACHE = 64
+#: Mean subspace iterations per warm state above which a clearance sweep solves its
+#: samples' states densely. Measured with one BLAS thread (3 release orders each): the
+#: 6-bay mast settles in 3.2 iterations and its warm states cost 1.3x the dense ones; the
+#: antenna settles in 2.1 and they cost 0.48x; the threshold lies between.
+WARM_ITERATIONS_MAX = 2.75
 
 
 @dataclass
@@ -82,6 +90,10 @@ class SweepBase:
     raw : dict or None
         The model file's TOML data, kept when sections or materials vary; with ``path`` and
         ``mesh``.
+    projected : Projection or None
+        The basis' projected static vectors (clearance sweeps), once for every order.
+    eigensolver : str
+        ``nested_states``' eigensolver for the samples' states (:func:`_sample_solver`).
     """
 
     mode: int
@@ -95,6 +107,8 @@ class SweepBase:
     raw: dict | None = None
     path: Path | None = None
     mesh: Any = None
+    projected: Any = None
+    eigensolver: str = "warm"
     _states: OrderedDict = field(default_factory=OrderedDict, repr=False)
 
     def __getstate__(self):
@@ -149,7 +163,8 @@ def prepare(
             item="analysis.amplitude",
         )
     jm = joint_modes(model, mode)
-    ns = nested_states(jm)
+    stats: dict = {}
+    ns = nested_states(jm, stats=stats)
     # the measured impact tables cover the largest start peak a sample may draw
     inp = decay_input(model, jm, mode, states=ns, peak0=float(amp) * _PEAK_MARGIN)
     types = {j.name: j.type for j in model.joints}
@@ -163,7 +178,11 @@ def prepare(
         types=tuple(types[n] for n in inp.names),
     )
     if clearance:
+        from jointnet.reduction.nested import projection
+
         base.jm = _strip(jm)
+        base.projected = projection(jm)
+        base.eigensolver = _sample_solver(stats)
         base._states[tuple(np.asarray(ns.order).tolist())] = ns
     if geometry:
         import tomllib
@@ -183,6 +202,18 @@ def prepare(
             model_file=str(p),
         )
     return base
+
+
+def _sample_solver(stats: dict) -> str:
+    """``"dense"`` when the nominal warm states took more than :data:`WARM_ITERATIONS_MAX`
+    iterations on average (``stats`` of :func:`nested_states`), else ``"warm"``.
+
+    Deterministic (iteration counts, not timings), so serial and Dask runs agree. The two
+    solvers' laws agree to ~1e-9 in frequency (measured 1.4e-9 on the mast's orders);
+    their modal stiffnesses ``k*`` to ~1e-6 (the reference component of the eigenvector).
+    """
+    its = stats.get("warm_iterations") or []
+    return "dense" if its and float(np.mean(its)) > WARM_ITERATIONS_MAX else "warm"
 
 
 def _strip(jm):
@@ -334,7 +365,8 @@ def _states_for(base: SweepBase, eps_ref_p: np.ndarray):
     key = tuple(order.tolist())
     ns = base._states.get(key)
     if ns is None:
-        ns = nested_states(dataclasses.replace(base.jm, eps_ref=eps_ref_p))
+        ns = nested_states(dataclasses.replace(base.jm, eps_ref=eps_ref_p),
+                           eigensolver=base.eigensolver, projected=base.projected)  # fmt: skip
         base._states[key] = ns
         if len(base._states) > STATE_CACHE:
             base._states.popitem(last=False)
