@@ -21,7 +21,10 @@ where a sample's values become a decay input:
   eigensolver (:func:`_sample_solver`);
 - **sections and materials**: the FE model is rebuilt from the model file's tables (the mesh
   is read once) and goes through the reduction (:func:`joint_modes`, Ritz, never a full
-  re-solve per joint), then the joint values are applied to that sample's input.
+  re-solve per joint; its states by the base's sample solver), then the joint values
+  are applied to that sample's input. The rebuilt stages are kept by their geometry
+  values (:data:`GEOMETRY_CACHE` of them), so lists and grids rebuild each distinct
+  model once.
 
 ``analysis.amplitude`` is not part of the decay input: :func:`sample_amplitude` reads it.
 """
@@ -65,6 +68,8 @@ STATE_CACHE = 64
 #: 6-bay mast settles in 3.2 iterations and its warm states cost 1.3x the dense ones; the
 #: antenna settles in 2.1 and they cost 0.48x; the threshold lies between.
 WARM_ITERATIONS_MAX = 2.75
+#: Rebuilt models (geometry samples) a base keeps, by their section and material values.
+GEOMETRY_CACHE = 16
 
 
 @dataclass
@@ -110,10 +115,12 @@ class SweepBase:
     projected: Any = None
     eigensolver: str = "warm"
     _states: OrderedDict = field(default_factory=OrderedDict, repr=False)
+    _models: OrderedDict = field(default_factory=OrderedDict, repr=False)
 
     def __getstate__(self):
         d = dict(self.__dict__)
-        d["_states"] = OrderedDict()  # a worker's cache starts empty
+        d["_states"] = OrderedDict()  # a worker's caches start empty
+        d["_models"] = OrderedDict()
         return d
 
     @property
@@ -130,6 +137,7 @@ def prepare(
     clearance: bool = False,
     geometry: bool = False,
     path: str | Path | None = None,
+    eigensolver: str | None = None,
 ) -> SweepBase:
     """Compute the shared stages of a sweep of ``model`` (module notes).
 
@@ -146,6 +154,9 @@ def prepare(
         Keep what clearance and geometry samples need (the basis; the model file).
     path : str or Path, optional
         The model file (geometry sweeps); default ``model.source``.
+    eigensolver : {"warm", "dense"}, optional
+        The nominal states' solver (default ``"warm"``, as ``jointnet run``) and then the
+        samples' (default: chosen from the nominal states, :func:`_sample_solver`).
 
     Returns
     -------
@@ -164,7 +175,7 @@ def prepare(
         )
     jm = joint_modes(model, mode)
     stats: dict = {}
-    ns = nested_states(jm, stats=stats)
+    ns = nested_states(jm, stats=stats, eigensolver=eigensolver or "warm")
     # the measured impact tables cover the largest start peak a sample may draw
     inp = decay_input(model, jm, mode, states=ns, peak0=float(amp) * _PEAK_MARGIN)
     types = {j.name: j.type for j in model.joints}
@@ -176,13 +187,13 @@ def prepare(
         peak_floor=an.amplitude_floor,
         names=inp.names,
         types=tuple(types[n] for n in inp.names),
+        eigensolver=eigensolver or _sample_solver(stats),
     )
     if clearance:
         from jointnet.reduction.nested import projection
 
         base.jm = _strip(jm)
         base.projected = projection(jm)
-        base.eigensolver = _sample_solver(stats)
         base._states[tuple(np.asarray(ns.order).tolist())] = ns
     if geometry:
         import tomllib
@@ -340,20 +351,29 @@ def _geometry_base(base: SweepBase, values: Mapping[str, float]) -> SweepBase:
     from jointnet.io.load import build_model
     from jointnet.io.model_file import parse_model
 
+    geo = tuple(sorted((k, float(v)) for k, v in values.items()
+                       if k.startswith(("sections.", "materials."))))  # fmt: skip
+    sub = base._models.get(geo)
+    if sub is not None:
+        base._models.move_to_end(geo)
+        return sub
     raw = copy.deepcopy(base.raw)
-    for key, v in values.items():
+    for key, v in geo:
         table, _, rest = key.partition(".")
-        if table in ("sections", "materials"):
-            name, _, k = rest.rpartition(".")
-            raw[table][name][k] = float(v)
-            if table == "materials" and k in ("E", "G", "nu"):
-                # the file gives two of E, G, nu: keep the one not varied consistent
-                t = raw[table][name]
-                if "G" in t and "nu" in t:
-                    t.pop("G" if k != "G" else "nu")
+        name, _, k = rest.rpartition(".")
+        raw[table][name][k] = v
+        if table == "materials" and k in ("E", "G", "nu"):
+            # the file gives two of E, G, nu: keep the one not varied consistent
+            t = raw[table][name]
+            if "G" in t and "nu" in t:
+                t.pop("G" if k != "G" else "nu")
     model = build_model(parse_model(raw, base.path), base.mesh)
+    clearance = any(k.endswith(".clearance") for k in values)
     sub = prepare(model, base.mode, amplitude=base.amplitude, cycles=base.cycles,
-                  clearance=True)  # fmt: skip
+                  clearance=clearance, eigensolver=base.eigensolver)  # fmt: skip
+    base._models[geo] = sub
+    if len(base._models) > GEOMETRY_CACHE:
+        base._models.popitem(last=False)
     return sub
 
 
