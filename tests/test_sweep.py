@@ -197,3 +197,93 @@ def test_example_script(tmp_path, monkeypatch):
     monkeypatch.setattr(sys, "argv", ["sweep_mast.py", str(tmp_path), "16"])
     runpy.run_path(str(ROOT / "examples" / "sweep_mast.py"), run_name="__main__")
     assert (tmp_path / "summary.json").is_file() and (tmp_path / "tornado.png").is_file()
+
+
+@pytest.mark.parametrize(
+    "text, words",
+    [
+        ("sections.longeronn.wall=uniform(0.8e-3, 1.2e-3)", "did you mean 'longeron'"),
+        ("sections.longeron.wal=uniform(0.8e-3, 1.2e-3)", "did you mean 'sections.longeron.wall'"),
+        ("sections.longeron.wall=uniform(0, 1e-3)", "outside the range (0, inf) of wall"),
+        ("materials.al.nu=uniform(0.3, 0.6)", "outside the range (-1, 0.5) of nu"),
+        ("joints.*.e=uniform(0.5, 1.5)", "outside the range [0, 1] of e"),
+        ("joints.knee.clearance=[1e-5, -1e-5]", "outside the range (0, inf) of clearance"),
+        ("geometry.longeron.wall=[1e-3]", "unknown parameter table 'geometry'"),
+    ],
+)
+def test_bad_paths_and_ranges_against_the_model(mast, text, words):
+    _, model, _ = mast
+    with pytest.raises(InputError) as exc:
+        design(model, [text], 4)
+    assert words in str(exc.value) and "\n" not in str(exc.value)
+
+
+@pytest.mark.parametrize("n", ["0", "-3"])
+def test_cli_n_not_positive_exit_2(mast, tmp_path, capsys, n):
+    path, _, _ = mast
+    code = main(["sweep", str(path), "-o", str(tmp_path), "-n", n, "--vary",
+                 "joints.*.e=uniform(0.1, 0.3)"])  # fmt: skip
+    err = capsys.readouterr().err
+    assert code == 2 and "-n" in err and "must be > 0" in err and err.count("\n") == 1
+
+
+def test_cli_model_table_error_names_the_file(mast, tmp_path, capsys):
+    path, _, _ = mast
+    model = Path(path).with_name("bad_sweep.toml")
+    model.write_text(Path(path).read_text()
+                     + '\n[sweep]\n[sweep.vary]\n"joints.kne_b0_c0.e" = "uniform(0.1, 0.3)"\n')
+    code = main(["sweep", str(model), "-o", str(tmp_path / "o"), "-n", "4", "--no-progress"])
+    err = capsys.readouterr().err
+    assert code == 2 and str(model) in err and "did you mean" in err and err.count("\n") == 1
+
+
+def test_restitution_refused_for_measured_joints(mast):
+    _, _, base = mast
+    from jointnet.impact.measure import ImpactDrop
+
+    # a joint with a measured impact table (impact_law "auto" on a graph bridge): the
+    # refusal does not depend on the table's contents
+    jt = base.inp.joints[0]
+    drop = ImpactDrop(np.array([1.5, 10.0]), np.array([0.1, 0.3]), jt.eps_ref)
+    j0 = dataclasses.replace(jt, impact_drop=drop)
+    inp = dataclasses.replace(base.inp, joints=(j0, *base.inp.joints[1:]))
+    b = dataclasses.replace(base, inp=inp)
+    with pytest.raises(InputError) as exc:
+        apply_sample(b, {f"joints.{j0.name}.e": 0.3})
+    assert 'impact_law = "paper"' in str(exc.value) and "\n" not in str(exc.value)
+
+
+def test_geometry_sample_matches_the_edited_model_file(mast, tmp_path):
+    path, model, _ = mast
+    from jointnet.reduction import joint_modes
+
+    base = prepare(model, geometry=True, path=path)
+    inp = apply_sample(base, {"sections.longeron.wall": 1.2e-3})
+    text = Path(path).read_text()
+    assert text.count("wall = 0.001") >= 1
+    edited = Path(path).with_name("thick.toml")
+    i = text.index("[sections.longeron]")
+    j = text.index("wall = 0.001", i)
+    edited.write_text(text[:j] + "wall = 0.0012" + text[j + len("wall = 0.001"):])
+    jm = joint_modes(jointnet.load(edited), base.mode)
+    # the same FE model through the same reduction (the states by the base's sample
+    # solver, agreeing with the warm one to ~1e-9 in frequency): 1e-9 on the contact
+    # frequency, which both compute by the same eigensolve
+    # the contact segment's slope is m*_c (2 pi f_c)^2 (docs/force-law.md)
+    k_c = float(jm.m_star_contact * (2 * np.pi * jm.f_contact) ** 2)
+    assert float(inp.law.stiffness[-1]) == pytest.approx(k_c, rel=1e-9)
+    # and the wall matters: 20 % thicker moves the contact slope by more than 1e-3
+    assert abs(float(inp.law.stiffness[-1]) / float(base.inp.law.stiffness[-1]) - 1) > 1e-3
+    # a list of two walls over six samples rebuilds two models (cached by their values)
+    res = sweep(model, ["sections.longeron.wall=[0.9e-3, 1.1e-3]"], 6, seed=0, base=base)
+    assert len(base._models) == 3 and np.all(np.isfinite(res.samples["t50_s"]))
+
+
+def test_sweep_study_example(tmp_path, monkeypatch):
+    monkeypatch.setattr(sys, "argv", ["sweep_study.py", str(tmp_path), "3"])
+    runpy.run_path(str(ROOT / "examples" / "sweep_study.py"), run_name="__main__")
+    for name in ("mast", "antenna"):
+        summ = json.loads((tmp_path / name / "summary.json").read_text())
+        assert summ["n"] == 3 and summ["kind"] == "clearance"
+        assert (tmp_path / name / "switch_first.png").is_file()
+        assert summ["mode_switch"]  # per joint: switch amplitude and last-contact time
