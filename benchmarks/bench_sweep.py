@@ -1,10 +1,27 @@
-"""Sweep costs on the bundled 6-bay mast, side by side in one run (docs/sweep.md).
+"""Sweep costs on the bundled 6-bay mast against a fresh `jointnet run`, side by side.
 
-python benchmarks/bench_sweep.py [N_FAST] [N_SLOW]
-Prints: lockstep samples per minute (one core); one clearance sample and one geometry
-sample against a fresh `jointnet run` subprocess; 2 Dask workers against 1.
+python benchmarks/bench_sweep.py [--fast N] [--clearance N] [--geometry N] [--dask N]
+
+The machine may be loaded, so every sweep is timed between two fresh `jointnet run`
+subprocesses of the same model (outputs written, as a user runs it) and reported as a
+ratio to their mean. The BLAS threads are what the environment gives: run it once as is
+(the default threads a user gets) and once with ``OPENBLAS_NUM_THREADS=1``.
+
+Prints, per kind of sweep (docs/sweep.md, "What a sample costs"):
+
+- friction / restitution / amplitude varied per joint (lockstep): samples per minute, end
+  to end (prepare included) and stepping alone;
+- clearances varied per joint: seconds per sample once the base is prepared, and with
+  the prepare shared by the samples, as a fraction of a fresh run;
+- a section's wall thickness varied (uniform: every sample a new model): seconds per
+  sample, and 100 samples (prepare + 100 samples) against 100 fresh runs;
+- Dask: the lockstep sweep on a LocalCluster (processes, one thread each) of 1 and of 2
+  workers, the base prepared once and scattered (its cost is in both), the ratio.
 """
 
+from __future__ import annotations
+
+import argparse
 import os
 import subprocess
 import sys
@@ -12,52 +29,102 @@ import tempfile
 import time
 from pathlib import Path
 
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-
-import jointnet  # noqa: E402
-from jointnet.examples_data import write_example  # noqa: E402
-from jointnet.sweeps.run import sweep  # noqa: E402
+import jointnet
+from jointnet.examples_data import write_example
+from jointnet.sweeps import prepare
+from jointnet.sweeps.run import sweep
 
 FAST = ["joints.*.e=uniform(0.1, 0.4)", "joints.*.mu=normal(0.3, 0.05)",
         "analysis.amplitude=[1e-3, 3e-3, 5e-3]"]  # fmt: skip
+CLEARANCE = ["joints.*.clearance=uniform(10e-6, 40e-6)"]
+GEOMETRY = ["sections.longeron.wall=uniform(0.8e-3, 1.2e-3)"]
 
 
 def timed(fn):
     t = time.perf_counter()
-    fn()
-    return time.perf_counter() - t
+    out = fn()
+    return time.perf_counter() - t, out
 
 
-def main(n_fast=4000, n_slow=4):
+class Runs:
+    """Fresh `jointnet run` subprocesses of one model, timed."""
+
+    def __init__(self, path: Path, out: Path):
+        self.path, self.out, self.times = path, out, []
+
+    def __call__(self) -> float:
+        out = self.out / f"run{len(self.times)}"  # a new folder: a fresh run
+        cmd = [sys.executable, "-m", "jointnet", "run", str(self.path), "-o", str(out)]
+        t, _ = timed(lambda: subprocess.run(cmd, check=True, capture_output=True))
+        self.times.append(t)
+        return t
+
+    def around(self, fn):
+        """Time ``fn`` between two runs; return (its time, the mean of the two runs)."""
+        a = self()
+        t, _ = timed(fn)
+        b = self()
+        return t, 0.5 * (a + b)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--fast", type=int, default=10_000)
+    ap.add_argument("--clearance", type=int, default=8)
+    ap.add_argument("--geometry", type=int, default=8)
+    ap.add_argument("--dask", type=int, default=16_000)
+    a = ap.parse_args(argv)
+    threads = os.environ.get("OPENBLAS_NUM_THREADS", "default")
+    print(f"BLAS threads: {threads}; {os.cpu_count()} cores; load {os.getloadavg()[0]:.1f}")
     d = Path(tempfile.mkdtemp())
     path = write_example("mast", d / "m")["model"]
     model = jointnet.load(path)
-    t_run = timed(lambda: subprocess.run([sys.executable, "-m", "jointnet", "run", str(path),
-                                          "-o", str(d / "run")], check=True, capture_output=True))
-    t_fast = timed(lambda: sweep(model, FAST, n_fast, seed=1))
-    print(f"fresh `jointnet run`: {t_run:.2f} s")
-    print(f"friction/restitution/amplitude per joint: {n_fast} samples in {t_fast:.2f} s "
-          f"(prepare included) = {60 * n_fast / t_fast:,.0f} samples/min")
-    t_cl = timed(lambda: sweep(model, ["joints.*.clearance=uniform(10e-6, 40e-6)"], n_slow, seed=1))
-    print(f"clearance per joint: {t_cl / n_slow:.3f} s/sample (prepare included) = "
-          f"{t_cl / n_slow / t_run:.2f} x a fresh run")
-    t_geo = timed(lambda: sweep(model, ["sections.longeron.wall=uniform(0.8e-3, 1.2e-3)"],
-                                n_slow, seed=1))
-    print(f"geometry: {t_geo / n_slow:.3f} s/sample; 100 samples ~{100 * t_geo / n_slow:.0f} s "
-          f"vs 100 runs ~{100 * t_run:.0f} s: {t_run * n_slow / t_geo:.1f}x")
+    runs = Runs(path, d / "run")
+    runs()  # warm the file cache and the compiled kernels
+
+    # friction / restitution / amplitude
+    t, t_run = runs.around(lambda: sweep(model, FAST, a.fast, seed=1))
+    t_prep, base = timed(lambda: prepare(model))
+    t_step, _ = timed(lambda: sweep(model, FAST, a.fast, seed=1, base=base))
+    print(f"fresh `jointnet run`: {t_run:.2f} s (mean of the two around the sweep)")
+    print(f"friction/restitution/amplitude per joint, {a.fast} samples: {t:.2f} s end to end "
+          f"= {60 * a.fast / t:,.0f} samples/min; stepping alone (prepare {t_prep:.2f} s "
+          f"excluded) {60 * a.fast / t_step:,.0f}/min")
+
+    # clearances
+    t_prep, base = timed(lambda: prepare(model, clearance=True))
+    t, t_run = runs.around(lambda: sweep(model, CLEARANCE, a.clearance, seed=1, base=base))
+    per = t / a.clearance
+    print(f"clearance per joint ({base.eigensolver} states), {a.clearance} samples: "
+          f"{per:.3f} s/sample = {per / t_run:.3f} of a fresh run ({t_run:.2f} s); "
+          f"with the prepare ({t_prep:.2f} s) shared: {(t + t_prep) / a.clearance / t_run:.3f}")
+
+    # geometry
+    t_prep, base = timed(lambda: prepare(model, geometry=True, path=path))
+    t, t_run = runs.around(lambda: sweep(model, GEOMETRY, a.geometry, seed=1, base=base))
+    per = t / a.geometry
+    t100 = t_prep + 100 * per
+    print(f"geometry (longeron wall, uniform), {a.geometry} samples: {per:.3f} s/sample = "
+          f"{per / t_run:.3f} of a fresh run; 100 samples ~{t100:.0f} s against 100 runs "
+          f"~{100 * t_run:.0f} s: {100 * t_run / t100:.1f}x")
+
     try:
         from dask.distributed import Client, LocalCluster
     except ModuleNotFoundError:
+        print("Dask: not installed")
         return
+    base = prepare(model)
     times = {}
     for w in (1, 2):
         with LocalCluster(n_workers=w, threads_per_worker=1, processes=True,
                           dashboard_address=None) as cl, Client(cl) as c:  # fmt: skip
-            sweep(model, FAST, 500, seed=1, client=c)  # warm the workers
-            times[w] = timed(lambda c=c: sweep(model, FAST, n_fast, seed=1, client=c))
-    print(f"Dask: 1 worker {times[1]:.2f} s, 2 workers {times[2]:.2f} s: "
-          f"{times[1] / times[2]:.2f}x")
+            sweep(model, FAST, 1000, seed=1, client=c, base=base)  # warm the workers
+            times[w], _ = timed(lambda c=c: sweep(model, FAST, a.dask, seed=1, client=c,
+                                                  base=base))  # fmt: skip
+    print(f"Dask, {a.dask} lockstep samples: 1 worker {times[1]:.2f} s, 2 workers "
+          f"{times[2]:.2f} s: {times[1] / times[2]:.2f}x")
+    print(f"fresh runs: {', '.join(f'{x:.2f}' for x in runs.times)} s")
 
 
 if __name__ == "__main__":
-    main(*(int(a) for a in sys.argv[1:3]))
+    main()
