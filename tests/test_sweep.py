@@ -287,3 +287,33 @@ def test_sweep_study_example(tmp_path, monkeypatch):
         assert summ["n"] == 3 and summ["kind"] == "clearance"
         assert (tmp_path / name / "switch_first.png").is_file()
         assert summ["mode_switch"]  # per joint: switch amplitude and last-contact time
+
+
+def test_spearman_columns_match_scipy():
+    from scipy.stats import spearmanr
+
+    from jointnet.sweeps.tables import _spearman_columns
+
+    rng = np.random.default_rng(0)
+    X = rng.random((300, 4))
+    X[:, 2] = 1.0  # a constant column: undefined
+    X[:, 3] = np.round(4 * X[:, 3])  # ties
+    y = X[:, 0] + 0.3 * rng.random(300)
+    y[::7] = np.nan  # a sample that did not reach t50
+    r = _spearman_columns(X, y)
+    ok = np.isfinite(y)
+    assert r[2] is None
+    for c in (0, 1, 3):
+        # the same ranks and Pearson formula, summed in another order: rounding (1e-12)
+        assert r[c] == pytest.approx(spearmanr(X[ok, c], y[ok]).statistic, abs=1e-12)
+
+
+def test_ranks_match_scipy_rankdata():
+    from scipy.stats import rankdata
+
+    from jointnet.sweeps.tables import _ranks
+
+    rng = np.random.default_rng(1)
+    X = np.column_stack([rng.random(50), np.round(3 * rng.random(50)), np.ones(50)])
+    # average ranks are halves of integers: exact in floating point
+    np.testing.assert_array_equal(_ranks(X), rankdata(X, axis=0))

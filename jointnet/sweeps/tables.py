@@ -87,17 +87,60 @@ def _q(x: np.ndarray) -> dict[str, float | None] | None:
     return {f"p{int(round(100 * q))}": float(v) for q, v in zip(QUANTILES, qs, strict=True)}
 
 
-def _spearman(x: np.ndarray, y: np.ndarray) -> float | None:
-    from scipy.stats import rankdata
+def _ranks(X: np.ndarray) -> np.ndarray:
+    """Average ranks (1-based, ties share their mean rank) of each column of ``X`` (n, c);
+    what ``scipy.stats.rankdata(X, axis=0)`` gives, in a few array passes (on the
+    transpose: each column sorted as a contiguous row)."""
+    T = np.ascontiguousarray(np.asarray(X, dtype=float).T)
+    n = T.shape[1]
+    order = np.argsort(T, axis=1, kind="stable")
+    xs = np.take_along_axis(T, order, axis=1)
+    idx = np.arange(n, dtype=float)[None, :]
+    new = np.ones(T.shape, dtype=bool)
+    new[:, 1:] = xs[:, 1:] != xs[:, :-1]
+    start = np.maximum.accumulate(np.where(new, idx, 0.0), axis=1)
+    last = np.ones(T.shape, dtype=bool)
+    last[:, :-1] = new[:, 1:]
+    end = np.minimum.accumulate(np.where(last, idx, float(n))[:, ::-1], axis=1)[:, ::-1]
+    ranks = np.empty(T.shape)
+    np.put_along_axis(ranks, order, 0.5 * (start + end) + 1.0, axis=1)
+    return ranks.T
 
-    ok = np.isfinite(x) & np.isfinite(y)
-    if ok.sum() < 3:
-        return None
-    rx, ry = rankdata(x[ok]), rankdata(y[ok])
-    sx, sy = rx.std(), ry.std()
-    if sx == 0 or sy == 0:
-        return None
-    return float(np.mean((rx - rx.mean()) * (ry - ry.mean())) / (sx * sy))
+
+def _spearman(x: np.ndarray, y: np.ndarray) -> float | None:
+    """Spearman rank correlation of ``x`` and ``y`` over their finite pairs (None if
+    undefined: fewer than 3 pairs, or a constant)."""
+    return _spearman_columns(np.asarray(x, dtype=float)[:, None], np.asarray(y, dtype=float))[0]
+
+
+def _spearman_columns(X: np.ndarray, y: np.ndarray, rx: np.ndarray | None = None
+                      ) -> list[float | None]:  # fmt: skip
+    """:func:`_spearman` of every column of ``X`` (n, c) with ``y`` (n,).
+
+    ``rx``: the ranks of ``X`` (:func:`_ranks`), reused when every ``y`` is finite.
+    """
+    out: list[float | None] = [None] * X.shape[1]
+    fin = np.all(np.isfinite(X), axis=0)
+    ok = np.isfinite(y)
+    if ok.sum() >= 3 and fin.any():
+        cols = np.flatnonzero(fin)
+        if rx is not None and ok.all():
+            r = rx[:, cols]
+        else:
+            r = _ranks(X[ok][:, cols])
+        ry = _ranks(y[ok][:, None])[:, 0]
+        r = r - r.mean(axis=0)
+        ry = ry - ry.mean()
+        sx, sy = np.sqrt(np.mean(r * r, axis=0)), float(np.sqrt(np.mean(ry * ry)))
+        cov = ry @ r / ry.size
+        for k, c in enumerate(cols):
+            if sx[k] > 0 and sy > 0:
+                out[c] = float(cov[k] / (sx[k] * sy))
+    for c in np.flatnonzero(~fin):
+        okc = ok & np.isfinite(X[:, c])
+        if okc.sum() >= 3:
+            out[c] = _spearman_columns(X[okc][:, [c]], y[okc])[0]
+    return out
 
 
 def summary(base, dsg, met, samples, j_last) -> dict[str, Any]:
@@ -105,13 +148,10 @@ def summary(base, dsg, met, samples, j_last) -> dict[str, Any]:
     names = base.names
     counts = np.bincount(j_last[j_last >= 0], minlength=len(names))
     p_last = {names[j]: float(counts[j] / n) for j in np.argsort(-counts) if counts[j]}
-    corr = {
-        col.label: {
-            "t50_s": _spearman(dsg.values[:, c], met.t50),
-            "t10_s": _spearman(dsg.values[:, c], met.t10),
-        }
-        for c, col in enumerate(dsg.columns)
-    }
+    rx = _ranks(dsg.values)  # the design's ranks, once for t50 and t10
+    r50 = _spearman_columns(dsg.values, met.t50, rx)
+    r10 = _spearman_columns(dsg.values, met.t10, rx)
+    corr = {col.label: {"t50_s": r50[c], "t10_s": r10[c]} for c, col in enumerate(dsg.columns)}
     # mode switch: per joint, its switch amplitude and last-contact time
     sw = {}
     for j, nm in enumerate(names):
