@@ -317,3 +317,18 @@ def test_ranks_match_scipy_rankdata():
     X = np.column_stack([rng.random(50), np.round(3 * rng.random(50)), np.ones(50)])
     # average ranks are halves of integers: exact in floating point
     np.testing.assert_array_equal(_ranks(X), rankdata(X, axis=0))
+
+
+def test_design_correlation_max_flags_confounded_columns(mast):
+    from jointnet.sweeps.tables import _design_correlation_max, _ranks
+
+    rng = np.random.default_rng(2)
+    x = rng.random(256)
+    assert _design_correlation_max(_ranks(np.column_stack([x, x, rng.random(256)]))) == (
+        pytest.approx(1.0, abs=1e-12))  # two copies of one column: rounding only
+    # independent columns: |r| ~ 1/sqrt(n) = 0.06 per pair; 0.3 is beyond 4 sd for 3 pairs
+    assert _design_correlation_max(_ranks(rng.random((256, 3)))) < 0.3
+    _, model, base = mast
+    res = sweep(model, ["joints.knee.e=uniform(0.3, 0.8)"], 8, seed=0, base=base,
+                sampler="lhs")  # fmt: skip
+    assert 0.0 < res.summary["design_correlation_max"] <= 1.0

@@ -107,6 +107,23 @@ def _ranks(X: np.ndarray) -> np.ndarray:
     return ranks.T
 
 
+def _design_correlation_max(rx: np.ndarray) -> float:
+    """Largest absolute rank correlation between two columns of the design (ranks ``rx``).
+
+    Independent draws give about ``1/sqrt(n)`` per pair; a large value means two
+    parameters' influences cannot be told apart by their rank correlations (a Sobol
+    design with many columns and few points has such pairs)."""
+    if rx.shape[1] < 2 or rx.shape[0] < 3:
+        return 0.0
+    r = rx - rx.mean(axis=0)
+    norm = np.sqrt(np.sum(r * r, axis=0))
+    ok = norm > 0
+    r = r[:, ok] / norm[ok]
+    c = np.abs(r.T @ r)
+    np.fill_diagonal(c, 0.0)
+    return float(c.max()) if c.size else 0.0
+
+
 def _spearman(x: np.ndarray, y: np.ndarray) -> float | None:
     """Spearman rank correlation of ``x`` and ``y`` over their finite pairs (None if
     undefined: fewer than 3 pairs, or a constant)."""
@@ -149,6 +166,7 @@ def summary(base, dsg, met, samples, j_last) -> dict[str, Any]:
     counts = np.bincount(j_last[j_last >= 0], minlength=len(names))
     p_last = {names[j]: float(counts[j] / n) for j in np.argsort(-counts) if counts[j]}
     rx = _ranks(dsg.values)  # the design's ranks, once for t50 and t10
+    dcorr = _design_correlation_max(rx)
     r50 = _spearman_columns(dsg.values, met.t50, rx)
     r10 = _spearman_columns(dsg.values, met.t10, rx)
     corr = {col.label: {"t50_s": r50[c], "t10_s": r10[c]} for c, col in enumerate(dsg.columns)}
@@ -194,6 +212,7 @@ def summary(base, dsg, met, samples, j_last) -> dict[str, Any]:
         "p_last_to_rattle": p_last,
         "p_first_to_switch": {names[j]: float(cf[j] / n) for j in np.argsort(-cf) if cf[j]},
         "spearman": corr,
+        "design_correlation_max": dcorr,
         "no_effect": [lbl for lbl, r in corr.items() if r["t50_s"] is None and r["t10_s"] is None],
         "mode_switch": sw,
     }
