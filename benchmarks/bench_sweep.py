@@ -14,14 +14,20 @@ Prints, per kind of sweep (docs/sweep.md, "What a sample costs"):
 - clearances varied per joint: seconds per sample once the base is prepared, and with
   the prepare shared by the samples, as a fraction of a fresh run;
 - a section's wall thickness varied (uniform: every sample a new model): seconds per
-  sample, and 100 samples (prepare + 100 samples) against 100 fresh runs;
+  sample, and 100 samples (prepare + 100 samples) against 100 fresh runs; and 100
+  samples of five wall gauges with every joint's restitution (five models rebuilt, the
+  prepare included) against 100 runs;
 - Dask: the lockstep sweep on a LocalCluster (processes, one thread each) of 1 and of 2
-  workers, the base prepared once and scattered (its cost is in both), the ratio.
+  workers, the base prepared once and scattered (its cost is in both), the ratio; and
+  beside it the same chunks on a plain process pool of 1 and of 2 processes: the
+  speed-up the machine gives two processes at that moment (on a shared machine it is
+  below 2, and Dask cannot beat it).
 """
 
 from __future__ import annotations
 
 import argparse
+import concurrent.futures
 import os
 import subprocess
 import sys
@@ -32,12 +38,14 @@ from pathlib import Path
 import jointnet
 from jointnet.examples_data import write_example
 from jointnet.sweeps import prepare
-from jointnet.sweeps.run import sweep
+from jointnet.sweeps.run import CHUNK_FAST, _grid, design, run_chunk, sweep
 
-FAST = ["joints.*.e=uniform(0.1, 0.4)", "joints.*.mu=normal(0.3, 0.05)",
+FAST = ["joints.*.e=uniform(0.3, 0.8)", "joints.*.mu=normal(0.3, 0.05)",
         "analysis.amplitude=[1e-3, 3e-3, 5e-3]"]  # fmt: skip
 CLEARANCE = ["joints.*.clearance=uniform(10e-6, 40e-6)"]
 GEOMETRY = ["sections.longeron.wall=uniform(0.8e-3, 1.2e-3)"]
+#: Five wall gauges, with every joint's restitution drawn too: five models rebuilt.
+GEOMETRY_GRID = ["sections.longeron.wall=grid(0.8e-3, 1.2e-3, 5)", "joints.*.e=uniform(0.1, 0.4)"]
 
 
 def timed(fn):
@@ -73,6 +81,8 @@ def main(argv=None):
     ap.add_argument("--clearance", type=int, default=8)
     ap.add_argument("--geometry", type=int, default=8)
     ap.add_argument("--dask", type=int, default=16_000)
+    ap.add_argument("--only", nargs="+", default=["fast", "clearance", "geometry", "dask"],
+                    choices=["fast", "clearance", "geometry", "dask"])  # fmt: skip
     a = ap.parse_args(argv)
     threads = os.environ.get("OPENBLAS_NUM_THREADS", "default")
     print(f"BLAS threads: {threads}; {os.cpu_count()} cores; load {os.getloadavg()[0]:.1f}")
@@ -82,7 +92,19 @@ def main(argv=None):
     runs = Runs(path, d / "run")
     runs()  # warm the file cache and the compiled kernels
 
-    # friction / restitution / amplitude
+    if "fast" in a.only:
+        fast(a, model, runs)
+    if "clearance" in a.only:
+        clearance(a, model, runs)
+    if "geometry" in a.only:
+        geometry(a, model, path, runs)
+    if "dask" in a.only:
+        dask(a, model)
+    print(f"fresh runs: {', '.join(f'{x:.2f}' for x in runs.times)} s")
+
+
+def fast(a, model, runs):
+    """Friction / restitution / amplitude: lockstep."""
     t, t_run = runs.around(lambda: sweep(model, FAST, a.fast, seed=1))
     t_prep, base = timed(lambda: prepare(model))
     t_step, _ = timed(lambda: sweep(model, FAST, a.fast, seed=1, base=base))
@@ -91,7 +113,9 @@ def main(argv=None):
           f"= {60 * a.fast / t:,.0f} samples/min; stepping alone (prepare {t_prep:.2f} s "
           f"excluded) {60 * a.fast / t_step:,.0f}/min")
 
-    # clearances
+
+
+def clearance(a, model, runs):
     t_prep, base = timed(lambda: prepare(model, clearance=True))
     t, t_run = runs.around(lambda: sweep(model, CLEARANCE, a.clearance, seed=1, base=base))
     per = t / a.clearance
@@ -99,7 +123,9 @@ def main(argv=None):
           f"{per:.3f} s/sample = {per / t_run:.3f} of a fresh run ({t_run:.2f} s); "
           f"with the prepare ({t_prep:.2f} s) shared: {(t + t_prep) / a.clearance / t_run:.3f}")
 
-    # geometry
+
+
+def geometry(a, model, path, runs):
     t_prep, base = timed(lambda: prepare(model, geometry=True, path=path))
     t, t_run = runs.around(lambda: sweep(model, GEOMETRY, a.geometry, seed=1, base=base))
     per = t / a.geometry
@@ -108,22 +134,45 @@ def main(argv=None):
           f"{per / t_run:.3f} of a fresh run; 100 samples ~{t100:.0f} s against 100 runs "
           f"~{100 * t_run:.0f} s: {100 * t_run / t100:.1f}x")
 
+    def grid():
+        return sweep(model, GEOMETRY_GRID, 100, seed=1,
+                     base=prepare(model, geometry=True, path=path))  # fmt: skip
+
+    t, t_run = runs.around(grid)
+    print(f"geometry, 5 wall gauges x restitution per joint, 100 samples: {t:.1f} s (prepare "
+          f"included) against 100 runs ~{100 * t_run:.0f} s: {100 * t_run / t:.0f}x")
+
+
+
+def dask(a, model):
     try:
         from dask.distributed import Client, LocalCluster
     except ModuleNotFoundError:
         print("Dask: not installed")
         return
     base = prepare(model)
+    dsg = design(model, FAST, a.dask, 1)
+    g = _grid(base)
+    args = [(dsg.arrays(slice(s, min(s + CHUNK_FAST, a.dask))), min(CHUNK_FAST, a.dask - s))
+            for s in range(0, a.dask, CHUNK_FAST)]  # fmt: skip
+    pool = {}
     times = {}
     for w in (1, 2):
+        with concurrent.futures.ProcessPoolExecutor(w) as ex:
+            def chunks(ex, todo):
+                k = len(todo)
+                return list(ex.map(run_chunk, [base] * k, todo, ["fast"] * k, [g] * k))
+
+            chunks(ex, args[:w])  # warm the processes
+            pool[w], _ = timed(lambda ex=ex: chunks(ex, args))
         with LocalCluster(n_workers=w, threads_per_worker=1, processes=True,
                           dashboard_address=None) as cl, Client(cl) as c:  # fmt: skip
             sweep(model, FAST, 1000, seed=1, client=c, base=base)  # warm the workers
             times[w], _ = timed(lambda c=c: sweep(model, FAST, a.dask, seed=1, client=c,
                                                   base=base))  # fmt: skip
     print(f"Dask, {a.dask} lockstep samples: 1 worker {times[1]:.2f} s, 2 workers "
-          f"{times[2]:.2f} s: {times[1] / times[2]:.2f}x")
-    print(f"fresh runs: {', '.join(f'{x:.2f}' for x in runs.times)} s")
+          f"{times[2]:.2f} s: {times[1] / times[2]:.2f}x; the same chunks on 1 and 2 plain "
+          f"processes: {pool[1]:.2f} s, {pool[2]:.2f} s: {pool[1] / pool[2]:.2f}x")
 
 
 if __name__ == "__main__":

@@ -1,5 +1,9 @@
 """Tolerance study of the bundled 6-bay mast: restitution and amplitude scatter.
 
+Every joint's restitution uniform in [0.3, 0.8] (it straddles the knee of Eq. (28) at
+0.4, below which the paper's calibration holds the impact loss constant) and the start
+amplitude 3 or 5 mm; stepped in lockstep.
+
 Run: python examples/sweep_mast.py [OUT_DIR] [N]
 Writes the sweep's tables (CSV), summary.json and plots into OUT_DIR.
 """
@@ -19,7 +23,7 @@ def main(out: Path, n: int = 64) -> dict:
     model = jointnet.load(files["model"])
     res = jointnet.sweep(
         model,
-        ["joints.*.e=uniform(0.1, 0.4)", "analysis.amplitude=[3e-3, 5e-3]"],
+        ["joints.*.e=uniform(0.3, 0.8)", "analysis.amplitude=[3e-3, 5e-3]"],
         n,
         seed=1,
     )

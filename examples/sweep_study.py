@@ -3,11 +3,18 @@
 Run: python examples/sweep_study.py [OUT_DIR] [N] [--img DIR]
 
 For each structure, every joint's half clearance and restitution are drawn
-independently (Sobol, seed 1), ``N`` samples (default 200):
+independently (Latin hypercube, seed 1), ``N`` samples (default 256):
 
-- mast: clearance uniform in [15, 35] um (nominal 25 um), restitution in [0.1, 0.4];
+- mast: clearance uniform in [15, 35] um (nominal 25 um), restitution in [0.3, 0.8];
 - antenna: clearance uniform in [30, 60] um (its joints span 31-62 um), restitution in
-  [0.1, 0.4].
+  [0.3, 0.8].
+
+The restitution range straddles the knee of Eq. (28) at ``e = 0.4``: below it the
+paper's calibration holds the impact loss constant, so a range inside [0, 0.4] would
+change nothing. Latin hypercube rather than the default Sobol: with 144 and 240 columns
+and a few hundred samples, some pairs of Sobol columns are strongly rank-correlated
+(``design_correlation_max`` in summary.json: 0.75 for 144 columns and 256 points, LHS
+0.23), which would mix their parameters' influence in the tornado chart.
 
 Writes into OUT_DIR/<model>/ the tables (CSV), summary.json and the four plots, prints
 the figures docs/sweep.md quotes (as Markdown), and with ``--img DIR`` copies the plots
@@ -29,8 +36,8 @@ from jointnet.report.sweep_plots import write_plots
 from jointnet.sweeps.tables import write_tables
 
 STUDIES = {
-    "mast": ["joints.*.clearance=uniform(15e-6, 35e-6)", "joints.*.e=uniform(0.1, 0.4)"],
-    "antenna": ["joints.*.clearance=uniform(30e-6, 60e-6)", "joints.*.e=uniform(0.1, 0.4)"],
+    "mast": ["joints.*.clearance=uniform(15e-6, 35e-6)", "joints.*.e=uniform(0.3, 0.8)"],
+    "antenna": ["joints.*.clearance=uniform(30e-6, 60e-6)", "joints.*.e=uniform(0.3, 0.8)"],
 }
 
 
@@ -39,7 +46,7 @@ def study(name: str, out: Path, n: int, img: Path | None = None) -> dict:
     files = write_example(name, out / "model", force=True)
     model = jointnet.load(files["model"])
     t = time.perf_counter()
-    res = jointnet.sweep(model, STUDIES[name], n, seed=1)
+    res = jointnet.sweep(model, STUDIES[name], n, seed=1, sampler="lhs")
     wall = time.perf_counter() - t
     write_tables(out, res, csv=True)
     plots = write_plots(out, res)
@@ -71,7 +78,8 @@ def report(name: str, s: dict) -> str:
         f"| frequency drop (Hz) | {band('f_drop_hz')} |",
         f"| last contact (s) | {band('last_contact_s')} |",
         "",
-        f"not reached: {s['not_reached']}; stop reasons: {s['stop_reasons']}",
+        f"not reached: {s['not_reached']}; stop reasons: {s['stop_reasons']}; largest rank "
+        f"correlation between two design columns: {s['design_correlation_max']:.2f}",
         "",
         "| parameter | Spearman with t50 | with t10 |",
         "| --- | --- | --- |",
@@ -107,7 +115,7 @@ def report(name: str, s: dict) -> str:
 def main(argv=None) -> dict:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("out", nargs="?", type=Path, default=None)
-    ap.add_argument("n", nargs="?", type=int, default=200)
+    ap.add_argument("n", nargs="?", type=int, default=256)
     ap.add_argument("--img", type=Path, default=None, help="copy the plots here")
     ap.add_argument("--only", choices=sorted(STUDIES), default=None)
     a = ap.parse_args(argv)
