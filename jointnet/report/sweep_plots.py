@@ -30,7 +30,8 @@ def _fig(w=8.0, h=4.5):
 
 def _save(fig, path) -> Path:
     fig.tight_layout()
-    return save_figure(fig, path, dpi=90)
+    # "tight": the tornado's long parameter labels are not clipped at the left edge
+    return save_figure(fig, path, dpi=90, bbox_inches="tight")
 
 
 def plot_histograms(path: str | os.PathLike[str], res) -> Path:
