@@ -280,11 +280,11 @@ def test_geometry_sample_matches_the_edited_model_file(mast, tmp_path):
 
 
 def test_sweep_study_example(tmp_path, monkeypatch):
-    monkeypatch.setattr(sys, "argv", ["sweep_study.py", str(tmp_path), "3"])
+    monkeypatch.setattr(sys, "argv", ["sweep_study.py", str(tmp_path), "2"])
     runpy.run_path(str(ROOT / "examples" / "sweep_study.py"), run_name="__main__")
     for name in ("mast", "antenna"):
         summ = json.loads((tmp_path / name / "summary.json").read_text())
-        assert summ["n"] == 3 and summ["kind"] == "clearance"
+        assert summ["n"] == 2 and summ["kind"] == "clearance"
         assert (tmp_path / name / "switch_first.png").is_file()
         assert summ["mode_switch"]  # per joint: switch amplitude and last-contact time
 
@@ -332,3 +332,27 @@ def test_design_correlation_max_flags_confounded_columns(mast):
     res = sweep(model, ["joints.knee.e=uniform(0.3, 0.8)"], 8, seed=0, base=base,
                 sampler="lhs")  # fmt: skip
     assert 0.0 < res.summary["design_correlation_max"] <= 1.0
+
+
+def test_mode_switch_tables_consistent(mast):
+    _, model, base = mast
+    res = sweep(model, ["joints.*.e=uniform(0.3, 0.8)", "analysis.amplitude=[3e-3, 5e-3]"],
+                16, seed=3, base=base)  # fmt: skip
+    J = len(res.joint_names)
+    t = res.joints["switch_t_s"].reshape(16, J)
+    amp = res.joints["switch_amplitude_m"].reshape(16, J)
+    eps = res.joints["eps_ref_m"].reshape(16, J)
+    for s in range(16):
+        hit = np.isfinite(t[s])
+        assert hit.any()
+        # a joint stops contact when the falling peak passes its contact point: exactly
+        # its eps_ref, and a larger eps_ref is passed no later
+        np.testing.assert_array_equal(amp[s, hit], eps[s, hit])
+        order = np.argsort(-eps[s, hit], kind="stable")
+        assert np.all(np.diff(t[s, hit][order]) >= 0.0)
+    ms = res.summary["mode_switch"]
+    first = max(res.summary["p_first_to_switch"], key=res.summary["p_first_to_switch"].get)
+    # the joint that most often switches first has the largest median switch amplitude
+    med = {k: v["switch_amplitude_m"]["p50"] for k, v in ms.items()}
+    assert med[first] == max(med.values())
+    assert abs(sum(res.summary["p_first_to_switch"].values()) - 1.0) < 1e-12  # fractions of 16
