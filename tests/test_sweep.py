@@ -157,16 +157,22 @@ def test_sample_solver_rule():
 def test_serial_equals_dask(mast):
     distributed = pytest.importorskip("dask.distributed")
     _, model, base = mast
-    vs = ["joints.*.e=uniform(0.1, 0.4)", "analysis.amplitude=[3e-3, 5e-3]"]
+    vs = ["joints.*.e=uniform(0.3, 0.8)", "analysis.amplitude=[3e-3, 5e-3]"]
+    # clearance samples too: their own nested states on the workers (6 samples, 2 chunks)
+    vc = ["joints.knee.clearance=uniform(15e-6, 35e-6)"]
     serial = sweep(model, vs, 40, seed=2, base=base)
+    serial_c = sweep(model, vc, 6, seed=2, base=base)
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
                                   dashboard_address=None) as cl, distributed.Client(cl) as c:
         par = sweep(model, vs, 40, seed=2, client=c, base=base)
+        par_c = sweep(model, vc, 6, seed=2, client=c, base=base)
+    assert np.unique(serial.samples["t50_s"]).size > 2  # restitution matters in this range
     # identical by construction: the same chunks through the same function; a tolerance
     # would hide a chunking or ordering bug
-    for k in ("t50_s", "t10_s", "f_last_hz", "last_contact_s", "energy_J"):
-        np.testing.assert_array_equal(serial.samples[k], par.samples[k], err_msg=k)
-    np.testing.assert_array_equal(serial.joints["switch_t_s"], par.joints["switch_t_s"])
+    for a, b in ((serial, par), (serial_c, par_c)):
+        for k in ("t50_s", "t10_s", "f_last_hz", "last_contact_s", "energy_J"):
+            np.testing.assert_array_equal(a.samples[k], b.samples[k], err_msg=k)
+        np.testing.assert_array_equal(a.joints["switch_t_s"], b.joints["switch_t_s"])
 
 
 def test_cli_sweep_and_model_table(mast, tmp_path):
