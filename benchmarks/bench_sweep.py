@@ -18,16 +18,13 @@ Prints, per kind of sweep (docs/sweep.md, "What a sample costs"):
   samples of five wall gauges with every joint's restitution (five models rebuilt, the
   prepare included) against 100 runs;
 - Dask: the lockstep sweep on a LocalCluster (processes, one thread each) of 1 and of 2
-  workers, the base prepared once and scattered (its cost is in both), the ratio; and
-  beside it the same chunks on a plain process pool of 1 and of 2 processes: the
-  speed-up the machine gives two processes at that moment (on a shared machine it is
-  below 2, and Dask cannot beat it).
+  workers, both alive, timed alternately (the load on a shared machine drifts), the base
+  prepared once and scattered (its cost is in both): each pair's ratio and the median.
 """
 
 from __future__ import annotations
 
 import argparse
-import concurrent.futures
 import os
 import subprocess
 import sys
@@ -38,7 +35,7 @@ from pathlib import Path
 import jointnet
 from jointnet.examples_data import write_example
 from jointnet.sweeps import prepare
-from jointnet.sweeps.run import CHUNK_FAST, _grid, design, run_chunk, sweep
+from jointnet.sweeps.run import sweep
 
 FAST = ["joints.*.e=uniform(0.3, 0.8)", "joints.*.mu=normal(0.3, 0.05)",
         "analysis.amplitude=[1e-3, 3e-3, 5e-3]"]  # fmt: skip
@@ -81,6 +78,7 @@ def main(argv=None):
     ap.add_argument("--clearance", type=int, default=8)
     ap.add_argument("--geometry", type=int, default=8)
     ap.add_argument("--dask", type=int, default=16_000)
+    ap.add_argument("--repeat", type=int, default=3, help="Dask pairs, alternating")
     ap.add_argument("--only", nargs="+", default=["fast", "clearance", "geometry", "dask"],
                     choices=["fast", "clearance", "geometry", "dask"])  # fmt: skip
     a = ap.parse_args(argv)
@@ -145,34 +143,32 @@ def geometry(a, model, path, runs):
 
 
 def dask(a, model):
+    """1 and 2 workers alive side by side, timed alternately ``--repeat`` times."""
     try:
         from dask.distributed import Client, LocalCluster
     except ModuleNotFoundError:
         print("Dask: not installed")
         return
-    base = prepare(model)
-    dsg = design(model, FAST, a.dask, 1)
-    g = _grid(base)
-    args = [(dsg.arrays(slice(s, min(s + CHUNK_FAST, a.dask))), min(CHUNK_FAST, a.dask - s))
-            for s in range(0, a.dask, CHUNK_FAST)]  # fmt: skip
-    pool = {}
-    times = {}
-    for w in (1, 2):
-        with concurrent.futures.ProcessPoolExecutor(w) as ex:
-            def chunks(ex, todo):
-                k = len(todo)
-                return list(ex.map(run_chunk, [base] * k, todo, ["fast"] * k, [g] * k))
+    import contextlib
 
-            chunks(ex, args[:w])  # warm the processes
-            pool[w], _ = timed(lambda ex=ex: chunks(ex, args))
-        with LocalCluster(n_workers=w, threads_per_worker=1, processes=True,
-                          dashboard_address=None) as cl, Client(cl) as c:  # fmt: skip
-            sweep(model, FAST, 1000, seed=1, client=c, base=base)  # warm the workers
-            times[w], _ = timed(lambda c=c: sweep(model, FAST, a.dask, seed=1, client=c,
-                                                  base=base))  # fmt: skip
-    print(f"Dask, {a.dask} lockstep samples: 1 worker {times[1]:.2f} s, 2 workers "
-          f"{times[2]:.2f} s: {times[1] / times[2]:.2f}x; the same chunks on 1 and 2 plain "
-          f"processes: {pool[1]:.2f} s, {pool[2]:.2f} s: {pool[1] / pool[2]:.2f}x")
+    base = prepare(model)
+    with contextlib.ExitStack() as stack:
+        clients = {}
+        for w in (1, 2):
+            cl = LocalCluster(n_workers=w, threads_per_worker=1, processes=True,
+                              dashboard_address=None)  # fmt: skip
+            stack.enter_context(cl)
+            clients[w] = stack.enter_context(Client(cl))
+            sweep(model, FAST, 1000, seed=1, client=clients[w], base=base)  # warm the workers
+        ratios = []
+        for _ in range(a.repeat):
+            t = {w: timed(lambda c=c: sweep(model, FAST, a.dask, seed=1, client=c,
+                                            base=base))[0] for w, c in clients.items()}  # fmt: skip
+            ratios.append(t[1] / t[2])
+            print(f"Dask, {a.dask} lockstep samples: 1 worker {t[1]:.2f} s, 2 workers "
+                  f"{t[2]:.2f} s: {t[1] / t[2]:.2f}x")
+    print(f"Dask 2 workers / 1, median of {len(ratios)} alternating pairs: "
+          f"{sorted(ratios)[len(ratios) // 2]:.2f}x")
 
 
 if __name__ == "__main__":
