@@ -11,16 +11,24 @@ calls with a cache passed in (a tolerance study), simulate nothing twice.
 Levels: ``rho = 1.5 * 3^k`` below the start ``rho_0 = W_0 / eps_ref`` (capped at
 ``RHO_MAX``), and ``rho_0`` itself when it is more than 1.5 times the last of them: the
 stepper interpolates linearly in ``rho`` between them and holds the end values outside.
+
+Threads: the distinct signatures are measured in a thread pool (the compiled kernel
+releases the GIL), one thread per CPU the process may use unless ``workers`` or
+``JOINTNET_IMPACT_WORKERS`` says otherwise. The measurements are independent, so the
+tables do not depend on the thread count.
 """
 
 from __future__ import annotations
 
 import math
+import os
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from jointnet._threads import limits_blas
+from jointnet.errors import InputError
 from jointnet.impact.measure import (
     RHO_MAX,
     ImpactDrop,
@@ -29,13 +37,18 @@ from jointnet.impact.measure import (
     gap_signature,
     measure_levels,
 )
-from jointnet.impact.sides import joint_gap
+from jointnet.impact.sides import JointGap, joint_gap
 
-__all__ = ["structure_drops", "levels_for", "DropCache", "LEVEL_BASE", "LEVEL_RATIO"]
+__all__ = [
+    "structure_drops", "levels_for", "measure_workers", "DropCache", "LEVEL_BASE",
+    "LEVEL_RATIO", "WORKERS_ENV",
+]
 
 #: Lowest level ``W / eps_ref`` measured, and the ratio between levels.
 LEVEL_BASE = 1.5
 LEVEL_RATIO = 3.0
+#: Environment variable with the number of threads the measurements run on.
+WORKERS_ENV = "JOINTNET_IMPACT_WORKERS"
 #: Grid the top level is rounded up to.
 _FINE = 1.25
 
@@ -91,6 +104,7 @@ def _mode_index(cb, jm) -> int:
 def structure_drops(
     model, jm, peak0: float | None, joints: list[int], restitution: list[float],
     *, cache: DropCache | None = None, n_modes: int | None = None,
+    workers: int | None = None,
 ) -> dict[int, ImpactDrop]:
     """Measured :class:`ImpactDrop` of the listed joints of ``jm`` (module notes).
 
@@ -108,6 +122,9 @@ def structure_drops(
     cache : DropCache, optional
     n_modes : int, optional
         Fixed-interface modes of the reduction (default the reference's).
+    workers : int, optional
+        Threads the distinct signatures are measured on (:func:`measure_workers`); the
+        result does not depend on it.
 
     Returns
     -------
@@ -126,7 +143,9 @@ def structure_drops(
     cs = jm.system.clearance
     delta_sl = float(model.analysis.delta_sl or 0.0)
     gravity = bool(np.any(np.asarray(cb.gravity)))
-    out: dict[int, ImpactDrop] = {}
+    # every joint's gap system and signature; the levels each signature still lacks
+    rows: list[tuple[int, str, float]] = []
+    jobs: dict[str, tuple[JointGap, float, set[float]]] = {}
     for p, e in zip(joints, restitution, strict=True):
         ent = np.asarray(jm.entries[p], dtype=int)
         rel = np.asarray(cs.rel_dof[ent], dtype=int)
@@ -138,14 +157,59 @@ def structure_drops(
         sig = gap_signature(jg)
         if gravity:
             sig += f":{eps_ref!r}"
+        rows.append((p, sig, eps_ref))
         have = cache.levels.setdefault(sig, {})
         rho0 = math.inf if peak0 is None else abs(float(peak0)) / eps_ref
-        want = [lv for lv in levels_for(rho0) if lv not in have]
+        want = {lv for lv in levels_for(rho0) if lv not in have}
         if want:
-            points = measure_levels(jg, eps_ref, np.array(want), delta_sl, period)
-            have.update(zip(want, points, strict=True))
-            cache.n_simulated += 1
-        else:
-            cache.n_reused += 1
-        out[p] = drop_table(list(have.values()), eps_ref)
+            job = jobs.setdefault(sig, (jg, eps_ref, set()))
+            job[2].update(want)
+
+    def run(sig: str) -> tuple[str, list[float], list[LevelDrop]]:
+        jg, eps_ref, want = jobs[sig]
+        lv = sorted(want)
+        return sig, lv, measure_levels(jg, eps_ref, np.array(lv), delta_sl, period)
+
+    n_workers = measure_workers(workers, len(jobs))
+    if n_workers > 1:
+        # the compiled kernel releases the GIL; each job is independent, so the tables
+        # are the same whatever the number of threads
+        with ThreadPoolExecutor(max_workers=n_workers) as pool:
+            results = list(pool.map(run, jobs))
+    else:
+        results = [run(sig) for sig in jobs]
+    for sig, lv, points in results:
+        cache.levels[sig].update(zip(lv, points, strict=True))
+    cache.n_simulated += len(jobs)
+    cache.n_reused += len(rows) - len(jobs)
+    out: dict[int, ImpactDrop] = {}
+    for p, sig, eps_ref in rows:
+        out[p] = drop_table(list(cache.levels[sig].values()), eps_ref)
     return out
+
+
+def measure_workers(workers: int | None, n_jobs: int) -> int:
+    """Threads for the measurements: ``workers`` if given, else ``JOINTNET_IMPACT_WORKERS``,
+    else the CPUs this process may use; never more than the jobs.
+
+    >>> measure_workers(4, 2), measure_workers(1, 10)
+    (2, 1)
+    """
+    if workers is None:
+        raw = os.environ.get(WORKERS_ENV, "").strip()
+        if raw:
+            try:
+                workers = int(raw)
+            except ValueError:
+                workers = 0
+            if workers < 1:
+                raise InputError(
+                    f"must be a thread count >= 1, got {raw!r}",
+                    item=f"environment variable {WORKERS_ENV}",
+                )
+        else:
+            try:
+                workers = len(os.sched_getaffinity(0))
+            except AttributeError:  # not on Linux
+                workers = os.cpu_count() or 1
+    return max(1, min(int(workers), n_jobs))

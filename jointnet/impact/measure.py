@@ -62,8 +62,12 @@ __all__ = [
 
 #: Cycles simulated from each level (the first one is the release transient).
 CYCLES_PER_LEVEL = 12
-#: Largest ``W / eps_ref`` simulated; above it the table is held constant.
-RHO_MAX = 40.0
+#: Largest ``W / eps_ref`` simulated; above it the table is held constant. Joints in
+#: loops start far above the paper's configuration 2 (``rho_0 = 20``): up to 920 on the
+#: 2-bay mast. The drop is not constant in ``rho`` there; holding it from 40 made a top
+#: batten pin's t50 18 % short of the exact reference's (docs/validation-looped.md),
+#: measuring up to its start 2 %.
+RHO_MAX = 3000.0
 #: Events allowed per simulated cycle before a level is given up as chattering without end.
 _EVENTS_PER_CYCLE = 2000
 

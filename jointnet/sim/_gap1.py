@@ -88,7 +88,7 @@ def one_gap_arrays(sys, p_tol: float, f_tol: float) -> dict:
     }  # fmt: skip
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _value(R, c, e, o):
     s = 0.0
     for k in range(c.size):
@@ -96,7 +96,7 @@ def _value(R, c, e, o):
     return s + o
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _inside(R, c, lam, o, a, b):
     """A point of ``(a, b)`` where ``Re(sum R c e^{lam t}) + o < 0`` (the gap inside its
     wall, the wall still pressing): 32 equal steps, then ``a + (b - a) 2^-k`` down to
@@ -115,7 +115,7 @@ def _inside(R, c, lam, o, a, b):
     return np.nan
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _root(R, c, lam, o, a, b, late):
     """Root of ``f = Re(sum R c e^{lam t}) + o`` in ``[a, b]`` (<= 0 at a, > 0 at b).
 
@@ -162,7 +162,7 @@ def _root(R, c, lam, o, a, b, late):
     return b
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _coef(A, a, Z, c):
     """``c = A Z + a`` (complex ``A``, real ``Z``)."""
     for k in range(c.size):
@@ -172,12 +172,12 @@ def _coef(A, a, Z, c):
         c[k] = s
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _energy(z, v, M, K, f):
     return 0.5 * (v @ (M @ v)) + 0.5 * (z @ (K @ z)) - f @ z
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _kernel(lam, A, a, F, Zs, R, o, lim, at, h, mu, mu_c, M, K, f, minv_g, eps, e, vst,
             f_tol, z0, v0, q0, w_centre, cycles, max_events, period, floor):  # fmt: skip
     n = z0.size
