@@ -100,9 +100,10 @@ __all__ = [
     "impact_gradient_ref",
 ]
 
-#: Values of ``analysis.impact_law`` (docs/theory.md, "Impact"): ``auto`` measures the
-#: drop of joints that are graph bridges on their own sides and uses Eq. (28) for joints
-#: inside loops; ``structure`` measures every joint; ``paper`` is Eq. (28) everywhere.
+#: Values of ``analysis.impact_law`` (docs/theory.md §4b): ``auto`` (the default) measures
+#: every impacting joint's drop on its own sides, bridges and joints in loops alike;
+#: ``structure`` is the same (its name before the loops were measured too); ``paper`` is
+#: Eq. (28) with the share mapping everywhere.
 IMPACT_LAWS = ("auto", "structure", "paper")
 
 #: Keys of :attr:`Decay.xi_mechanism`.
@@ -1340,11 +1341,10 @@ def decay_input(
         Initial peak of the reference (m): the measured impact tables cover it; default
         ``analysis.amplitude`` (else up to ``jointnet.impact.measure.RHO_MAX``).
     impact_law : {"auto", "structure", "paper"}, optional
-        Default ``analysis.impact_law``. ``"structure"``: every impacting joint's drop per
-        cycle measured on its own sides (:func:`jointnet.impact.law.structure_drops`);
-        ``"paper"``: Eq. (28) mapped as described above; ``"auto"`` (the default): the
-        measured drop for joints that are graph bridges, Eq. (28) for joints in loops
-        (where the sum of the joints measured one by one overstates the loss: docs/theory.md).
+        Default ``analysis.impact_law``. ``"auto"`` (the default) or ``"structure"``:
+        every impacting joint's drop per cycle measured on its own sides
+        (:func:`jointnet.impact.law.structure_drops`), bridges and joints in loops
+        alike; ``"paper"``: Eq. (28) mapped as described above (docs/theory.md §4b).
     impact_cache : DropCache, optional
         Reused measured tables (:class:`jointnet.impact.law.DropCache`).
     progress : callable, optional
@@ -1458,9 +1458,7 @@ def decay_input(
 
                     bridges = joint_bridges(model)
                 share = float(impact_share(m_a, m_b, psi, m_c, bool(bridges[int(j)])))
-            measure = law_name == "structure" or (
-                law_name == "auto" and bridges is not None and bool(bridges[int(j)])
-            )
+            measure = law_name in ("auto", "structure")
             if psi > 0 and share > 0 and measure:
                 measured.append(p)
                 measured_e.append(float(jt.params.get("e") or 0.0))
