@@ -40,7 +40,7 @@ from jointnet.impact.measure import (
 from jointnet.impact.sides import JointGap, joint_gap
 
 __all__ = [
-    "structure_drops", "levels_for", "measure_workers", "DropCache", "LEVEL_BASE",
+    "structure_drops", "levels_for", "measure_workers", "blend_drops", "DropCache", "LEVEL_BASE",
     "LEVEL_RATIO", "WORKERS_ENV",
 ]
 
@@ -213,3 +213,55 @@ def measure_workers(workers: int | None, n_jobs: int) -> int:
             except AttributeError:  # not on Linux
                 workers = os.cpu_count() or 1
     return max(1, min(int(workers), n_jobs))
+
+
+def blend_drops(tables: list[ImpactDrop], grid: np.ndarray, value: float) -> ImpactDrop:
+    """A joint's table at a parameter ``value`` between tables measured on a ``grid``.
+
+    Used for a restitution varied in a tolerance study: the joint's drop is measured at a
+    few values of ``e`` and the table of a sample is the linear blend of the two grid
+    tables around its ``e`` (held at the ends), evaluated on the union of their ``rho``.
+    Restitution moves the drop little (as the paper says of Fig. 11; on configuration 2
+    the exact reference's t50 is 6.12 s at ``e = 0`` and 6.32 s at ``e = 0.3``,
+    docs/validation-exact.md), so a coarse grid is enough.
+
+    Parameters
+    ----------
+    tables : list of ImpactDrop
+        One per grid value, the same joint (same ``eps_ref``).
+    grid : ndarray
+        The parameter values, ascending.
+    value : float
+        The sample's value.
+
+    Returns
+    -------
+    ImpactDrop
+
+    Examples
+    --------
+    >>> a = ImpactDrop(np.array([1.5, 10.0]), np.array([0.1, 0.3]), 1e-3)
+    >>> b = ImpactDrop(np.array([1.5, 10.0]), np.array([0.2, 0.5]), 1e-3)
+    >>> t = blend_drops([a, b], np.array([0.0, 0.4]), 0.1)
+    >>> [round(float(x), 3) for x in t.drop]
+    [0.125, 0.35]
+    """
+    g = np.asarray(grid, dtype=float)
+    if len(tables) != g.size or g.size == 0:
+        raise ValueError("one table per grid value")
+    if g.size == 1:
+        return tables[0]
+    x = float(np.clip(value, g[0], g[-1]))
+    k = int(np.clip(np.searchsorted(g, x, side="right") - 1, 0, g.size - 2))
+    w = (x - g[k]) / (g[k + 1] - g[k]) if g[k + 1] > g[k] else 0.0
+    lo, hi = tables[k], tables[k + 1]
+    rho = np.union1d(lo.rho, hi.rho)
+
+    def at(t: ImpactDrop) -> np.ndarray:
+        return np.interp(rho, t.rho, t.drop)
+
+    drop = (1.0 - w) * at(lo) + w * at(hi)
+    return ImpactDrop(
+        rho, drop, lo.eps_ref, lo.n_impacts + hi.n_impacts,
+        max(lo.balance_error, hi.balance_error),
+    )  # fmt: skip
