@@ -37,7 +37,7 @@ CASES = (
     (("batten_l2_c3_a",), "one batten pin at the top"),
     (("knee_b0_c0", "knee_b1_c0"), "two knees in series on one longeron"),
 )
-CYCLES = 80
+CYCLES = 250
 WALL_S = 1800.0
 
 

@@ -735,7 +735,7 @@ def test_model_shares_are_the_side_masses_share_of_the_contact_mode(tmp_path) ->
     files = write_example("mast", tmp_path / "m", options={"bays": 2, "elements_per_member": 1})
     model = jointnet.load(files["model"])
     jm = joint_modes(model, 1)
-    inp = decay_input(model, jm)
+    inp = decay_input(model, jm, impact_law="paper")  # the share mapping is Eq. (28)'s
     cs = jm.system.clearance
     q = np.asarray(jm.shape_contact)
     m_total = sum(structural_mass(model))
@@ -797,7 +797,7 @@ def test_looped_mast_decay_against_the_time_domain_reference(tmp_path) -> None:
     th = simulate(model, mode=1, cycles=300)
     t50_sim = _time_to(th.peak_t[1:], th.peak_w[1:], w0, 0.5)
     jm = joint_modes(model, 1)
-    inp = decay_input(model, jm)
+    inp = decay_input(model, jm, impact_law="paper")  # Eq. (28)'s share mapping
     d = step_decay(inp, w0, cycles=1000)
     t50 = _time_to(d.t_s, d.peak_m, w0, 0.5)
     # the old reading: every pair as if it held the whole mode (s = 1, psi = eps/eps_ref)

@@ -11,8 +11,21 @@ import pytest
 import jointnet
 from jointnet.errors import InputError
 from jointnet.examples_data import write_example
-from jointnet.impact.law import levels_for
-from jointnet.impact.measure import ImpactDrop, gap_signature, measure_drop, release_state
+from jointnet.impact.law import (
+    WORKERS_ENV,
+    DropCache,
+    blend_drops,
+    levels_for,
+    measure_workers,
+    structure_drops,
+)
+from jointnet.impact.measure import (
+    RHO_MAX,
+    ImpactDrop,
+    gap_signature,
+    measure_drop,
+    release_state,
+)
 from jointnet.impact.sides import JointGap, joint_gap
 from jointnet.sim._gap1 import one_gap_arrays, run_one_gap
 from jointnet.sim.exact import FORCE_TOL, POS_TOL, STICK_VELOCITY, GapSystem, integrate_exact
@@ -55,7 +68,8 @@ def test_levels_cover_the_start_on_a_shared_grid():
     assert lv[:3] == [1.5, 4.5, 13.5] and lv[-1] >= 20.0
     # joints of one signature with nearby starts share the top level (1.25 grid)
     assert levels_for(19.0)[-1] == levels_for(20.0)[-1]
-    assert levels_for(1e6)[-1] == 40.0
+    # capped: above RHO_MAX the table is held (exact: a constant, no arithmetic)
+    assert levels_for(1e6)[-1] == RHO_MAX
 
 
 def test_signature_ignores_the_sign_of_the_gap_coordinate(pin_gap):
@@ -104,10 +118,11 @@ def test_measured_drop_on_the_paper_pin(pin_gap, config2):
 
 
 def test_prediction_meets_the_exact_reference_on_configuration_2(config2):
-    # docs/validation-exact.md: +13 % against the exact reference with the default
-    # OpenBLAS kernel here (Haswell), +35 % with Prescott's: the averaged impact sequence
-    # is chaotic and the kernel's rounding changes it (docs/theory.md §4b). The bound is
-    # that measured spread with a margin, not the 15 %; Eq. (28) is -69 % here.
+    # docs/validation-exact.md: +13 % against the exact reference; over OpenBLAS's
+    # Haswell, Prescott and Sandybridge kernels +11 to +20 % (t50 3.51-3.80 s against
+    # 3.16 s): the averaged impact sequence is chaotic and the kernel's rounding changes
+    # it (docs/theory.md §4b). The bound is that measured spread with a margin, not the
+    # issue's 15 %; Eq. (28) is -69 % here.
     import importlib.util
     from pathlib import Path
 
@@ -123,7 +138,7 @@ def test_prediction_meets_the_exact_reference_on_configuration_2(config2):
     t50_exact = mev._t_frac(tx, ax, 0.5)
     t50_pred = mev._t_frac(tp, ap, 0.5)
     assert bal < 1e-9
-    assert abs(t50_pred - t50_exact) / t50_exact < 0.45
+    assert abs(t50_pred - t50_exact) / t50_exact < 0.3
 
 
 def test_the_example_script_runs(tmp_path):
@@ -141,3 +156,63 @@ def test_the_example_script_runs(tmp_path):
     # 30 cycles: Eq. (28) reaches 50 % within them, the measured law does not
     assert np.isfinite(res["paper"]["t50_s"])
     assert not np.isfinite(res["auto"]["t50_s"]) or res["auto"]["t50_s"] > res["paper"]["t50_s"]
+
+
+@pytest.fixture(scope="module")
+def mast2(tmp_path_factory):
+    files = write_example(
+        "mast", tmp_path_factory.mktemp("m2"), options={"bays": 2, "elements_per_member": 1}
+    )
+    model = jointnet.load(files["model"])
+    from jointnet.reduction import joint_modes
+
+    return model, joint_modes(model, 1)
+
+
+def test_measurement_threads_do_not_change_the_tables(mast2):
+    # looped joints of the 2-bay mast, each its own signature: measured on 1 and 2 threads
+    model, jm = mast2
+    joints = [p for p in range(len(jm.joints)) if np.isfinite(jm.eps_ref[p])][:4]
+    e = [0.2] * len(joints)
+    one = structure_drops(model, jm, 2e-3, joints, e, workers=1)
+    c = DropCache()
+    two = structure_drops(model, jm, 2e-3, joints, e, workers=2, cache=c)
+    assert c.n_simulated + c.n_reused == len(joints)
+    for p in joints:
+        # the same arithmetic in another thread (independent jobs): equal to rounding
+        np.testing.assert_allclose(two[p].rho, one[p].rho, rtol=1e-12)
+        np.testing.assert_allclose(two[p].drop, one[p].drop, rtol=1e-12)
+    # a second call with the cache simulates nothing
+    again = structure_drops(model, jm, 2e-3, joints, e, workers=2, cache=c)
+    assert c.n_simulated + c.n_reused == 2 * len(joints)
+    assert c.n_reused >= len(joints)
+    for p in joints:
+        np.testing.assert_allclose(again[p].drop, two[p].drop, rtol=1e-12)
+
+
+def test_measure_workers_rules(monkeypatch):
+    assert measure_workers(8, 3) == 3 and measure_workers(1, 5) == 1
+    monkeypatch.setenv(WORKERS_ENV, "2")
+    assert measure_workers(None, 10) == 2
+    monkeypatch.setenv(WORKERS_ENV, "two")
+    with pytest.raises(InputError, match=WORKERS_ENV):
+        measure_workers(None, 10)
+    monkeypatch.delenv(WORKERS_ENV)
+    assert measure_workers(None, 1) == 1
+
+
+def test_blend_drops_between_grid_tables():
+    a = ImpactDrop(np.array([1.5, 4.5, 13.5]), np.array([0.02, 0.1, 0.15]), 2e-4)
+    b = ImpactDrop(np.array([1.2, 4.0, 13.5]), np.array([0.03, 0.12, 0.17]), 2e-4)
+    g = np.array([0.0, 0.3])
+    # at the grid values: the grid tables (evaluated on the union of their rho)
+    for w, t in ((0.0, a), (0.3, b), (-1.0, a), (2.0, b)):
+        x = blend_drops([a, b], g, w)
+        np.testing.assert_allclose(
+            x(np.array([4e-4, 1e-3, 3e-3])), t(np.array([4e-4, 1e-3, 3e-3])), rtol=1e-12
+        )
+    # half way: the mean of the two at every rho (linear blend; rounding)
+    m = blend_drops([a, b], g, 0.15)
+    w = np.array([5e-4, 9e-4, 2e-3, 2.6e-3])
+    np.testing.assert_allclose(m(w), 0.5 * (a(w) + b(w)), rtol=1e-12)
+    assert blend_drops([a], np.array([0.2]), 0.9) is a
