@@ -78,7 +78,12 @@ CASES = [
 #: Wall-time limits of the simulations, s, where they differ from ``--wall-time``: long
 #: enough for the reference to reach (or nearly reach) its 10 % time, so that the
 #: comparison and the run-time ratio cover the decay a user would simulate.
-WALL_TIME = {"paper-config1-small-clearance": 1200.0, "mast": 3600.0, "antenna": 3600.0}
+WALL_TIME = {
+    "paper-config1-small-clearance": 1200.0,
+    "mast-2bays": 1800.0,
+    "mast": 3600.0,
+    "antenna": 3600.0,
+}
 
 
 def _ns(model_path: Path, wall_time: float) -> argparse.Namespace:
@@ -109,6 +114,7 @@ def run_case(case: str, example: str, options: dict, wall_time: float) -> dict:
         t0 = time.perf_counter()
         decay, history, info = run_compare(model, _ns(files["model"], wall_time))
         info["wall_s"] = time.perf_counter() - t0
+        info["metrics_paper"] = _metrics_paper(model, history, info)
     info["model"] = example
     info["options"] = options
     info["n_joints"] = len(history.joint_names)
@@ -161,6 +167,7 @@ def repredict(case: str, example: str, options: dict) -> dict | None:
     with tempfile.TemporaryDirectory() as tmp:
         model = load(write_example(example, tmp, force=True, options=options)["model"])
         decay, first_s, pred_s = time_prediction(model, info["mode"], amplitude=info["amplitude"])
+        info["metrics_paper"] = _metrics_paper(model, history, info)
     info["metrics"] = compare_metrics(history, decay)
     # The simulation was timed in an earlier run: the ratio is marked as not of one run.
     info["timing"].update(
@@ -332,6 +339,23 @@ def diagnosis(info: dict) -> list[str]:
     return lines
 
 
+def _paper(info: dict) -> str:
+    """The t50 cell of the prediction with Eq. (28) (``metrics_paper``), if it was made."""
+    mp = info.get("metrics_paper")
+    if not mp:
+        return "n/a"
+    return f"{_s(mp['t50']['pred_s'])} ({_pct(mp['t50']['rel_err'])})"
+
+
+def _metrics_paper(model, history, info: dict) -> dict:
+    """compare_metrics of the prediction with ``impact_law = "paper"`` (Eq. 28)."""
+    from jointnet.cli.compare import compare_metrics
+    from jointnet.decay.structure import predict_decay
+
+    decay = predict_decay(model, info["mode"], amplitude=info["amplitude"], impact_law="paper")
+    return compare_metrics(history, decay)
+
+
 def page(results: list[tuple[str, str, dict, str, dict]], wall_time: float) -> str:
     rows = []
     for case, _ex, _opt, _note, info in results:
@@ -341,6 +365,7 @@ def page(results: list[tuple[str, str, dict, str, dict]], wall_time: float) -> s
             f"{info['simulation']['n_cycles']} ({info['simulation']['stop_reason']}) | "
             f"{_s(m['t50']['sim_s'])} / {_s(m['t50']['pred_s'])} ({_pct(m['t50']['rel_err'])}) | "
             f"{_s(m['t10']['sim_s'])} / {_s(m['t10']['pred_s'])} ({_pct(m['t10']['rel_err'])}) | "
+            f"{_paper(info)} | "
             f"{_pct(m['freq']['max_rel_err'])} ({_pct(m['freq']['max_rel_err_by_amplitude'])}) | "
             f"{_pct(m['last_contact']['max_abs_err_rel_decay_time'])} | "
             f"{_ratio(t['ratio_sim_over_pred'])} |"
@@ -372,23 +397,24 @@ def page(results: list[tuple[str, str, dict, str, dict]], wall_time: float) -> s
         "exact.md), t50 within 20 % on the masts and the antenna, the prediction at",
         "least 100 x faster than the reference.",
         "",
-        "Impact law: the default `auto` (docs/theory.md §4b): the paper's configuration 2's",
-        "pin is a graph bridge, so its drop per cycle is measured on its own sides; the",
-        "trusses' joints are in loops and keep Eq. (28) with the share mapping. The",
-        "configuration 1 cases have no impact loss (a supported side; Sec. III). The",
-        "constricted case's reference now slides (micro-slip, docs/simulate.md).",
+        "Impact law: the default `auto` (docs/theory.md §4b): every impacting joint's drop",
+        "per cycle is measured on its own sides, the bridge pin of configuration 2 and the",
+        "trusses' joints in loops alike. The column `t50 Eq. 28` is the same prediction",
+        "with `impact_law = \"paper\"` (Eq. 28 with the share mapping) against the same",
+        "reference. The configuration 1 cases have no impact loss (a supported side;",
+        "Sec. III). The constricted case's reference slides (micro-slip, docs/simulate.md).",
         "",
-        "This run's references were made on a machine carrying several other jobs: the",
-        "mast's and the antenna's reached their 2,700 s wall-time limit after 18 and 42",
-        "cycles, so the antenna's t50 is n/a here. The previous run of the same reference",
-        "code (quiet machine, 188 cycles) gave the antenna t50 = 17.7 s and t10 = 23.1 s,",
-        "against the prediction's 3.51 s and 7.72 s (-80 %, -67 %), unchanged by this",
-        "session (Eq. 28 on its looped joints).",
+        "The trusses' references were re-run in this release: the penalty reference now gives",
+        "a round pin its stiffer entry's contact stiffness (docs/simulate.md); with the",
+        "softer one the antenna's reference had followed a spurious 7.3 Hz mode from a",
+        "release shape holding 6e5 J (its earlier t50 of 17.7 s was of that motion), and the",
+        "masts' first mode was 2-3 % low. They were made on a machine carrying several other",
+        "jobs, so the mast's and the antenna's stopped at their wall-time limit before t10.",
         "",
         "| case | joints (DOFs) | sim cycles (stop) | t50 sim / pred, s (error) | "
-        "t10 sim / pred, s (error) | freq max error (at equal peak) | last contact max "
-        "error / decay time | run time sim / pred |",
-        "|---|---|---|---|---|---|---|---|",
+        "t10 sim / pred, s (error) | t50 Eq. 28, s (error) | freq max error (at equal "
+        "peak) | last contact max error / decay time | run time sim / pred |",
+        "|---|---|---|---|---|---|---|---|---|",
         *rows,
         "",
         'Errors are prediction minus simulation, relative to the simulation. "n/a": the',
