@@ -17,17 +17,32 @@ from jointnet.sweeps import apply_batch, apply_sample, prepare
 from jointnet.sweeps.base import law_from_states
 from jointnet.sweeps.run import design, sweep
 from jointnet.sweeps.spec import parse_distribution, parse_variation
-from jointnet.sweeps.stepper import batch_from_inputs, step_each, step_many
+from jointnet.sweeps.stepper import batch_from_inputs, lockstep_ok, step_each, step_many
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
 @pytest.fixture(scope="module")
 def mast(tmp_path_factory):
+    # the bundled mast with Eq. (28) (impact_law "paper"): the lockstep path of every kind
+    # of sample; the measured law's sweeps are tested on the 2-bay mast below
     d = tmp_path_factory.mktemp("mast")
     path = write_example("mast", d)["model"]
     model = jointnet.load(path)
+    model = dataclasses.replace(
+        model, analysis=dataclasses.replace(model.analysis, impact_law="paper")
+    )
     return path, model, prepare(model, clearance=True)
+
+
+@pytest.fixture(scope="module")
+def mast2_measured(tmp_path_factory):
+    # the default law (drops measured on each joint's sides) on a small looped truss, with
+    # measured tables at three restitutions over the range the tests draw
+    d = tmp_path_factory.mktemp("mast2")
+    path = write_example("mast", d, options={"bays": 2, "elements_per_member": 1})["model"]
+    model = jointnet.load(path)
+    return model, prepare(model, restitution=(0.1, 0.5))
 
 
 def test_distributions_ppf():
@@ -243,20 +258,63 @@ def test_cli_model_table_error_names_the_file(mast, tmp_path, capsys):
     assert code == 2 and str(model) in err and "did you mean" in err and err.count("\n") == 1
 
 
-def test_restitution_refused_for_measured_joints(mast):
-    _, _, base = mast
+def test_restitution_of_measured_joints_blends_the_grid_tables(mast, mast2_measured):
+    from jointnet.impact.law import blend_drops
+
+    model, base = mast2_measured
+    measured = [j for j, jt in enumerate(base.inp.joints) if jt.impact_drop is not None]
+    assert measured and base.e_grid is not None and base.e_grid.size == 3
+    j = measured[0]
+    name = base.names[j]
+    # at a grid value: that value's measured table
+    for g, tab in zip(base.e_grid, base.e_tables[j], strict=True):
+        inp = apply_sample(base, {f"joints.{name}.e": float(g)})
+        np.testing.assert_allclose(inp.joints[j].impact_drop.drop, np.interp(
+            inp.joints[j].impact_drop.rho, tab.rho, tab.drop), rtol=1e-12)  # fmt: skip
+    inp = apply_sample(base, {f"joints.{name}.e": 0.2})
+    want = blend_drops(base.e_tables[j], base.e_grid, 0.2)
+    np.testing.assert_allclose(inp.joints[j].impact_drop.drop, want.drop, rtol=1e-12)
+    # a base prepared without the restitution range says so, in one line
+    _, _, b = mast
+    jt = b.inp.joints[0]
     from jointnet.impact.measure import ImpactDrop
 
-    # a joint with a measured impact table (impact_law "auto" on a graph bridge): the
-    # refusal does not depend on the table's contents
-    jt = base.inp.joints[0]
     drop = ImpactDrop(np.array([1.5, 10.0]), np.array([0.1, 0.3]), jt.eps_ref)
     j0 = dataclasses.replace(jt, impact_drop=drop)
-    inp = dataclasses.replace(base.inp, joints=(j0, *base.inp.joints[1:]))
-    b = dataclasses.replace(base, inp=inp)
+    bb = dataclasses.replace(b, inp=dataclasses.replace(b.inp, joints=(j0, *b.inp.joints[1:])))
     with pytest.raises(InputError) as exc:
-        apply_sample(b, {f"joints.{j0.name}.e": 0.3})
-    assert 'impact_law = "paper"' in str(exc.value) and "\n" not in str(exc.value)
+        apply_sample(bb, {f"joints.{j0.name}.e": 0.3})
+    assert "restitution=" in str(exc.value) and "\n" not in str(exc.value)
+
+
+def test_lockstep_with_measured_tables_matches_step_decay(mast2_measured):
+    model, base = mast2_measured
+    assert base.inp._tab.index.size > 0  # the default law measured the looped joints
+    rng = np.random.default_rng(5)
+    n = 5
+    cols = {f"joints.{nm}.mu": rng.uniform(0.1, 0.4, n) for nm in base.names}
+    cols.update({f"joints.{nm}.e": rng.uniform(0.1, 0.5, n) for nm in base.names})
+    cols["analysis.amplitude"] = rng.choice([2e-3, 5e-3], n)
+    cols["analysis.delta_sl"] = rng.uniform(0.0, 0.02, n)
+    batch = apply_batch(base, cols, n)
+    assert batch.tab_grid is not None  # the restitutions blend the grid tables
+    inps = [apply_sample(base, {k: float(v[i]) for k, v in cols.items()}) for i in range(n)]
+    grid = np.linspace(0, 0.3, 20)
+    a = step_many(batch, cycles=400, peak_floor=None, grid=grid)
+    b = step_each(inps, cols["analysis.amplitude"], cycles=400, peak_floor=None, grid=grid)
+    # the same equations in another order (as the Eq. 28 lockstep test): 1e-9
+    for f in ("t50", "t10", "f_first", "f_last", "peak_end", "switch_t", "e_impact", "energy",
+              "envelope"):  # fmt: skip
+        np.testing.assert_allclose(getattr(a, f), getattr(b, f), rtol=1e-9, atol=1e-18,
+                                   equal_nan=True, err_msg=f)  # fmt: skip
+    np.testing.assert_array_equal(a.n_cycles, b.n_cycles)
+    # a restitution sample of a measured joint has its own table (the scalar stepper's
+    # inputs differ), and a sweep of it runs on the lockstep path
+    e_inp = apply_sample(base, {f"joints.{base.names[0]}.e": 0.45})
+    if base.inp.joints[0].impact_drop is not None:
+        assert not lockstep_ok([base.inp, e_inp])
+    res = sweep(model, ["joints.*.e=uniform(0.1, 0.5)"], 6, seed=1, base=base)
+    assert np.all(np.isfinite(res.samples["t50_s"]))
 
 
 def test_geometry_sample_matches_the_edited_model_file(mast, tmp_path):

@@ -58,6 +58,8 @@ __all__ = [
     "apply_sample",
     "apply_batch",
     "sample_amplitude",
+    "measured_restitution",
+    "E_GRID",
     "law_from_states",
 ]
 
@@ -99,6 +101,11 @@ class SweepBase:
         The basis' projected static vectors (clearance sweeps), once for every order.
     eigensolver : str
         ``nested_states``' eigensolver for the samples' states (:func:`_sample_solver`).
+    e_grid, e_tables : ndarray and dict, or None
+        Restitution sweeps of joints with a measured impact law: the grid of ``e``
+        (:data:`E_GRID` values over the sampled range) and, per joint position, its
+        measured table at each grid value (:func:`jointnet.impact.law.blend_drops`
+        interpolates a sample's).
     """
 
     mode: int
@@ -114,6 +121,8 @@ class SweepBase:
     mesh: Any = None
     projected: Any = None
     eigensolver: str = "warm"
+    e_grid: np.ndarray | None = None
+    e_tables: dict[int, list[Any]] | None = None
     _states: OrderedDict = field(default_factory=OrderedDict, repr=False)
     _models: OrderedDict = field(default_factory=OrderedDict, repr=False)
 
@@ -138,6 +147,7 @@ def prepare(
     geometry: bool = False,
     path: str | Path | None = None,
     eigensolver: str | None = None,
+    restitution: tuple[float, float] | None = None,
 ) -> SweepBase:
     """Compute the shared stages of a sweep of ``model`` (module notes).
 
@@ -157,6 +167,10 @@ def prepare(
     eigensolver : {"warm", "dense"}, optional
         The nominal states' solver (default ``"warm"``, as ``jointnet run``) and then the
         samples' (default: chosen from the nominal states, :func:`_sample_solver`).
+    restitution : (float, float), optional
+        The range of ``e`` a restitution sweep draws: joints whose impact drop is measured
+        get their tables at :data:`E_GRID` values over it (the measurement is repeated
+        per grid value; the samples interpolate).
 
     Returns
     -------
@@ -189,6 +203,24 @@ def prepare(
         types=tuple(types[n] for n in inp.names),
         eigensolver=eigensolver or _sample_solver(stats),
     )
+    if restitution is not None and any(j.impact_drop is not None for j in inp.joints):
+        from jointnet.impact.law import DropCache
+
+        lo, hi = float(restitution[0]), float(restitution[1])
+        grid = np.unique(np.linspace(lo, hi, E_GRID)) if hi > lo else np.array([lo])
+        cache = DropCache()
+        tabs: dict[int, list[Any]] = {
+            j: [] for j, jt in enumerate(inp.joints) if jt.impact_drop is not None
+        }
+        for e in grid:
+            types = {k: dataclasses.replace(v, params={**v.params, "e": float(e)})
+                     for k, v in model.joint_types.items()}  # fmt: skip
+            inp_e = decay_input(dataclasses.replace(model, joint_types=types), jm, mode,
+                                states=ns, peak0=float(amp) * _PEAK_MARGIN,
+                                impact_cache=cache)  # fmt: skip
+            for j in tabs:
+                tabs[j].append(inp_e.joints[j].impact_drop)
+        base.e_grid, base.e_tables = grid, tabs
     if clearance:
         from jointnet.reduction.nested import projection
 
@@ -250,6 +282,19 @@ def law_from_states(ns, m_star_contact: float) -> ForceLaw:
 
 #: The measured impact tables are built up to this multiple of the base start peak.
 _PEAK_MARGIN = 3.0
+#: Restitution values at which a measured joint's table is built for a restitution sweep
+#: (the drop moves little with ``e``: linear between them).
+E_GRID = 3
+
+
+def measured_restitution(base: SweepBase, keys) -> bool:
+    """Some of ``keys`` (``joints.NAME.e``) vary the restitution of a measured joint."""
+    for key in keys:
+        if key.startswith("joints.") and key.endswith(".e"):
+            j = base.index[key[7:].rpartition(".")[0]]
+            if base.inp.joints[j].impact_drop is not None:
+                return True
+    return False
 
 
 def _impact_for(jt: JointDecayInput, restitution: float) -> Impact | None:
@@ -311,6 +356,7 @@ def apply_batch(base: SweepBase, values: Mapping[str, np.ndarray], n: int) -> Ba
         )  # fmt: skip
     sc_pos = {int(j): q for q, j in enumerate(nom.sc_index)}
     cs_pos = {int(j): q for q, j in enumerate(cs.index)} if cs is not None else {}
+    e_meas: dict[int, np.ndarray] = {}  # restitution samples of measured joints
     for key, arr in values.items():
         if not key.startswith("joints."):
             continue
@@ -319,6 +365,9 @@ def apply_batch(base: SweepBase, values: Mapping[str, np.ndarray], n: int) -> Ba
         jt = inp.joints[j]
         arr = np.asarray(arr, dtype=float)
         if k == "e":
+            if jt.impact_drop is not None:
+                e_meas[j] = arr
+                continue
             cref[:, j] = _impact_cref_for(jt, arr)
         elif k == "mu":
             if jt.gravity is not None:
@@ -337,8 +386,53 @@ def apply_batch(base: SweepBase, values: Mapping[str, np.ndarray], n: int) -> Ba
         xi = 1.0 - (1.0 - np.asarray(values["analysis.delta_sl"], dtype=float)) ** 2
     amp = np.asarray(values.get("analysis.amplitude", np.full(n, base.amplitude)), dtype=float)
     del J
+    tab_grid, tab_w = _restitution_tables(base, e_meas, n) if e_meas else (None, None)
     return Batch(inp.law, nom.eps_ref, nom.sc_index, nom.sc_eps, c2, cs, grav, cref, xi,
-                 amp.reshape(n))  # fmt: skip
+                 amp.reshape(n), tab=nom.tab, tab_grid=tab_grid, tab_w=tab_w)  # fmt: skip
+
+
+def _restitution_tables(base: SweepBase, e_meas: dict[int, np.ndarray], n: int):
+    """The lockstep's tables for restitution samples of measured joints: the nominal
+    tables and one set per grid value of ``e`` (the same joints, in the same order), and
+    each sample's and joint's weights on them (:class:`~jointnet.sweeps.stepper.Batch`)."""
+    from jointnet.decay.structure import _DropTables
+
+    inp = base.inp
+    nom = inp._tab
+    if base.e_tables is None or base.e_grid is None:
+        j = next(iter(e_meas))
+        raise InputError(
+            "varies the restitution of a joint whose impact drop is measured: prepare the "
+            "sweep with restitution=(lo, hi)",
+            item=f"joints.{inp.joints[j].name}.e",
+        )
+    grid = np.asarray(base.e_grid, dtype=float)
+    idx = [int(j) for j in nom.index]
+    sets = [nom]
+    for g in range(grid.size):
+        sets.append(_DropTables.of([
+            (j, (base.e_tables[j][g] if j in base.e_tables else inp.joints[j].impact_drop)
+             .scaled(inp.joints[j].eps_ref)) for j in idx
+        ]))  # fmt: skip
+    w = np.zeros((n, len(idx), len(sets)))
+    w[:, :, 0] = 1.0
+    col = {j: q for q, j in enumerate(idx)}
+    for j, e in e_meas.items():
+        if j not in col:
+            continue  # its table measured no loss: nothing to blend
+        q = col[j]
+        w[:, q, 0] = 0.0
+        x = np.clip(np.asarray(e, dtype=float), grid[0], grid[-1])
+        if grid.size == 1:
+            w[:, q, 1] = 1.0
+            continue
+        k = np.clip(np.searchsorted(grid, x, side="right") - 1, 0, grid.size - 2)
+        span = grid[k + 1] - grid[k]
+        frac = np.where(span > 0, (x - grid[k]) / np.where(span > 0, span, 1.0), 0.0)
+        rows = np.arange(n)
+        w[rows, q, 1 + k] = 1.0 - frac
+        w[rows, q, 2 + k] += frac
+    return sets, w
 
 
 def sample_amplitude(base: SweepBase, values: Mapping[str, float]) -> float:
@@ -369,8 +463,10 @@ def _geometry_base(base: SweepBase, values: Mapping[str, float]) -> SweepBase:
                 t.pop("G" if k != "G" else "nu")
     model = build_model(parse_model(raw, base.path), base.mesh)
     clearance = any(k.endswith(".clearance") for k in values)
+    e_range = None if base.e_grid is None else (float(base.e_grid[0]), float(base.e_grid[-1]))
     sub = prepare(model, base.mode, amplitude=base.amplitude, cycles=base.cycles,
-                  clearance=clearance, eigensolver=base.eigensolver)  # fmt: skip
+                  clearance=clearance, eigensolver=base.eigensolver,
+                  restitution=e_range)  # fmt: skip
     base._models[geo] = sub
     if len(base._models) > GEOMETRY_CACHE:
         base._models.popitem(last=False)
@@ -434,12 +530,15 @@ def apply_sample(base: SweepBase, values: Mapping[str, float]) -> ModeDecayInput
             if jt.gravity is not None:
                 ch["gravity"] = dataclasses.replace(jt.gravity, mu=vals["mu"])
         if "e" in vals and jt.impact_drop is not None:
-            raise InputError(
-                "a restitution sweep needs the measured impact law re-simulated per value of "
-                'e, which the sweep does not do yet; set analysis.impact_law = "paper" '
-                "(Eq. 28) for it, or vary clearance, friction and amplitude",
-                item=f"joints.{jt.name}.e",
-            )
+            if base.e_tables is None or j not in base.e_tables:
+                raise InputError(
+                    "varies the restitution of a joint whose impact drop is measured: "
+                    "prepare the sweep with restitution=(lo, hi)",
+                    item=f"joints.{jt.name}.e",
+                )
+            from jointnet.impact.law import blend_drops
+
+            ch["impact_drop"] = blend_drops(base.e_tables[j], base.e_grid, vals["e"])
         if "e" in vals and jt.impact is not None:
             ch["impact"] = _impact_for(jt, vals["e"])
         if "clearance" in vals and jt.eps > 0:

@@ -16,7 +16,13 @@ from typing import Any
 import numpy as np
 
 from jointnet.errors import InputError
-from jointnet.sweeps.base import SweepBase, apply_batch, apply_sample, prepare, sample_amplitude
+from jointnet.sweeps.base import (
+    SweepBase,
+    apply_batch,
+    apply_sample,
+    prepare,
+    sample_amplitude,
+)
 from jointnet.sweeps.spec import RANGES, Variation, match_names, parse_variation
 from jointnet.sweeps.stepper import (
     Metrics,
@@ -278,7 +284,13 @@ def sweep(
     dsg = design(model, variations, n, seed, sampler=sampler, per=per, where=where)
     kind = dsg.kind
     if base is None:
-        base = prepare(model, mode, clearance=kind != "fast", geometry=kind == "geometry")
+        e_cols = [c for c, col in enumerate(dsg.columns) if col.label.endswith(".e")]
+        e_range = (
+            (float(np.min(dsg.values[:, e_cols])), float(np.max(dsg.values[:, e_cols])))
+            if e_cols else None
+        )  # fmt: skip
+        base = prepare(model, mode, clearance=kind != "fast", geometry=kind == "geometry",
+                       restitution=e_range)  # fmt: skip
     _check_amplitudes(base, dsg)
     grid = _grid(base)
     size = CHUNK_FAST if kind == "fast" else CHUNK_SLOW

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -101,14 +102,27 @@ class Metrics:
 
 def lockstep_ok(inps: list[ModeDecayInput]) -> bool:
     """The inputs can be stepped together: one law object, no Eq. (21) closures, and the
-    impact of Eq. (28) (the measured impact tables go through :func:`step_decay`)."""
+    same measured impact tables (or none; inputs whose tables differ, a restitution
+    sample of a measured joint, go through :func:`step_decay`)."""
     first = inps[0]
     return all(
         i.law is first.law
         and i._solved[0].size == 0
         and np.array_equal(i.eps_ref, first.eps_ref)
-        and i._tab.index.size == 0
+        and _same_tables(i, first)
         for i in inps
+    )
+
+
+def _same_tables(a: ModeDecayInput, b: ModeDecayInput) -> bool:
+    ta, tb = a._tab, b._tab
+    if ta is tb:
+        return True
+    return (
+        np.array_equal(ta.index, tb.index)
+        and np.array_equal(ta.rho, tb.rho)
+        and np.array_equal(ta.drop, tb.drop)
+        and np.array_equal(ta.eps_ref, tb.eps_ref)
     )
 
 
@@ -180,7 +194,12 @@ class Batch:
     ``c2`` (n, J_sc) Eq. (25) loss per overshoot squared (J/m^2); ``cs`` the constricted
     group with per-sample rows (or None); ``grav`` (n, J) Eq. (37) loss per cycle in
     contact (J); ``cref`` (n, J) impact decrement gradient in the reference coordinate
-    (m/s); ``xi_sl`` (n,); ``peak0`` (n,) initial peaks (m).
+    (m/s); ``xi_sl`` (n,); ``peak0`` (n,) initial peaks (m); ``tab`` the measured impact
+    tables the samples share (``ModeDecayInput._tab``; None or empty: Eq. 28 only), or,
+    for restitution samples of measured joints, ``tab_grid`` (a list of such tables with
+    the same joints: the nominal ones, then one per restitution grid value) and ``tab_w``
+    (n, t, len(tab_grid)) each sample's and joint's weights on them (linear in ``e``,
+    :func:`jointnet.impact.law.blend_drops`).
     """
 
     law: object
@@ -193,6 +212,9 @@ class Batch:
     cref: np.ndarray
     xi_sl: np.ndarray
     peak0: np.ndarray
+    tab: Any = None
+    tab_grid: Any = None
+    tab_w: np.ndarray | None = None
 
     @property
     def n(self) -> int:
@@ -225,6 +247,7 @@ def batch_from_inputs(inps: list[ModeDecayInput], peak0) -> Batch:
         cref=np.array([i.impact_gradient_ref for i in inps]).reshape(n, J),
         xi_sl=np.array([i.xi_sl for i in inps], dtype=float),
         peak0=np.asarray(peak0, dtype=float).reshape(n),
+        tab=first._tab,
     )
 
 
@@ -251,11 +274,22 @@ def step_many(batch: Batch, *, cycles: int, peak_floor: float | None, grid: np.n
     grav = batch.grav
     g_idx = np.flatnonzero(np.any(grav > 0, axis=0))
     cref = batch.cref
-    im_idx = np.flatnonzero(np.any(cref > 0, axis=0))
+    tab = batch.tab if batch.tab is not None and batch.tab.index.size else None
+    tab_grid, tab_w = batch.tab_grid, batch.tab_w
+    im_sel = np.any(cref > 0, axis=0)
+    if tab is not None:
+        im_sel[tab.index] = True
+    im_idx = np.flatnonzero(im_sel)
     im_idx = im_idx[np.argsort(eref[im_idx], kind="stable")]
     im_eps = eref[im_idx]
     im_c = cref[:, im_idx]
     im_cum = np.concatenate([np.zeros((n, 1)), np.cumsum(im_c, axis=1)], axis=1)
+    if tab is not None:
+        # the measured drops D_j(W) per cycle: the rates are computed cycle by cycle, and
+        # each joint's impact energy sum_i tau_ij F(W_bar_i) D_ij accumulated on the way
+        pos = {int(j): q for q, j in enumerate(im_idx)}
+        tab_cols = np.array([pos[int(j)] for j in tab.index], dtype=int)
+        e_tab = np.zeros((n, im_idx.size))
     xi_sl = batch.xi_sl
     peak0 = batch.peak0
 
@@ -313,11 +347,24 @@ def step_many(batch: Batch, *, cycles: int, peak_floor: float | None, grid: np.n
             w_cur = wa.copy()
             used = np.zeros(act.size)
             live = k > 0
-            cum = im_cum[sel]
+            if tab is None:
+                cum = im_cum[sel] / f[:, None]
+            else:
+                rates = im_c[sel] / f[:, None]
+                if tab_grid is None:
+                    rates[:, tab_cols] += tab(wa)
+                else:
+                    tw = tab_w[sel]
+                    rates[:, tab_cols] += sum(
+                        tw[:, :, g] * tg(wa) for g, tg in enumerate(tab_grid)
+                    )
+                rates *= wa[:, None] > im_eps[None, :]
+                cum = np.concatenate([np.zeros((act.size, 1)), np.cumsum(rates, axis=1)], axis=1)
+                tau = (np.arange(im_idx.size)[None, :] < k[:, None]).astype(float)
             while live.any():
                 ii = np.flatnonzero(live)
                 kk = k[ii]
-                rate = cum[ii, kk] / f[ii]
+                rate = cum[ii, kk]
                 e = im_eps[kk - 1]
                 with np.errstate(divide="ignore", invalid="ignore"):
                     need = (w_cur[ii] - e) / rate
@@ -332,9 +379,13 @@ def step_many(batch: Batch, *, cycles: int, peak_floor: float | None, grid: np.n
                 k[n_i] -= 1
                 # joint k of sample n_i was in contact for the fraction used of cycle i
                 cross.append((act[n_i], k[n_i].copy(), i, used[n_i].copy()))
+                if tab is not None:
+                    tau[n_i, k[n_i]] = used[n_i]
                 live[n_i] = k[n_i] > 0
             dsum = wa - w_cur
         w2, fbar = _next_peaks(law, dead, wa, v, fw, x, dsum)
+        if tab is not None and im_idx.size:
+            e_tab[sel] += (tau * rates) * fbar[:, None]
         w2 = np.minimum(w2, wa)
         snap = (w2 - stop_at > 0.0) & (w2 - stop_at <= 8.0 * np.spacing(np.abs(stop_at)))
         w2 = np.where(snap, stop_at, w2)
@@ -374,7 +425,9 @@ def step_many(batch: Batch, *, cycles: int, peak_floor: float | None, grid: np.n
     # Impact energy of joint j: C_j sum_i tau_ij F(W_bar_i)/f_i over its cycles in contact
     # (the leading cycles: peaks fall), with tau < 1 in the cycle where the drop crosses it.
     e_im_j = np.zeros((n, J))
-    if im_idx.size:
+    if tab is not None and im_idx.size:
+        e_im_j[:, im_idx] = e_tab
+    elif im_idx.size:
         e_s = np.zeros((n, im_idx.size))
         cg = np.vstack([np.zeros((1, n)), np.cumsum(G, axis=0)])
         ws = np.vstack([w0[None, :], W[:-1]]) if nc else np.zeros((0, n))
