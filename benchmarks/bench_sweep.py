@@ -104,7 +104,7 @@ def main(argv=None):
 def fast(a, model, runs):
     """Friction / restitution / amplitude: lockstep."""
     t, t_run = runs.around(lambda: sweep(model, FAST, a.fast, seed=1))
-    t_prep, base = timed(lambda: prepare(model))
+    t_prep, base = timed(lambda: prepare(model, restitution=(0.3, 0.8)))
     t_step, _ = timed(lambda: sweep(model, FAST, a.fast, seed=1, base=base))
     print(f"fresh `jointnet run`: {t_run:.2f} s (mean of the two around the sweep)")
     print(f"friction/restitution/amplitude per joint, {a.fast} samples: {t:.2f} s end to end "
@@ -134,7 +134,7 @@ def geometry(a, model, path, runs):
 
     def grid():
         return sweep(model, GEOMETRY_GRID, 100, seed=1,
-                     base=prepare(model, geometry=True, path=path))  # fmt: skip
+                     base=prepare(model, geometry=True, path=path, restitution=(0.1, 0.4)))
 
     t, t_run = runs.around(grid)
     print(f"geometry, 5 wall gauges x restitution per joint, 100 samples: {t:.1f} s (prepare "
@@ -151,7 +151,7 @@ def dask(a, model):
         return
     import contextlib
 
-    base = prepare(model)
+    base = prepare(model, restitution=(0.3, 0.8))  # FAST's restitution range
     with contextlib.ExitStack() as stack:
         clients = {}
         for w in (1, 2):
