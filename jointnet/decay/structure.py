@@ -406,18 +406,28 @@ class _DropTables:
         )  # fmt: skip
 
     def __call__(self, w: np.ndarray) -> np.ndarray:
-        """Drop per cycle (m), shape ``(len(w), t)``: :meth:`ImpactDrop.__call__` per row."""
+        """Drop per cycle (m), shape ``(len(w), t)``: :meth:`ImpactDrop.__call__` per row
+        (linear between levels, held outside; one gather per row, not a pass per level)."""
         x = np.asarray(w, dtype=float).reshape(-1, 1) / self.eps_ref[None, :]
-        lo, hi = self.rho[:, 0], self.rho[:, -1]
-        xc = np.clip(x, lo, hi)
-        out = np.broadcast_to(self.drop[:, 0], xc.shape).copy()
-        for s in range(self.rho.shape[1] - 1):
-            a, b = self.rho[:, s], self.rho[:, s + 1]
-            da, db = self.drop[:, s], self.drop[:, s + 1]
-            span = np.where(b > a, b - a, 1.0)
-            seg = (xc >= a) & (xc <= b) & (b > a)
-            out = np.where(seg, da + (xc - a) / span * (db - da), out)
-        return out * self.eps_ref[None, :]
+        rho, drop = self.rho, self.drop
+        p = rho.shape[1]
+        xc = np.clip(x, rho[:, 0], rho[:, -1])
+        if p == 1:
+            return np.broadcast_to(drop[:, 0] * self.eps_ref, xc.shape).copy()
+        # segment s with rho[s] <= x < rho[s+1] (the last one closed); padded levels repeat
+        # the last value, so they never start a segment
+        k = np.zeros(xc.shape, dtype=np.intp)
+        for s in range(1, p - 1):
+            k += xc >= rho[None, :, s]
+        cols = np.arange(rho.shape[0])[None, :]
+        return (drop[cols, k] + (xc - rho[cols, k]) * self._slope[cols, k]) * self.eps_ref[None, :]
+
+    @property
+    def _slope(self) -> np.ndarray:
+        """Slope of each segment, ``(t, p - 1)`` (0 where padded or of zero width)."""
+        span = np.diff(self.rho, axis=1)
+        ok = span > 0
+        return np.where(ok, np.diff(self.drop, axis=1) / np.where(ok, span, 1.0), 0.0)
 
 
 @dataclass(frozen=True, eq=False)

@@ -276,6 +276,12 @@ def step_many(batch: Batch, *, cycles: int, peak_floor: float | None, grid: np.n
     cref = batch.cref
     tab = batch.tab if batch.tab is not None and batch.tab.index.size else None
     tab_grid, tab_w = batch.tab_grid, batch.tab_w
+    if tab_grid is not None:
+        # sets no sample weighs (the nominal tables when every measured joint varies) are
+        # not evaluated
+        used_sets = [g for g in range(len(tab_grid)) if np.any(tab_w[:, :, g])]
+        tab_grid = [tab_grid[g] for g in used_sets]
+        tab_w = tab_w[:, :, used_sets]
     im_sel = np.any(cref > 0, axis=0)
     if tab is not None:
         im_sel[tab.index] = True
