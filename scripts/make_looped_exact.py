@@ -168,7 +168,7 @@ def main() -> int:
         exact = math.isfinite(r["t50_exact"])
         r50 = r["t50_exact"] if exact else r["t50_penalty"]
         r10 = r["t10_exact"] if exact else r["t10_penalty"]
-        mark = "" if exact else " (vs penalty)"
+        mark = "" if exact else " vs penalty"
         lines.append(
             f"| {', '.join(r['keep'])} ({r['what']}) | {r['t50_exact']:.4g} | "
             f"{r['t50_penalty']:.4g} ({pct(r['t50_penalty'], r['t50_exact'])}) | "
