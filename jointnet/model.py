@@ -48,9 +48,10 @@ __all__ = [
 DOF_NAMES: tuple[str, ...] = ("ux", "uy", "uz", "rx", "ry", "rz")
 #: Names of a joint's relative DOFs in its own frame (e1, e2, e3; e3 = axis).
 JOINT_DOF_NAMES: tuple[str, ...] = ("u1", "u2", "u3", "r1", "r2", "r3")
-#: Values of ``analysis.impact_law`` (docs/theory.md, "Impact"): ``auto`` measures the
-#: drop of joints that are graph bridges on their own sides and uses Eq. (28) for joints
-#: inside loops; ``structure`` measures every joint; ``paper`` is Eq. (28) everywhere.
+#: Values of ``analysis.impact_law`` (docs/theory.md §4b): ``auto`` (the default) measures
+#: every impacting joint's drop on its own sides, bridges and joints in loops alike;
+#: ``structure`` is the same (its name before the loops were measured too); ``paper`` is
+#: Eq. (28) with the share mapping everywhere.
 IMPACT_LAWS: tuple[str, ...] = ("auto", "structure", "paper")
 JointDofState = Literal["rigid", "free", "clearance"]
 
@@ -270,10 +271,10 @@ class Analysis:
         Path of a calibration file written by ``jointnet calibrate-impact`` (used by
         ``impact_law = "paper"``).
     impact_law : str
-        ``"auto"`` (default): the decrement gradient of a joint that is a graph bridge
-        measured on its own sides by short exact simulations (:mod:`jointnet.impact`),
-        Eq. (28) for joints in loops; ``"structure"``: measured for every joint;
-        ``"paper"``: Eq. (28) with the paper's (or the calibration file's) constants.
+        ``"auto"`` (default): every impacting joint's drop per cycle measured on its own
+        sides by short exact simulations (:mod:`jointnet.impact`), bridges and joints in
+        loops alike; ``"structure"``: the same (its earlier name); ``"paper"``: Eq. (28)
+        with the paper's (or the calibration file's) constants.
     lumped_mass : bool
     shear_deformation : bool
 

@@ -401,18 +401,28 @@ class _DropTables:
         )  # fmt: skip
 
     def __call__(self, w: np.ndarray) -> np.ndarray:
-        """Drop per cycle (m), shape ``(len(w), t)``: :meth:`ImpactDrop.__call__` per row."""
+        """Drop per cycle (m), shape ``(len(w), t)``: :meth:`ImpactDrop.__call__` per row
+        (linear between levels, held outside; one gather per row, not a pass per level)."""
         x = np.asarray(w, dtype=float).reshape(-1, 1) / self.eps_ref[None, :]
-        lo, hi = self.rho[:, 0], self.rho[:, -1]
-        xc = np.clip(x, lo, hi)
-        out = np.broadcast_to(self.drop[:, 0], xc.shape).copy()
-        for s in range(self.rho.shape[1] - 1):
-            a, b = self.rho[:, s], self.rho[:, s + 1]
-            da, db = self.drop[:, s], self.drop[:, s + 1]
-            span = np.where(b > a, b - a, 1.0)
-            seg = (xc >= a) & (xc <= b) & (b > a)
-            out = np.where(seg, da + (xc - a) / span * (db - da), out)
-        return out * self.eps_ref[None, :]
+        rho, drop = self.rho, self.drop
+        p = rho.shape[1]
+        xc = np.clip(x, rho[:, 0], rho[:, -1])
+        if p == 1:
+            return np.broadcast_to(drop[:, 0] * self.eps_ref, xc.shape).copy()
+        # segment s with rho[s] <= x < rho[s+1] (the last one closed); padded levels repeat
+        # the last value, so they never start a segment
+        k = np.zeros(xc.shape, dtype=np.intp)
+        for s in range(1, p - 1):
+            k += xc >= rho[None, :, s]
+        cols = np.arange(rho.shape[0])[None, :]
+        return (drop[cols, k] + (xc - rho[cols, k]) * self._slope[cols, k]) * self.eps_ref[None, :]
+
+    @property
+    def _slope(self) -> np.ndarray:
+        """Slope of each segment, ``(t, p - 1)`` (0 where padded or of zero width)."""
+        span = np.diff(self.rho, axis=1)
+        ok = span > 0
+        return np.where(ok, np.diff(self.drop, axis=1) / np.where(ok, span, 1.0), 0.0)
 
 
 @dataclass(frozen=True, eq=False)
@@ -1336,11 +1346,10 @@ def decay_input(
         Initial peak of the reference (m): the measured impact tables cover it; default
         ``analysis.amplitude`` (else up to ``jointnet.impact.measure.RHO_MAX``).
     impact_law : {"auto", "structure", "paper"}, optional
-        Default ``analysis.impact_law``. ``"structure"``: every impacting joint's drop per
-        cycle measured on its own sides (:func:`jointnet.impact.law.structure_drops`);
-        ``"paper"``: Eq. (28) mapped as described above; ``"auto"`` (the default): the
-        measured drop for joints that are graph bridges, Eq. (28) for joints in loops
-        (where the sum of the joints measured one by one overstates the loss: docs/theory.md).
+        Default ``analysis.impact_law``. ``"auto"`` (the default) or ``"structure"``:
+        every impacting joint's drop per cycle measured on its own sides
+        (:func:`jointnet.impact.law.structure_drops`), bridges and joints in loops
+        alike; ``"paper"``: Eq. (28) mapped as described above (docs/theory.md §4b).
     impact_cache : DropCache, optional
         Reused measured tables (:class:`jointnet.impact.law.DropCache`).
     progress : callable, optional
@@ -1454,9 +1463,7 @@ def decay_input(
 
                     bridges = joint_bridges(model)
                 share = float(impact_share(m_a, m_b, psi, m_c, bool(bridges[int(j)])))
-            measure = law_name == "structure" or (
-                law_name == "auto" and bridges is not None and bool(bridges[int(j)])
-            )
+            measure = law_name in ("auto", "structure")
             if psi > 0 and share > 0 and measure:
                 measured.append(p)
                 measured_e.append(float(jt.params.get("e") or 0.0))

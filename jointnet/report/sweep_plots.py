@@ -11,7 +11,8 @@ from pathlib import Path
 
 import numpy as np
 
-from jointnet.report._figure import new_figure, save_tight
+from jointnet._atomic import save_figure
+from jointnet.report._figure import new_figure
 
 __all__ = [
     "plot_histograms",
@@ -27,7 +28,9 @@ def _fig(w=8.0, h=4.5):
 
 
 def _save(fig, path) -> Path:
-    return save_tight(fig, path, dpi=90)
+    # "tight": the tornado's long parameter labels are not clipped at the left edge
+    fig.tight_layout()
+    return save_figure(fig, path, dpi=90, bbox_inches="tight")
 
 
 def plot_histograms(path: str | os.PathLike[str], res) -> Path:

@@ -15,10 +15,16 @@ where a sample's values become a decay input:
 - **clearances**: a joint's ``eps_ref`` scales linearly with its clearance (the contact and
   noncontact shapes do not change), so the order in which the joints release changes and
   the nested states are recomputed on the base's reduced basis (no FE assembly, no
-  eigensolve of the full model), cached by release order;
+  eigensolve of the full model), cached by release order. What does not depend on the
+  order is computed once in :func:`prepare`: the basis' projected static vectors
+  (:func:`jointnet.reduction.nested.projection`) and the choice of the states'
+  eigensolver (:func:`_sample_solver`);
 - **sections and materials**: the FE model is rebuilt from the model file's tables (the mesh
   is read once) and goes through the reduction (:func:`joint_modes`, Ritz, never a full
-  re-solve per joint), then the joint values are applied to that sample's input.
+  re-solve per joint; its states by the base's sample solver), then the joint values
+  are applied to that sample's input. The rebuilt stages are kept by their geometry
+  values (:data:`GEOMETRY_CACHE` of them), so lists and grids rebuild each distinct
+  model once.
 
 ``analysis.amplitude`` is not part of the decay input: :func:`sample_amplitude` reads it.
 """
@@ -53,11 +59,20 @@ __all__ = [
     "apply_sample",
     "apply_batch",
     "sample_amplitude",
+    "measured_restitution",
+    "E_GRID",
     "law_from_states",
 ]
 
 #: Release orders whose nested states a base keeps (clearance sweeps), most recent first.
 STATE_CACHE = 64
+#: Mean subspace iterations per warm state above which a clearance sweep solves its
+#: samples' states densely. Measured with one BLAS thread (3 release orders each): the
+#: 6-bay mast settles in 3.2 iterations and its warm states cost 1.3x the dense ones; the
+#: antenna settles in 2.1 and they cost 0.48x; the threshold lies between.
+WARM_ITERATIONS_MAX = 2.75
+#: Rebuilt models (geometry samples) a base keeps, by their section and material values.
+GEOMETRY_CACHE = 16
 
 
 @dataclass
@@ -83,6 +98,15 @@ class SweepBase:
     raw : dict or None
         The model file's TOML data, kept when sections or materials vary; with ``path`` and
         ``mesh``.
+    projected : Projection or None
+        The basis' projected static vectors (clearance sweeps), once for every order.
+    eigensolver : str
+        ``nested_states``' eigensolver for the samples' states (:func:`_sample_solver`).
+    e_grid, e_tables : ndarray and dict, or None
+        Restitution sweeps of joints with a measured impact law: the grid of ``e``
+        (:data:`E_GRID` values over the sampled range) and, per joint position, its
+        measured table at each grid value (:func:`jointnet.impact.law.blend_drops`
+        interpolates a sample's).
     """
 
     mode: int
@@ -96,11 +120,17 @@ class SweepBase:
     raw: dict | None = None
     path: Path | None = None
     mesh: Any = None
+    projected: Any = None
+    eigensolver: str = "warm"
+    e_grid: np.ndarray | None = None
+    e_tables: dict[int, list[Any]] | None = None
     _states: OrderedDict = field(default_factory=OrderedDict, repr=False)
+    _models: OrderedDict = field(default_factory=OrderedDict, repr=False)
 
     def __getstate__(self):
         d = dict(self.__dict__)
-        d["_states"] = OrderedDict()  # a worker's cache starts empty
+        d["_states"] = OrderedDict()  # a worker's caches start empty
+        d["_models"] = OrderedDict()
         return d
 
     @property
@@ -117,6 +147,8 @@ def prepare(
     clearance: bool = False,
     geometry: bool = False,
     path: str | Path | None = None,
+    eigensolver: str | None = None,
+    restitution: tuple[float, float] | None = None,
 ) -> SweepBase:
     """Compute the shared stages of a sweep of ``model`` (module notes).
 
@@ -133,6 +165,13 @@ def prepare(
         Keep what clearance and geometry samples need (the basis; the model file).
     path : str or Path, optional
         The model file (geometry sweeps); default ``model.source``.
+    eigensolver : {"warm", "dense"}, optional
+        The nominal states' solver (default ``"warm"``, as ``jointnet run``) and then the
+        samples' (default: chosen from the nominal states, :func:`_sample_solver`).
+    restitution : (float, float), optional
+        The range of ``e`` a restitution sweep draws: joints whose impact drop is measured
+        get their tables at :data:`E_GRID` values over it (the measurement is repeated
+        per grid value; the samples interpolate).
 
     Returns
     -------
@@ -150,7 +189,8 @@ def prepare(
             item="analysis.amplitude",
         )
     jm = joint_modes(model, mode)
-    ns = nested_states(jm)
+    stats: dict = {}
+    ns = nested_states(jm, stats=stats, eigensolver=eigensolver or "warm")
     # the measured impact tables cover the largest start peak a sample may draw
     inp = decay_input(model, jm, mode, states=ns, peak0=float(amp) * _PEAK_MARGIN)
     types = {j.name: j.type for j in model.joints}
@@ -162,9 +202,31 @@ def prepare(
         peak_floor=an.amplitude_floor,
         names=inp.names,
         types=tuple(types[n] for n in inp.names),
+        eigensolver=eigensolver or _sample_solver(stats),
     )
+    if restitution is not None and any(j.impact_drop is not None for j in inp.joints):
+        from jointnet.impact.law import DropCache
+
+        lo, hi = float(restitution[0]), float(restitution[1])
+        grid = np.unique(np.linspace(lo, hi, E_GRID)) if hi > lo else np.array([lo])
+        cache = DropCache()
+        tabs: dict[int, list[Any]] = {
+            j: [] for j, jt in enumerate(inp.joints) if jt.impact_drop is not None
+        }
+        for e in grid:
+            types = {k: dataclasses.replace(v, params={**v.params, "e": float(e)})
+                     for k, v in model.joint_types.items()}  # fmt: skip
+            inp_e = decay_input(dataclasses.replace(model, joint_types=types), jm, mode,
+                                states=ns, peak0=float(amp) * _PEAK_MARGIN,
+                                impact_cache=cache)  # fmt: skip
+            for j in tabs:
+                tabs[j].append(inp_e.joints[j].impact_drop)
+        base.e_grid, base.e_tables = grid, tabs
     if clearance:
+        from jointnet.reduction.nested import projection
+
         base.jm = _strip(jm)
+        base.projected = projection(jm)
         base._states[tuple(np.asarray(ns.order).tolist())] = ns
     if geometry:
         import tomllib
@@ -184,6 +246,18 @@ def prepare(
             model_file=str(p),
         )
     return base
+
+
+def _sample_solver(stats: dict) -> str:
+    """``"dense"`` when the nominal warm states took more than :data:`WARM_ITERATIONS_MAX`
+    iterations on average (``stats`` of :func:`nested_states`), else ``"warm"``.
+
+    Deterministic (iteration counts, not timings), so serial and Dask runs agree. The two
+    solvers' laws agree to ~1e-9 in frequency (measured 1.4e-9 on the mast's orders);
+    their modal stiffnesses ``k*`` to ~1e-6 (the reference component of the eigenvector).
+    """
+    its = stats.get("warm_iterations") or []
+    return "dense" if its and float(np.mean(its)) > WARM_ITERATIONS_MAX else "warm"
 
 
 def _strip(jm):
@@ -209,6 +283,19 @@ def law_from_states(ns, m_star_contact: float) -> ForceLaw:
 
 #: The measured impact tables are built up to this multiple of the base start peak.
 _PEAK_MARGIN = 3.0
+#: Restitution values at which a measured joint's table is built for a restitution sweep
+#: (the drop moves little with ``e``: linear between them).
+E_GRID = 3
+
+
+def measured_restitution(base: SweepBase, keys) -> bool:
+    """Some of ``keys`` (``joints.NAME.e``) vary the restitution of a measured joint."""
+    for key in keys:
+        if key.startswith("joints.") and key.endswith(".e"):
+            j = base.index[key[7:].rpartition(".")[0]]
+            if base.inp.joints[j].impact_drop is not None:
+                return True
+    return False
 
 
 def _impact_for(jt: JointDecayInput, restitution: float) -> Impact | None:
@@ -270,6 +357,7 @@ def apply_batch(base: SweepBase, values: Mapping[str, np.ndarray], n: int) -> Ba
         )  # fmt: skip
     sc_pos = {int(j): q for q, j in enumerate(nom.sc_index)}
     cs_pos = {int(j): q for q, j in enumerate(cs.index)} if cs is not None else {}
+    e_meas: dict[int, np.ndarray] = {}  # restitution samples of measured joints
     for key, arr in values.items():
         if not key.startswith("joints."):
             continue
@@ -278,6 +366,9 @@ def apply_batch(base: SweepBase, values: Mapping[str, np.ndarray], n: int) -> Ba
         jt = inp.joints[j]
         arr = np.asarray(arr, dtype=float)
         if k == "e":
+            if jt.impact_drop is not None:
+                e_meas[j] = arr
+                continue
             cref[:, j] = _impact_cref_for(jt, arr)
         elif k == "mu":
             if jt.gravity is not None:
@@ -298,8 +389,57 @@ def apply_batch(base: SweepBase, values: Mapping[str, np.ndarray], n: int) -> Ba
         xi = 1.0 - (1.0 - np.asarray(values["analysis.delta_sl"], dtype=float)) ** 2
     amp = np.asarray(values.get("analysis.amplitude", np.full(n, base.amplitude)), dtype=float)
     del J
+    tab_grid, tab_w = _restitution_tables(base, e_meas, n) if e_meas else (None, None)
     return Batch(inp.law, nom.eps_ref, nom.sc_index, nom.sc_eps, c2, cs, grav, cref, xi,
-                 amp.reshape(n))  # fmt: skip
+                 amp.reshape(n), tab=nom.tab, tab_grid=tab_grid, tab_w=tab_w)  # fmt: skip
+
+
+def _restitution_tables(base: SweepBase, e_meas: dict[int, np.ndarray], n: int):
+    """The lockstep's tables for restitution samples of measured joints: the nominal
+    tables and one set per grid value of ``e`` (the same joints, in the same order), and
+    each sample's and joint's weights on them (:class:`~jointnet.sweeps.stepper.Batch`)."""
+    from jointnet.decay.structure import _DropTables
+
+    inp = base.inp
+    nom = inp._tab
+    if base.e_tables is None or base.e_grid is None:
+        j = next(iter(e_meas))
+        raise InputError(
+            "varies the restitution of a joint whose impact drop is measured: prepare the "
+            "sweep with restitution=(lo, hi)",
+            item=f"joints.{inp.joints[j].name}.e",
+        )
+    grid = np.asarray(base.e_grid, dtype=float)
+    idx = [int(j) for j in nom.index]
+    sets = [nom]
+    e_tables = base.e_tables
+
+    def table(j: int, g: int) -> Any:
+        t = e_tables[j][g] if j in e_tables else inp.joints[j].impact_drop
+        assert t is not None  # every joint of nom has a measured table
+        return t.scaled(inp.joints[j].eps_ref)
+
+    for g in range(grid.size):
+        sets.append(_DropTables.of([(j, table(j, g)) for j in idx]))
+    w = np.zeros((n, len(idx), len(sets)))
+    w[:, :, 0] = 1.0
+    col = {j: q for q, j in enumerate(idx)}
+    for j, e in e_meas.items():
+        if j not in col:
+            continue  # its table measured no loss: nothing to blend
+        q = col[j]
+        w[:, q, 0] = 0.0
+        x = np.clip(np.asarray(e, dtype=float), grid[0], grid[-1])
+        if grid.size == 1:
+            w[:, q, 1] = 1.0
+            continue
+        k = np.clip(np.searchsorted(grid, x, side="right") - 1, 0, grid.size - 2)
+        span = grid[k + 1] - grid[k]
+        frac = np.where(span > 0, (x - grid[k]) / np.where(span > 0, span, 1.0), 0.0)
+        rows = np.arange(n)
+        w[rows, q, 1 + k] = 1.0 - frac
+        w[rows, q, 2 + k] += frac
+    return sets, w
 
 
 def sample_amplitude(base: SweepBase, values: Mapping[str, float]) -> float:
@@ -314,20 +454,31 @@ def _geometry_base(base: SweepBase, values: Mapping[str, float]) -> SweepBase:
 
     # set together when the base was read from a model file (the only caller's test)
     assert base.raw is not None and base.path is not None
+    geo = tuple(sorted((k, float(v)) for k, v in values.items()
+                       if k.startswith(("sections.", "materials."))))  # fmt: skip
+    sub = base._models.get(geo)
+    if sub is not None:
+        base._models.move_to_end(geo)
+        return sub
     raw = copy.deepcopy(base.raw)
-    for key, v in values.items():
+    for key, v in geo:
         table, _, rest = key.partition(".")
-        if table in ("sections", "materials"):
-            name, _, k = rest.rpartition(".")
-            raw[table][name][k] = float(v)
-            if table == "materials" and k in ("E", "G", "nu"):
-                # the file gives two of E, G, nu: keep the one not varied consistent
-                t = raw[table][name]
-                if "G" in t and "nu" in t:
-                    t.pop("G" if k != "G" else "nu")
+        name, _, k = rest.rpartition(".")
+        raw[table][name][k] = v
+        if table == "materials" and k in ("E", "G", "nu"):
+            # the file gives two of E, G, nu: keep the one not varied consistent
+            t = raw[table][name]
+            if "G" in t and "nu" in t:
+                t.pop("G" if k != "G" else "nu")
     model = build_model(parse_model(raw, base.path), base.mesh)
+    clearance = any(k.endswith(".clearance") for k in values)
+    e_range = None if base.e_grid is None else (float(base.e_grid[0]), float(base.e_grid[-1]))
     sub = prepare(model, base.mode, amplitude=base.amplitude, cycles=base.cycles,
-                  clearance=True)  # fmt: skip
+                  clearance=clearance, eigensolver=base.eigensolver,
+                  restitution=e_range)  # fmt: skip
+    base._models[geo] = sub
+    if len(base._models) > GEOMETRY_CACHE:
+        base._models.popitem(last=False)
     return sub
 
 
@@ -339,7 +490,8 @@ def _states_for(base: SweepBase, eps_ref_p: np.ndarray):
     key = tuple(order.tolist())
     ns = base._states.get(key)
     if ns is None:
-        ns = nested_states(dataclasses.replace(base.jm, eps_ref=eps_ref_p))
+        ns = nested_states(dataclasses.replace(base.jm, eps_ref=eps_ref_p),
+                           eigensolver=base.eigensolver, projected=base.projected)  # fmt: skip
         base._states[key] = ns
         if len(base._states) > STATE_CACHE:
             base._states.popitem(last=False)
@@ -387,12 +539,16 @@ def apply_sample(base: SweepBase, values: Mapping[str, float]) -> ModeDecayInput
             if jt.gravity is not None:
                 ch["gravity"] = dataclasses.replace(jt.gravity, mu=vals["mu"])
         if "e" in vals and jt.impact_drop is not None:
-            raise InputError(
-                "a restitution sweep needs the measured impact law re-simulated per value of "
-                'e, which the sweep does not do yet; set analysis.impact_law = "paper" '
-                "(Eq. 28) for it, or vary clearance, friction and amplitude",
-                item=f"joints.{jt.name}.e",
-            )
+            if base.e_tables is None or j not in base.e_tables:
+                raise InputError(
+                    "varies the restitution of a joint whose impact drop is measured: "
+                    "prepare the sweep with restitution=(lo, hi)",
+                    item=f"joints.{jt.name}.e",
+                )
+            from jointnet.impact.law import blend_drops
+
+            assert base.e_grid is not None  # set with e_tables
+            ch["impact_drop"] = blend_drops(base.e_tables[j], base.e_grid, vals["e"])
         if "e" in vals and jt.impact is not None:
             ch["impact"] = _impact_for(jt, vals["e"])
         if "clearance" in vals and jt.eps > 0:
