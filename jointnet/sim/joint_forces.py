@@ -320,7 +320,37 @@ def contact_stiffness(
     while e > tol and alpha < _LOCKED_FACTOR:
         alpha = min(2.0 * alpha, _LOCKED_FACTOR)
         e = err(alpha)
-    return k_of(alpha), float(alpha), float(e)
+    k = k_of(alpha)
+    pairs = round_pins(cb)
+    if not pairs:
+        return k, float(alpha), float(e)
+    # A round pin has one radial stiffness for its two entries. The softer entry's value
+    # keeps the impacts cheap to integrate (along a beam, the other entry is the pin's
+    # axial constraint, 1e3-1e4 times stiffer); but where the softer value lets the pin
+    # give along the stiffer direction enough to move the mode (the antenna's rib hinges,
+    # Schur stiffnesses 170 N/m across the rib and 1e7 along it: two spurious modes at
+    # 6.9 and 7.3 Hz below the first mode's 9.65 Hz; the masts' first mode 2-3 % low),
+    # the stiffer one is used.
+    lo, hi = k.copy(), k.copy()
+    for a, b in pairs:
+        lo[a] = lo[b] = min(k[a], k[b])
+        hi[a] = hi[b] = max(k[a], k[b])
+    e_lo = max(1.0 - _contact_freq(cb, lo, mode_index) / w_inf, 0.0)
+    if e_lo <= tol:
+        return lo, float(alpha), float(e_lo)
+    e_hi = max(1.0 - _contact_freq(cb, hi, mode_index) / w_inf, 0.0)
+    return hi, float(alpha), float(e_hi)
+
+
+def round_pins(cb: ReducedModel) -> list[np.ndarray]:
+    """The entry pairs of round pins: a joint's two translation entries of one ``eps``."""
+    cs = cb.system.clearance
+    pairs = []
+    for j in np.unique(cs.joint):
+        tr = np.flatnonzero((cs.joint == j) & (cs.rel_dof < 3))
+        if tr.size == 2 and cs.eps[tr[0]] == cs.eps[tr[1]]:
+            pairs.append(tr)
+    return pairs
 
 
 def joint_forces_model(
@@ -383,20 +413,13 @@ def joint_forces_model(
         [zeta_max if ec <= e_floor else penalty_damping_ratio(min(ec, 1.0), zeta_max) for ec in e]
     )
     kc = np.array(k_contact, float)
-    pairs = []
-    for j in np.unique(cs.joint):
-        tr = np.flatnonzero((cs.joint == j) & (cs.rel_dof < 3))
-        if tr.size == 2 and cs.eps[tr[0]] == cs.eps[tr[1]]:
-            pairs.append(tr)
-    # One stiffness and dashpot per pin (the radial direction varies). The stiffness is
-    # the stiffer entry's: each entry's value is the least that keeps the all-contact
-    # frequency within ``tol`` (contact_stiffness), so the softer one would let the pin
-    # give along the other direction; on the antenna's rib hinges (Schur stiffness 170
-    # N/m across the rib, 1e7 along it) it made two spurious modes below the first one
-    # (6.9 and 7.3 Hz against 9.65 Hz), and on the masts the first mode 2-3 % low.
-    # The dashpot's mass is the lighter entry's.
+    pairs = round_pins(cb)
+    # One stiffness and dashpot per pin (the radial direction varies): contact_stiffness
+    # gives a pin's two entries one value already (the softer one where that keeps the
+    # all-contact frequency within its tolerance, else the stiffer); a user's values are
+    # paired to the softer. The dashpot's mass is the lighter entry's.
     for a, b in pairs:
-        kc[a] = kc[b] = max(kc[a], kc[b])
+        kc[a] = kc[b] = min(kc[a], kc[b])
         m_eff[a] = m_eff[b] = min(m_eff[a], m_eff[b])
     cc = 2.0 * zeta * np.sqrt(kc * m_eff)
     return JointForces(
