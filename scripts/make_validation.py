@@ -394,11 +394,13 @@ def page(results: list[tuple[str, str, dict, str, dict]], wall_time: float) -> s
         "Sec. III). The constricted case's reference slides (micro-slip, docs/simulate.md).",
         "",
         "The trusses' references were re-run in this release: the penalty reference now gives",
-        "a round pin its stiffer entry's contact stiffness (docs/simulate.md); with the",
-        "softer one the antenna's reference had followed a spurious 7.3 Hz mode from a",
-        "release shape holding 6e5 J (its earlier t50 of 17.7 s was of that motion), and the",
-        "masts' first mode was 2-3 % low. They were made on a machine carrying several other",
-        "jobs, so the mast's and the antenna's stopped at their wall-time limit before t10.",
+        "a round pin its stiffer entry's contact stiffness where the softer one would move the",
+        "mode (docs/simulate.md); with the softer one the antenna's reference had followed a",
+        "spurious 7.3 Hz mode from a release shape holding 6e5 J (its earlier t50 of 17.7 s",
+        "was of that motion), and the masts' first mode was 2-3 % low. They were made on a",
+        "machine carrying several other jobs, so the mast's and the antenna's stopped at",
+        "their wall-time limit before t10. The run-time ratios of the re-predicted cases put",
+        "a prediction timed on that loaded machine against a simulation timed in its own run.",
         "",
         "| case | joints (DOFs) | sim cycles (stop) | t50 sim / pred, s (error) | "
         "t10 sim / pred, s (error) | t50 Eq. 28, s (error) | freq max error (at equal "
