@@ -305,7 +305,11 @@ def sweep(
     else:
         from dask.distributed import as_completed
 
-        base_f = client.scatter(base, broadcast=True)
+        # hash=False: a key of its own per sweep. With the default content hash, a second
+        # sweep of the same base scatters under the key whose release the first one's end
+        # has just sent, and its tasks can be cancelled for "lost dependencies" (seen once
+        # in CI on tests/test_sweep.py::test_serial_equals_dask)
+        base_f = client.scatter(base, broadcast=True, hash=False)
         futs = [client.submit(run_chunk, base_f, arg, kind, grid, pure=False) for arg in args]
         pos = {f.key: c for c, f in enumerate(futs)}
         for fut in as_completed(futs):
