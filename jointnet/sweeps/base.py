@@ -59,7 +59,6 @@ __all__ = [
     "apply_sample",
     "apply_batch",
     "sample_amplitude",
-    "measured_restitution",
     "E_GRID",
     "law_from_states",
 ]
@@ -286,16 +285,6 @@ _PEAK_MARGIN = 3.0
 #: Restitution values at which a measured joint's table is built for a restitution sweep
 #: (the drop moves little with ``e``: linear between them).
 E_GRID = 3
-
-
-def measured_restitution(base: SweepBase, keys) -> bool:
-    """Some of ``keys`` (``joints.NAME.e``) vary the restitution of a measured joint."""
-    for key in keys:
-        if key.startswith("joints.") and key.endswith(".e"):
-            j = base.index[key[7:].rpartition(".")[0]]
-            if base.inp.joints[j].impact_drop is not None:
-                return True
-    return False
 
 
 def _impact_for(jt: JointDecayInput, restitution: float) -> Impact | None:
