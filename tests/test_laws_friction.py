@@ -273,3 +273,54 @@ def test_constricted_loss_can_be_negative_when_stuck() -> None:
     Q, R = contact_forces(0.01, 0.0, mu, b, h, n, l)
     assert friction_loss_constricted(mu, b, h, n, E, I, l, Q, R) < 0
     assert math.isfinite(Q)
+
+
+def test_full_slip_moment_is_where_the_slip_element_starts_to_slide() -> None:
+    # The time reference's micro-slip element (Jenkins sliders on Eq. 22's slip
+    # distribution) with stiff springs is rigid-plastic: once every slider slides, its
+    # moment less the zone's elastic part K theta is the friction work per unit rotation,
+    # i.e. full_slip_moment. Midpoint rule with N = 256: -1/(4 N^2) = 4e-6 of the face
+    # term; the springs (1e6 x E b / h) stretch by 1e-6 of the slip; bound 1e-4.
+    from jointnet.laws.friction import full_slip_moment
+    from jointnet.sim.microslip import microslip_joint
+
+    mu, b, h, n, E, l = 0.3, 0.02, 0.002, 1.25e6, 71e9, 0.01  # configuration 1 (SI)
+    for R in (0.0, 5.0, 40.0):
+        el = microslip_joint(mu, b, h, n, E, l, segments=256, R_fixed=R, k_t=1e6 * E * b / h)
+        theta = 1e-6  # rad: far beyond the springs' stick range (1e-14 rad)
+        m, _, _ = el.response(theta, np.zeros(el.n_sliders))
+        want = float(full_slip_moment(mu, b, h, n, l, R))
+        assert m - el.K * theta == pytest.approx(want, rel=1e-4)
+    # a third of the rigid-section couple mu n b h l of Eq. (16) (exact arithmetic)
+    third = mu * n * b * h * l / 3
+    assert float(full_slip_moment(mu, b, h, n, l, -3.0)) == pytest.approx(third, rel=1e-12)
+
+
+def test_constricted_joint_sticks_below_the_full_slip_moment() -> None:
+    # the single-joint law and the structure stepper's vectorised one give no loss below
+    # the least full-slip moment and Eq. (23)'s loss just above it
+    from jointnet.decay.single import ConstrictedFriction
+    from jointnet.decay.structure import _constricted_loss, _ConstrictedGroup
+    from jointnet.laws.friction import contact_forces, full_slip_moment
+
+    mu, b, h, n, E, l = 0.3, 0.02, 0.002, 1.25e6, 71e9, 0.01
+    I = b * h**3 / 12  # noqa: E741
+    mpa = 12.0  # N m per m of overshoot
+    # the overshoot at which M0 = mpa a equals full_slip_moment with R of Eq. (17) (P = 0)
+    from scipy.optimize import brentq
+
+    def gap(a: float) -> float:
+        _, R = contact_forces(mpa * a, 0.0, mu, b, h, n, l)
+        return mpa * a - float(full_slip_moment(mu, b, h, n, l, R))
+
+    a_stick = brentq(gap, 1e-6, 1.0, xtol=1e-15)
+    fr = ConstrictedFriction(mu=mu, b=b, h=h, n=n, E=E, I=I, moment_per_amplitude=mpa, l=l)
+    xi = fr._xi_fn(1.0)
+    g = _ConstrictedGroup(*(np.array([v]) for v in (0, 0.0, mu, b, h, n, E, I, l, mpa, 0.0)))
+    below, above = a_stick * (1 - 1e-6), a_stick * (1 + 1e-6)
+    assert xi(below) == 0.0 and float(_constricted_loss(np.array([[below]]), g)[0, 0]) == 0.0
+    assert xi(above) > 0.0 and float(_constricted_loss(np.array([[above]]), g)[0, 0]) > 0.0
+    # the stick point lies well above Eq. (22)'s own lambda(0) = 0, the rule used before:
+    # there lambda(0)'s leading term is still 5x its -mu n l / E (exact arithmetic: 3x)
+    Q, _ = contact_forces(mpa * a_stick, 0.0, mu, b, h, n, l)
+    assert (Q + mu * b * h * n) / (E * I) * h * l * l / 4 > 3 * mu * n * l / E

@@ -71,11 +71,13 @@ class ConstrictedFriction:
     (``moment_per_amplitude >= 0``: give the moment as a magnitude and ``P`` with its
     sign relative to it, Eq. 4's convention).
 
-    Eq. (23) assumes full slip (Eq. 14, "M0 relatively large"). When Eq. (22) gives no
-    forward slip at the loaded end, ``lambda(0) <= 0`` (small amplitudes with a large
-    constricting stress), the joint is taken as stuck and this mechanism's loss is 0; a
-    negative value of Eq. (23) is also clipped to 0. Both are jointnet's choices: the
-    paper does not treat partial slip.
+    Eq. (23) assumes full slip (Eq. 14, "M0 relatively large"). The joint is taken as
+    stuck, and this mechanism's loss is 0, when the moment is below the least moment of
+    full slip, :func:`jointnet.laws.friction.full_slip_moment` (the friction work of the
+    faces and the mouth force over Eq. 22's slip, by virtual work), or when Eq. (22)
+    gives no forward slip at the loaded end, ``lambda(0) <= 0``; a negative value of
+    Eq. (23) is also clipped to 0. These are jointnet's readings: the paper does not
+    treat partial slip.
     The effective length is ``l`` when ``k_alpha`` and ``reaction`` are both ``None``;
     otherwise it is solved each cycle from Eq. (21) (printed Eq. 20 with ``k_alpha``,
     ``k_beta``, or ``reaction(w0, n) -> T``) and capped at ``l_max``.
@@ -170,9 +172,11 @@ class ConstrictedFriction:
             r = (M0 + l * P - c * l) / den
             g = (q + c) / (E * I)
             slip0 = g * h * l * l / 4.0 - mu * n * l / E
-            if slip0 <= 0.0:
-                # Eq. (22) gives no forward slip at the loaded end: the joint sticks, and
-                # Eq. (23) (derived for full slip) would return a spurious value
+            if slip0 <= 0.0 or M0 < c * l / 3.0 + mu * h * max(r, 0.0) / 2.0:
+                # Eq. (22) gives no forward slip at the loaded end, or the moment cannot
+                # do the friction work of full slip (laws.friction.full_slip_moment):
+                # the joint sticks, and Eq. (23) (derived for full slip) would return a
+                # spurious value
                 return 0.0
             e_fl = mu * r * slip0 + 2.0 * mu * b * n * (
                 g * h * l**3 / 12.0 - mu * n * l * l / (2.0 * E)

@@ -347,6 +347,9 @@ def _constricted_terms(a, mu, b, h, n, E, I, l, mpa, fpa):  # noqa: E741
     gg = (q + c) / (E * I)
     slip0 = gg * h * l * l / 4.0 - mu * n * l / E
     e_fl = mu * r * slip0 + 2.0 * mu * b * n * (gg * h * l**3 / 12.0 - mu * n * l * l / (2.0 * E))
+    # full slip needs the moment to do the faces' and the mouth's friction work
+    # (jointnet.laws.friction.full_slip_moment): below it the joint sticks
+    slip0 = slip0 * (M0 >= c * l / 3.0 + mu * h * (r + abs(r)) / 4.0)  # (r + |r|)/2 = max(r, 0)
     return e_fl, slip0
 
 
@@ -354,9 +357,9 @@ def _constricted_loss(a: np.ndarray, g: _ConstrictedGroup) -> np.ndarray:
     """Quarter-cycle friction loss of Eq. (23) (J) at overshoots ``a`` (m), any shape
     broadcasting with the group's joints along the last axis; 0 for ``a <= 0``.
 
-    The same formulas and the same stuck rule (``lambda(0) <= 0`` or a negative Eq. 23
-    gives 0) as :class:`jointnet.decay.single.ConstrictedFriction`, vectorised (tested
-    equal to it).
+    The same formulas and the same stuck rule (``lambda(0) <= 0``, a moment below
+    :func:`jointnet.laws.friction.full_slip_moment` or a negative Eq. 23 gives 0) as
+    :class:`jointnet.decay.single.ConstrictedFriction`, vectorised (tested equal to it).
     """
     e_fl, slip0 = _constricted_terms(a, g.mu, g.b, g.h, g.n, g.E, g.I, g.l, g.mpa, g.fpa)
     return np.where((a > 0) & (slip0 > 0), np.maximum(e_fl, 0.0), 0.0)

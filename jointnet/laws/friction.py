@@ -32,6 +32,7 @@ __all__ = [
     "friction_loss_small_clearance",
     "friction_loss_constricted_from_load",
     "friction_loss_small_clearance_from_load",
+    "full_slip_moment",
     "gravity_friction_loss",
     "printed_reaction",
 ]
@@ -363,6 +364,47 @@ def friction_loss_small_clearance_from_load(
     # b only ever multiplies n in Eq. (17), so any positive width gives the n = 0 forces
     q, r = contact_forces(M0, P, mu, 1.0, h, 0.0, l)
     return friction_loss_small_clearance(mu, h, l, E, I, q, r)
+
+
+def full_slip_moment(mu: object, b: object, h: object, n: object, l: object, R: object):
+    r"""Least joint moment that keeps a constricted joint in full slip (N m).
+
+    .. math:: M_{slip} = \frac{\mu n b h l}{3} + \frac{\mu h}{2} \max(R, 0)
+
+    Eq. (23) assumes full slip (Eq. 14). In full slip the faces slide by Eq. (22),
+    whose leading term is ``lambda(x) = (h/2) (1 - x/l)^2 theta`` for a mouth rotation
+    ``theta`` (the moment falls linearly to zero at ``x = l``); by virtual work the joint
+    moment then does the friction work of the faces, ``2 mu n b int lambda dx``, and of
+    the mouth force, ``mu R lambda(0)``, per unit ``theta``: a moment below this sum
+    cannot slide the joint, which sticks (loss 0; docs/theory.md §2). It is a third of
+    the faces' friction couple ``mu n b h l`` of the rigid-section balance, Eq. (16),
+    because the slip of Eq. (22) falls from the mouth to zero at ``x = l``. The
+    micro-slip element of the time reference (Jenkins sliders on the same slip
+    distribution, jointnet.sim.microslip) sticks at the same moment when its springs
+    are stiff.
+
+    Parameters
+    ----------
+    mu, b, h, n, l : float or array_like
+        Friction coefficient (-), joint width and height (m), constricting stress (Pa),
+        effective length (m).
+    R : float or array_like
+        Mouth force of Eq. (17) (N); negative values count as 0.
+
+    Returns
+    -------
+    float or ndarray
+
+    Examples
+    --------
+    >>> round(full_slip_moment(0.3, 0.02, 0.002, 1.25e6, 0.01, 0.0), 6)  # configuration 1
+    0.05
+    """
+    mu_, b_, h_, n_, l_ = (
+        finite(v, k) for v, k in zip((mu, b, h, n, l), ("mu", "b", "h", "n", "l"), strict=True)
+    )
+    r = np.maximum(finite(R, "R"), 0.0)
+    return _out(mu_ * n_ * b_ * h_ * l_ / 3.0 + mu_ * h_ * r / 2.0)
 
 
 def gravity_friction_loss(
