@@ -14,7 +14,7 @@ import numpy as np
 
 from jointnet.errors import InputError
 
-__all__ = ["floats", "finite", "nonneg", "positive", "unit", "number", "show"]
+__all__ = ["floats", "finite", "nonneg", "positive", "unit", "number", "real", "show"]
 
 
 def show(arr: np.ndarray) -> str:
@@ -95,3 +95,24 @@ def number(value: object, item: str, *, low: float = 0.0, strict: bool = False) 
         rel = ">" if strict else ">="
         raise InputError(f"must be finite and {rel} {low:g}, got {x!r}", item=item)
     return x
+
+
+def real(value: object, item: str) -> float:
+    """One finite number (not a bool), of any sign: the fields of the law dataclasses.
+
+    Examples
+    --------
+    >>> real(-2, "h0")
+    -2.0
+    >>> real(float("nan"), "kappa")
+    Traceback (most recent call last):
+    ...
+    jointnet.errors.InputError: kappa: must be a finite number, got nan
+    """
+    if (
+        isinstance(value, bool)
+        or not isinstance(value, int | float | np.floating | np.integer)
+        or not math.isfinite(value)
+    ):
+        raise InputError(f"must be a finite number, got {value!r}", item=item)
+    return float(value)

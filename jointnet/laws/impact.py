@@ -10,7 +10,6 @@ they are model-dependent (docs/theory.md §R1), so they travel as an
 from __future__ import annotations
 
 import json
-import math
 import os
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -18,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from jointnet._atomic import write_json
-from jointnet._validate import nonneg, positive, unit
+from jointnet._validate import nonneg, positive, real, unit
 from jointnet.errors import InputError
 from jointnet.laws.energy import _out
 
@@ -215,14 +214,7 @@ class ImpactCalibration:
 
     def __post_init__(self) -> None:
         for name in ("kappa", "alpha", "beta", "e_knee", "gamma_power"):
-            value = getattr(self, name)
-            if (
-                isinstance(value, bool)
-                or not isinstance(value, int | float)
-                or not math.isfinite(value)
-            ):
-                raise InputError(f"must be a finite number, got {value!r}", item=name)
-            object.__setattr__(self, name, float(value))
+            object.__setattr__(self, name, real(getattr(self, name), name))
         if self.kappa < 0 or self.alpha < 0 or self.gamma_power < 0:
             bad = next(k for k in ("kappa", "alpha", "gamma_power") if getattr(self, k) < 0)
             raise InputError(f"must be >= 0, got {getattr(self, bad)!r}", item=bad)

@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from jointnet._validate import nonneg, positive
+from jointnet._validate import finite, nonneg, positive, real
 from jointnet.errors import InputError
 from jointnet.laws.energy import _out
 from jointnet.laws.impact import _from_json_object, _json_section
@@ -237,14 +237,7 @@ class ImpactAmplitudeLaw(_PairLawMethods):
 
     def __post_init__(self) -> None:
         for name in ("b", "m", "s_t", "n", "h0", "h1", "s_h"):
-            value = getattr(self, name)
-            if (
-                isinstance(value, bool)
-                or not isinstance(value, int | float)
-                or not math.isfinite(value)
-            ):
-                raise InputError(f"must be a finite number, got {value!r}", item=name)
-            object.__setattr__(self, name, float(value))
+            object.__setattr__(self, name, real(getattr(self, name), name))
         if self.b < 0:
             raise InputError(f"must be >= 0, got {self.b!r}", item="b")
         for name in ("m", "s_t", "n", "s_h"):
@@ -416,9 +409,7 @@ class ImpactAmplitudeTable(_PairLawMethods):
 
     def __post_init__(self) -> None:
         for name in ("phi", "ratio", "s", "G", "H"):
-            arr = np.array(getattr(self, name), dtype=float)
-            if not np.all(np.isfinite(arr)):
-                raise InputError("must be finite numbers", item=name)
+            arr = np.array(finite(getattr(self, name), name))
             arr.setflags(write=False)
             object.__setattr__(self, name, arr)
         for name in ("phi", "ratio", "s"):
