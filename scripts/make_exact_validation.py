@@ -109,8 +109,7 @@ def main() -> int:
                 rows.append(row)
                 sys.stderr.write(f"{row}\n")
 
-    def pct(p, r):
-        return f"{100 * (p - r) / r:+.1f} %" if math.isfinite(p) and math.isfinite(r) else "n/a"
+    from _tables import pct, write_page  # scripts/_tables.py
 
     lines = [
         "# Configuration 2 against the exact reference",
@@ -150,9 +149,7 @@ def main() -> int:
         "exact simulations of the same kind.",
         "",
     ]
-    from jointnet._atomic import write_text
-
-    write_text(PAGE, "\n".join(lines))
+    write_page(PAGE, lines)
     return 0
 
 

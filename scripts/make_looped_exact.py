@@ -138,8 +138,7 @@ def main() -> int:
             rows.append(row)
             sys.stderr.write(f"{row}\n")
 
-    def pct(p, r):
-        return f"{100 * (p - r) / r:+.1f} %" if math.isfinite(p) and math.isfinite(r) else "n/a"
+    from _tables import pct, write_page  # scripts/_tables.py
 
     lines = [
         "# Looped joints against the exact reference",
@@ -198,9 +197,7 @@ def main() -> int:
         "(docs/theory.md §4b).",
         "",
     ]
-    from jointnet._atomic import write_text
-
-    write_text(PAGE, "\n".join(lines))
+    write_page(PAGE, lines)
     return 0
 
 
