@@ -92,6 +92,25 @@ def test_design_reproducible_and_per_type(mast):
     assert len(t.columns) == len(model.joint_types)
 
 
+def _assert_lockstep_matches_scalar(base, cols, n, cycles, grid):
+    """Step the samples ``cols`` in lockstep and one by one, and compare every output.
+
+    The lockstep and the scalar stepper solve the same equations in a different order
+    (vectorised Newton vs quadratic, sums in another order): measured agreement 1e-13,
+    1e-9 leaves room for another BLAS / CPU. Returns the batch and the per-sample inputs.
+    """
+    batch = apply_batch(base, cols, n)
+    inps = [apply_sample(base, {k: float(v[i]) for k, v in cols.items()}) for i in range(n)]
+    a = step_many(batch, cycles=cycles, peak_floor=None, grid=grid)
+    b = step_each(inps, cols["analysis.amplitude"], cycles=cycles, peak_floor=None, grid=grid)
+    for f in ("t50", "t10", "f_first", "f_last", "peak_end", "switch_t", "e_impact", "energy",
+              "envelope"):  # fmt: skip
+        np.testing.assert_allclose(getattr(a, f), getattr(b, f), rtol=1e-9, atol=1e-18,
+                                   equal_nan=True, err_msg=f)  # fmt: skip
+    np.testing.assert_array_equal(a.n_cycles, b.n_cycles)
+    return batch, inps
+
+
 def test_apply_batch_matches_apply_sample_and_lockstep_matches_step_decay(mast):
     _, model, base = mast
     rng = np.random.default_rng(0)
@@ -99,23 +118,11 @@ def test_apply_batch_matches_apply_sample_and_lockstep_matches_step_decay(mast):
     cols = {f"joints.{nm}.e": rng.uniform(0, 0.6, n) for nm in base.names}
     cols["analysis.amplitude"] = rng.choice([2e-3, 5e-3], n)
     cols["analysis.delta_sl"] = rng.uniform(0.0, 0.02, n)
-    batch = apply_batch(base, cols, n)
-    inps = [apply_sample(base, {k: float(v[i]) for k, v in cols.items()}) for i in range(n)]
+    batch, inps = _assert_lockstep_matches_scalar(base, cols, n, 300, np.linspace(0, 0.5, 20))
     ref = batch_from_inputs(inps, cols["analysis.amplitude"])
     # the same Eq. (28) evaluated through the vectorised twin: rounding only (1e-12)
     np.testing.assert_allclose(batch.cref, ref.cref, rtol=1e-12, atol=0)
     np.testing.assert_allclose(batch.xi_sl, ref.xi_sl, rtol=1e-12, atol=0)
-    grid = np.linspace(0, 0.5, 20)
-    a = step_many(batch, cycles=300, peak_floor=None, grid=grid)
-    b = step_each(inps, cols["analysis.amplitude"], cycles=300, peak_floor=None, grid=grid)
-    # the lockstep and the scalar stepper solve the same equations in a different order
-    # (vectorised Newton vs quadratic, sums in another order): measured agreement 1e-13,
-    # 1e-9 leaves room for another BLAS / CPU
-    for f in ("t50", "t10", "f_first", "f_last", "peak_end", "switch_t", "e_impact", "energy",
-              "envelope"):  # fmt: skip
-        np.testing.assert_allclose(getattr(a, f), getattr(b, f), rtol=1e-9, atol=1e-18,
-                                   equal_nan=True, err_msg=f)  # fmt: skip
-    np.testing.assert_array_equal(a.n_cycles, b.n_cycles)
 
 
 def test_clearance_sample_law_matches_decay_input(mast):
@@ -296,18 +303,8 @@ def test_lockstep_with_measured_tables_matches_step_decay(mast2_measured):
     cols.update({f"joints.{nm}.e": rng.uniform(0.1, 0.5, n) for nm in base.names})
     cols["analysis.amplitude"] = rng.choice([2e-3, 5e-3], n)
     cols["analysis.delta_sl"] = rng.uniform(0.0, 0.02, n)
-    batch = apply_batch(base, cols, n)
+    batch, _ = _assert_lockstep_matches_scalar(base, cols, n, 400, np.linspace(0, 0.3, 20))
     assert batch.tab_grid is not None  # the restitutions blend the grid tables
-    inps = [apply_sample(base, {k: float(v[i]) for k, v in cols.items()}) for i in range(n)]
-    grid = np.linspace(0, 0.3, 20)
-    a = step_many(batch, cycles=400, peak_floor=None, grid=grid)
-    b = step_each(inps, cols["analysis.amplitude"], cycles=400, peak_floor=None, grid=grid)
-    # the same equations in another order (as the Eq. 28 lockstep test): 1e-9
-    for f in ("t50", "t10", "f_first", "f_last", "peak_end", "switch_t", "e_impact", "energy",
-              "envelope"):  # fmt: skip
-        np.testing.assert_allclose(getattr(a, f), getattr(b, f), rtol=1e-9, atol=1e-18,
-                                   equal_nan=True, err_msg=f)  # fmt: skip
-    np.testing.assert_array_equal(a.n_cycles, b.n_cycles)
     # a restitution sample of a measured joint has its own table (the scalar stepper's
     # inputs differ), and a sweep of it runs on the lockstep path
     e_inp = apply_sample(base, {f"joints.{base.names[0]}.e": 0.45})
