@@ -2,20 +2,18 @@
 
 A ``Figure`` made directly carries its own canvas, so the report modules neither
 switch the process-wide backend (``matplotlib.use``) nor register figures with pyplot
-(a notebook keeps its inline backend, and nothing has to be closed).
+(a notebook keeps its inline backend, and nothing has to be closed). Every plot has a
+``*_figure`` function that returns the Figure and a ``plot_*`` writer that saves it
+atomically (:func:`jointnet._atomic.save_figure`); docs/plots.md lists them.
 """
 
 from __future__ import annotations
 
-import os
-from pathlib import Path
 from typing import Any
 
 from matplotlib.figure import Figure
 
-from jointnet._atomic import save_figure
-
-__all__ = ["new_figure", "save_tight"]
+__all__ = ["new_figure"]
 
 
 def new_figure(figsize: tuple[float, float] = (8.0, 4.5), **kwargs: Any) -> Figure:
@@ -38,30 +36,3 @@ def new_figure(figsize: tuple[float, float] = (8.0, 4.5), **kwargs: Any) -> Figu
     [2.0, 1.0]
     """
     return Figure(figsize=figsize, **kwargs)
-
-
-def save_tight(fig: Figure, path: str | os.PathLike[str], dpi: int) -> Path:
-    """Lay ``fig`` out tightly and write it atomically at ``dpi``.
-
-    Parameters
-    ----------
-    fig : matplotlib.figure.Figure
-    path : str or PathLike
-        Output file; the format follows the suffix.
-    dpi : int
-        Resolution, dots per inch.
-
-    Returns
-    -------
-    Path
-        The file written.
-
-    Examples
-    --------
-    >>> import tempfile
-    >>> with tempfile.TemporaryDirectory() as d:
-    ...     save_tight(new_figure((2.0, 1.0)), Path(d) / "a.png", dpi=50).name
-    'a.png'
-    """
-    fig.tight_layout()
-    return save_figure(fig, path, dpi=dpi)

@@ -1,10 +1,13 @@
-"""Plots of a simulated decay and of its comparison with the prediction (Agg backend).
+"""Plots of a simulated decay and of its comparison with the prediction.
 
-- :func:`plot_history` -- the reference displacement with its peak envelope, the
-  frequency per cycle, the log decrement against amplitude and each joint's contact
-  timeline, from a :class:`jointnet.sim.structure.TimeHistory`.
-- :func:`plot_compare` -- the same four panels with the prediction
-  (:class:`jointnet.decay.structure.Decay`) overlaid.
+Each figure is a ``matplotlib.figure.Figure`` (no pyplot, no backend change); the
+``plot_*`` functions write it to a file atomically.
+
+- :func:`history_figure` (:func:`plot_history`) -- the reference displacement with its
+  peak envelope, the frequency per cycle, the log decrement against amplitude and each
+  joint's contact timeline, from a :class:`jointnet.sim.structure.TimeHistory`.
+- :func:`compare_figure` (:func:`plot_compare`) -- the same four panels with the
+  prediction (:class:`jointnet.decay.structure.Decay`) overlaid.
 """
 
 from __future__ import annotations
@@ -14,11 +17,12 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from matplotlib.figure import Figure
 
 from jointnet._atomic import save_figure
 from jointnet.report._figure import new_figure
 
-__all__ = ["plot_history", "plot_compare"]
+__all__ = ["history_figure", "compare_figure", "plot_history", "plot_compare"]
 
 #: Joints drawn in a contact timeline (the rest are summarised in the title).
 _MAX_TIMELINE = 40
@@ -54,18 +58,22 @@ def _timeline(
     ax.set_title("contact timeline" + more)
 
 
-def plot_history(path: str | os.PathLike[str], history: Any, *, title: str = "") -> Path:
-    """Four panels of a simulated decay, written atomically to ``path`` (PNG).
+def history_figure(history: Any, *, title: str = "") -> Figure:
+    """Four panels of a simulated decay.
+
+    Displacement with its peaks (m), frequency per cycle (Hz), log decrement against
+    amplitude (-, m) and the joints' contact timeline (s), in a 2 x 2 grid.
 
     Parameters
     ----------
-    path : str or PathLike
     history : TimeHistory
+        From :func:`jointnet.sim.structure.simulate`.
     title : str
+        Figure title; default "simulated free decay".
 
     Returns
     -------
-    Path
+    matplotlib.figure.Figure
     """
     fig, ax = _figure()
     h = history
@@ -86,7 +94,12 @@ def plot_history(path: str | os.PathLike[str], history: Any, *, title: str = "")
     ax[1, 0].set_title("log decrement against amplitude")
     _timeline(ax[1, 1], h.joint_names, h.contact_intervals, "C0")
     fig.suptitle(title or "simulated free decay")
-    return save_figure(fig, path, dpi=110)
+    return fig
+
+
+def plot_history(path: str | os.PathLike[str], history: Any, *, title: str = "") -> Path:
+    """Write :func:`history_figure` to ``path`` atomically (PNG, 110 dpi); return the path."""
+    return save_figure(history_figure(history, title=title), path, dpi=110)
 
 
 def _decay_intervals(decay: Any) -> list[np.ndarray]:
@@ -100,23 +113,21 @@ def _decay_intervals(decay: Any) -> list[np.ndarray]:
     return out
 
 
-def plot_compare(
-    path: str | os.PathLike[str], history: Any, decay: Any, *, title: str = ""
-) -> Path:
-    """Simulation and prediction overlaid in four panels, written atomically (PNG).
+def compare_figure(history: Any, decay: Any, *, title: str = "") -> Figure:
+    """Simulation and prediction overlaid in the four panels of :func:`history_figure`.
 
     Parameters
     ----------
-    path : str or PathLike
     history : TimeHistory
     decay : Decay
         From :func:`jointnet.decay.structure.predict_decay` (``t_s``, ``peak_m``,
         ``freq_hz``, ``contact``, ``joint_names``, ``peak0``).
     title : str
+        Figure title; default "prediction against the time-domain reference".
 
     Returns
     -------
-    Path
+    matplotlib.figure.Figure
     """
     fig, ax = _figure()
     h = history
@@ -156,4 +167,11 @@ def plot_compare(
     if ax[1, 1].get_legend_handles_labels()[0]:
         ax[1, 1].legend(fontsize=7, loc="upper right")
     fig.suptitle(title or "prediction against the time-domain reference")
-    return save_figure(fig, path, dpi=110)
+    return fig
+
+
+def plot_compare(
+    path: str | os.PathLike[str], history: Any, decay: Any, *, title: str = ""
+) -> Path:
+    """Write :func:`compare_figure` to ``path`` atomically (PNG, 110 dpi); return the path."""
+    return save_figure(compare_figure(history, decay, title=title), path, dpi=110)

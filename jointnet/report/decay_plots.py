@@ -1,16 +1,18 @@
-"""Plots of a single-joint free decay (matplotlib, Agg backend: no display needed).
+"""Plots of a single-joint free decay on ``matplotlib.figure.Figure`` objects.
 
 Three figures, each with the time-domain reference on the same axes where one exists:
 
-- :func:`plot_log_decrement`: log decrement per cycle against the peak at the cycle's
+- :func:`log_decrement_figure`: log decrement per cycle against the peak at the cycle's
   start (the paper's Figs. 14a, 15a, 16a), with the share of each loss mechanism;
-- :func:`plot_frequency`: frequency per cycle against time (Figs. 14b, 15b, 16b);
-- :func:`plot_envelope`: the peak envelope over the displacement it implies, and the
-  reference's displacement history.
+- :func:`frequency_figure`: frequency per cycle against time (Figs. 14b, 15b, 16b);
+- :func:`envelope_figure`: the peak envelope over the displacement it implies, and the
+  reference's displacement history;
+- :func:`decay_figures`: the three by name.
 
-Each takes :class:`jointnet.validation.DecayCurves` (``pred`` and optional
-``refs``), writes one PNG atomically and returns its path. Lengths are drawn in mm,
-times in s, frequencies in Hz.
+Each takes :class:`jointnet.validation.DecayCurves` (``pred`` and optional ``refs``)
+and returns a Figure (no pyplot, no backend change); ``plot_log_decrement``,
+``plot_frequency``, ``plot_envelope`` and ``plot_decay`` write them as PNG, atomically,
+and return the paths. Lengths are drawn in mm, times in s, frequencies in Hz.
 """
 
 from __future__ import annotations
@@ -22,11 +24,22 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from matplotlib.figure import Figure
 
+from jointnet._atomic import save_figure
 from jointnet._deprecated import RenamedWarning
-from jointnet.report._figure import new_figure, save_tight
+from jointnet.report._figure import new_figure
 
-__all__ = ["plot_log_decrement", "plot_frequency", "plot_envelope", "plot_decay"]
+__all__ = [
+    "log_decrement_figure",
+    "frequency_figure",
+    "envelope_figure",
+    "decay_figures",
+    "plot_log_decrement",
+    "plot_frequency",
+    "plot_envelope",
+    "plot_decay",
+]
 
 _REF_STYLES = (
     {"color": "k", "marker": "o", "ms": 3, "ls": "none", "mfc": "none"},
@@ -34,7 +47,7 @@ _REF_STYLES = (
 )
 
 
-def _figure(title: str) -> tuple[Any, Any]:
+def _figure(title: str) -> tuple[Figure, Any]:
     fig = new_figure((6.4, 4.2))
     ax = fig.subplots()
     ax.set_title(title, fontsize=10)
@@ -55,12 +68,17 @@ def _renamed_keyword(new: Any, old: Any) -> Any:
     return old if new is None else new
 
 
-def _save(fig: Any, path: str | os.PathLike[str]) -> Path:
-    return save_tight(fig, path, dpi=100)
+def _done(fig: Figure) -> Figure:
+    fig.tight_layout()
+    return fig
 
 
-def plot_log_decrement(
-    path: str | os.PathLike[str],
+def _save(fig: Figure, path: str | os.PathLike[str]) -> Path:
+    """Write a figure of this module atomically (100 dpi)."""
+    return save_figure(fig, path, dpi=100)
+
+
+def log_decrement_figure(
     pred: Any,
     refs: Sequence[Any] = (),
     *,
@@ -69,13 +87,11 @@ def plot_log_decrement(
     extra: Sequence[Any] = (),
     title: str = "",
     xi_by_mechanism: Mapping[str, np.ndarray] | None = None,
-) -> Path:
+) -> Figure:
     """Log decrement ``ln(a0/a1)`` per cycle against the peak at the cycle's start.
 
     Parameters
     ----------
-    path : str or PathLike
-        Target PNG.
     pred : DecayCurves
         The prediction (``delta_peak`` m, ``delta`` -).
     refs : sequence of DecayCurves
@@ -91,7 +107,7 @@ def plot_log_decrement(
 
     Returns
     -------
-    Path
+    matplotlib.figure.Figure
     """
     xi_mechanism = _renamed_keyword(xi_mechanism, xi_by_mechanism)
     fig, ax = _figure(title or "logarithmic decrement")
@@ -121,22 +137,20 @@ def plot_log_decrement(
     ax.set_ylabel("log decrement ln(a0/a1) (-)")
     ax.set_ylim(bottom=0.0)
     ax.legend(fontsize=8)
-    return _save(fig, path)
+    return _done(fig)
 
 
-def plot_frequency(
-    path: str | os.PathLike[str],
+def frequency_figure(
     pred: Any,
     refs: Sequence[Any] = (),
     *,
     extra: Sequence[Any] = (),
     title: str = "",
-) -> Path:
+) -> Figure:
     """Frequency of each cycle against the time at its end.
 
     Parameters
     ----------
-    path : str or PathLike
     pred : DecayCurves
         The prediction (``t_freq`` s, ``freq_hz`` Hz), a solid line with dots.
     refs : sequence of DecayCurves
@@ -147,7 +161,7 @@ def plot_frequency(
 
     Returns
     -------
-    Path
+    matplotlib.figure.Figure
     """
     fig, ax = _figure(title or "time-frequency characteristic")
     ax.plot(pred.t_freq, pred.freq_hz, ".-", color="C0", lw=1.2, ms=3, label=pred.label)
@@ -158,22 +172,20 @@ def plot_frequency(
     ax.set_xlabel("time (s)")
     ax.set_ylabel("frequency (Hz)")
     ax.legend(fontsize=8)
-    return _save(fig, path)
+    return _done(fig)
 
 
-def plot_envelope(
-    path: str | os.PathLike[str],
+def envelope_figure(
     pred: Any,
     refs: Sequence[Any] = (),
     *,
     extra: Sequence[Any] = (),
     title: str = "",
-) -> Path:
+) -> Figure:
     """Peak envelope of the prediction on the displacement it implies, and references.
 
     Parameters
     ----------
-    path : str or PathLike
     pred : DecayCurves
         The prediction: ``t_peak, peak`` (s, m) and the implied ``t, x``.
     refs : sequence of DecayCurves
@@ -184,7 +196,7 @@ def plot_envelope(
 
     Returns
     -------
-    Path
+    matplotlib.figure.Figure
     """
     fig, ax = _figure(title or "free decay")
     for k, ref in enumerate(refs):
@@ -234,11 +246,10 @@ def plot_envelope(
     ax.set_xlabel("time (s)")
     ax.set_ylabel("displacement (mm)")
     ax.legend(fontsize=7, loc="upper right")
-    return _save(fig, path)
+    return _done(fig)
 
 
-def plot_decay(
-    directory: str | os.PathLike[str],
+def decay_figures(
     pred: Any,
     refs: Sequence[Any] = (),
     *,
@@ -247,38 +258,69 @@ def plot_decay(
     xi: np.ndarray | None = None,
     title: str = "",
     xi_by_mechanism: Mapping[str, np.ndarray] | None = None,
+) -> dict[str, Figure]:
+    """The three figures by name, each titled ``"<title>: <name>"``.
+
+    Parameters
+    ----------
+    pred, refs, extra, xi_mechanism, xi
+        As :func:`log_decrement_figure` (``xi_mechanism`` and ``xi`` only go to it).
+    title : str
+        Common start of the titles; empty for each figure's default.
+    xi_by_mechanism : mapping, optional
+        The old name of ``xi_mechanism`` (deprecated, for one release).
+
+    Returns
+    -------
+    dict of str to matplotlib.figure.Figure
+        ``{"log_decrement": ..., "frequency": ..., "envelope": ...}``.
+    """
+    xi_mechanism = _renamed_keyword(xi_mechanism, xi_by_mechanism)
+
+    def sub(name: str) -> str:
+        return f"{title}: {name.replace('_', ' ')}" if title else ""
+
+    return {
+        "log_decrement": log_decrement_figure(
+            pred, refs, xi_mechanism=xi_mechanism, xi=xi, extra=extra, title=sub("log_decrement")
+        ),
+        "frequency": frequency_figure(pred, refs, extra=extra, title=sub("frequency")),
+        "envelope": envelope_figure(pred, refs, extra=extra, title=sub("envelope")),
+    }
+
+
+def plot_log_decrement(
+    path: str | os.PathLike[str], pred: Any, refs: Sequence[Any] = (), **kwargs: Any
+) -> Path:
+    """Write :func:`log_decrement_figure` (same arguments after ``path``) as PNG; its path."""
+    return _save(log_decrement_figure(pred, refs, **kwargs), path)
+
+
+def plot_frequency(
+    path: str | os.PathLike[str], pred: Any, refs: Sequence[Any] = (), **kwargs: Any
+) -> Path:
+    """Write :func:`frequency_figure` (same arguments after ``path``) as PNG; its path."""
+    return _save(frequency_figure(pred, refs, **kwargs), path)
+
+
+def plot_envelope(
+    path: str | os.PathLike[str], pred: Any, refs: Sequence[Any] = (), **kwargs: Any
+) -> Path:
+    """Write :func:`envelope_figure` (same arguments after ``path``) as PNG; its path."""
+    return _save(envelope_figure(pred, refs, **kwargs), path)
+
+
+def plot_decay(
+    directory: str | os.PathLike[str], pred: Any, refs: Sequence[Any] = (), **kwargs: Any
 ) -> dict[str, Path]:
-    """All three figures into ``directory``: log_decrement.png, frequency.png, envelope.png.
+    """Write :func:`decay_figures` into ``directory``: log_decrement.png, frequency.png,
+    envelope.png (keyword arguments as :func:`decay_figures`).
 
     Returns
     -------
     dict of str to Path
         ``{"log_decrement": ..., "frequency": ..., "envelope": ...}``.
     """
-    xi_mechanism = _renamed_keyword(xi_mechanism, xi_by_mechanism)
     d = Path(directory)
-    return {
-        "log_decrement": plot_log_decrement(
-            d / "log_decrement.png",
-            pred,
-            refs,
-            xi_mechanism=xi_mechanism,
-            xi=xi,
-            extra=extra,
-            title=f"{title}: log decrement" if title else "",
-        ),
-        "frequency": plot_frequency(
-            d / "frequency.png",
-            pred,
-            refs,
-            extra=extra,
-            title=f"{title}: frequency" if title else "",
-        ),
-        "envelope": plot_envelope(
-            d / "envelope.png",
-            pred,
-            refs,
-            extra=extra,
-            title=f"{title}: envelope" if title else "",
-        ),
-    }
+    figs = decay_figures(pred, refs, **kwargs)
+    return {name: _save(fig, d / f"{name}.png") for name, fig in figs.items()}

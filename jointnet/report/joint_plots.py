@@ -1,20 +1,31 @@
 """Plots of a mode-switch study: frequency drop per joint, frequency vs floating joints.
 
 Both take plain arrays (from :class:`jointnet.reduction.JointModes` and
-:class:`jointnet.reduction.NestedStates`) and write through
-:func:`jointnet._atomic.save_figure` (a ``matplotlib.figure.Figure`` each, no pyplot).
+:class:`jointnet.reduction.NestedStates`): :func:`frequency_drop_figure` and
+:func:`floating_frequency_figure` return a ``matplotlib.figure.Figure`` (no pyplot, no
+backend change), :func:`plot_frequency_drop` and :func:`plot_floating_frequency` write
+it atomically (:func:`jointnet._atomic.save_figure`).
 """
 
 from __future__ import annotations
 
 import os
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+from matplotlib.figure import Figure
 
-from jointnet.report._figure import new_figure, save_tight
+from jointnet._atomic import save_figure
+from jointnet.report._figure import new_figure
 
-__all__ = ["frequency_drop_percent", "plot_frequency_drop", "plot_floating_frequency"]
+__all__ = [
+    "frequency_drop_percent",
+    "frequency_drop_figure",
+    "floating_frequency_figure",
+    "plot_frequency_drop",
+    "plot_floating_frequency",
+]
 
 
 def frequency_drop_percent(f_contact: float, f_noncontact: np.ndarray) -> np.ndarray:
@@ -45,8 +56,7 @@ def frequency_drop_percent(f_contact: float, f_noncontact: np.ndarray) -> np.nda
     return 100.0 * (float(f_contact) - f0) / float(f_contact)
 
 
-def plot_frequency_drop(
-    path: str | os.PathLike[str],
+def frequency_drop_figure(
     names: list[str] | tuple[str, ...],
     drop_percent: np.ndarray,
     *,
@@ -54,13 +64,11 @@ def plot_frequency_drop(
     switch_amplitude: np.ndarray | None = None,
     title: str = "",
     max_bars: int = 60,
-) -> Path:
+) -> Figure:
     """Bar chart of the frequency drop per joint, in the order given (switching order).
 
     Parameters
     ----------
-    path : str or PathLike
-        Target image (``.png``).
     names : sequence of str, length J
         Joint names.
     drop_percent : ndarray, shape (J,)
@@ -75,7 +83,7 @@ def plot_frequency_drop(
 
     Returns
     -------
-    Path
+    matplotlib.figure.Figure
     """
     drop = np.asarray(drop_percent, dtype=float)
     n = min(drop.size, int(max_bars))
@@ -110,21 +118,20 @@ def plot_frequency_drop(
             fontsize=8,
             loc="upper right",
         )
-    return save_tight(fig, path, dpi=110)
+    fig.tight_layout()
+    return fig
 
 
-def plot_floating_frequency(
-    path: str | os.PathLike[str],
+def floating_frequency_figure(
     freq_hz: np.ndarray,
     eps_ref: np.ndarray | None = None,
     *,
     title: str = "",
-) -> Path:
+) -> Figure:
     """Frequency of the mode against the number of floating joints (nested states).
 
     Parameters
     ----------
-    path : str or PathLike
     freq_hz : ndarray, shape (J + 1,)
         Frequency of state ``s`` (``s`` joints floating, ``s = 0``: all in contact), Hz.
     eps_ref : ndarray, shape (J,), optional
@@ -134,7 +141,7 @@ def plot_floating_frequency(
 
     Returns
     -------
-    Path
+    matplotlib.figure.Figure
     """
     f = np.asarray(freq_hz, dtype=float)
     s = np.arange(f.size)
@@ -160,4 +167,36 @@ def plot_floating_frequency(
         ax.set_xlabel("reference amplitude (m), decaying to the right")
         ax.set_ylabel("frequency of the state below it (Hz)")
         ax.grid(alpha=0.3)
-    return save_tight(fig, path, dpi=110)
+    fig.tight_layout()
+    return fig
+
+
+def plot_frequency_drop(
+    path: str | os.PathLike[str],
+    names: list[str] | tuple[str, ...],
+    drop_percent: np.ndarray,
+    **kwargs: Any,
+) -> Path:
+    """Write :func:`frequency_drop_figure` (same arguments after ``path``) atomically (110 dpi).
+
+    Returns
+    -------
+    Path
+    """
+    return save_figure(frequency_drop_figure(names, drop_percent, **kwargs), path, dpi=110)
+
+
+def plot_floating_frequency(
+    path: str | os.PathLike[str],
+    freq_hz: np.ndarray,
+    eps_ref: np.ndarray | None = None,
+    *,
+    title: str = "",
+) -> Path:
+    """Write :func:`floating_frequency_figure` to ``path`` atomically (110 dpi).
+
+    Returns
+    -------
+    Path
+    """
+    return save_figure(floating_frequency_figure(freq_hz, eps_ref, title=title), path, dpi=110)

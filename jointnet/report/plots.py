@@ -1,4 +1,8 @@
-"""3D plots of mode shapes (matplotlib, Agg backend: no display needed)."""
+"""3D plots of mode shapes on a ``matplotlib.figure.Figure`` (no pyplot, no backend change).
+
+- :func:`mode_shapes_figure` -- the figure, for a notebook or further drawing;
+- :func:`plot_mode_shapes` -- the same figure written to a file, atomically.
+"""
 
 from __future__ import annotations
 
@@ -7,10 +11,12 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from matplotlib.figure import Figure
 
-from jointnet.report._figure import new_figure, save_tight
+from jointnet._atomic import save_figure
+from jointnet.report._figure import new_figure
 
-__all__ = ["plot_mode_shapes"]
+__all__ = ["mode_shapes_figure", "plot_mode_shapes"]
 
 
 def _set_equal_axes(ax: Any, points: np.ndarray) -> None:
@@ -22,8 +28,7 @@ def _set_equal_axes(ax: Any, points: np.ndarray) -> None:
     ax.set_box_aspect((1, 1, 1))
 
 
-def plot_mode_shapes(
-    path: str | os.PathLike[str],
+def mode_shapes_figure(
     nodes: np.ndarray,
     elements: np.ndarray,
     shapes: np.ndarray,
@@ -32,13 +37,13 @@ def plot_mode_shapes(
     max_modes: int = 6,
     scale: float = 0.1,
     titles: list[str] | None = None,
-) -> Path:
-    """Plot the first modes: undeformed mesh in grey, deformed shape coloured by |u|.
+) -> Figure:
+    """The first modes: undeformed mesh in grey, deformed shape coloured by |u|.
+
+    One 3D axes per mode, three to a row.
 
     Parameters
     ----------
-    path : str or PathLike
-        Target image (format from the suffix, e.g. ``.png``).
     nodes : ndarray, shape (n_nodes, 3)
         Coordinates, m.
     elements : ndarray of int, shape (n_elem, 2)
@@ -55,7 +60,8 @@ def plot_mode_shapes(
 
     Returns
     -------
-    Path
+    matplotlib.figure.Figure
+        Laid out (``tight_layout``), not known to pyplot.
     """
     from mpl_toolkits.mplot3d.art3d import Line3DCollection
 
@@ -84,4 +90,31 @@ def plot_mode_shapes(
         ax.set_xlabel("x (m)")
         ax.set_ylabel("y (m)")
         ax.set_zlabel("z (m)")
-    return save_tight(fig, path, dpi=110)
+    fig.tight_layout()
+    return fig
+
+
+def plot_mode_shapes(
+    path: str | os.PathLike[str],
+    nodes: np.ndarray,
+    elements: np.ndarray,
+    shapes: np.ndarray,
+    freq_hz: np.ndarray,
+    **kwargs: Any,
+) -> Path:
+    """Write :func:`mode_shapes_figure` to ``path`` atomically (110 dpi).
+
+    Parameters
+    ----------
+    path : str or PathLike
+        Target image (format from the suffix, e.g. ``.png``).
+    nodes, elements, shapes, freq_hz, **kwargs
+        As :func:`mode_shapes_figure` (``max_modes``, ``scale``, ``titles``).
+
+    Returns
+    -------
+    Path
+    """
+    return save_figure(
+        mode_shapes_figure(nodes, elements, shapes, freq_hz, **kwargs), path, dpi=110
+    )

@@ -1,16 +1,22 @@
-"""Plots of a whole-structure decay (``jointnet run``), matplotlib with the Agg backend.
+"""Plots of a whole-structure decay (``jointnet run``) on ``matplotlib.figure.Figure``s.
 
-- :func:`plot_envelope`: the displacement history the envelope implies (a cosine at
+Each takes one mode's result (:class:`jointnet.decay.prediction.ModePrediction`, what
+:func:`jointnet.decay.prediction.predict_mode` returns) and returns a Figure (no
+pyplot, no backend change):
+
+- :func:`envelope_figure`: the displacement history the envelope implies (a cosine at
   each cycle's frequency under the peak envelope);
-- :func:`plot_log_decrement`: logarithmic decrement against the cycle's starting peak;
-- :func:`plot_frequency`: frequency against time, with the all-contact and
+- :func:`log_decrement_figure`: logarithmic decrement against the cycle's starting peak;
+- :func:`frequency_figure`: frequency against time, with the all-contact and
   all-floating frequencies and the joints' switch times;
-- :func:`plot_contact_timeline`: a row per joint, coloured while it makes contact (an
+- :func:`contact_timeline_figure`: a row per joint, coloured while it makes contact (an
   image: hundreds of joints stay legible);
-- :func:`plot_loss_share`: the joints with the largest share of the dissipated energy,
-  split by mechanism.
+- :func:`loss_share_figure`: the joints with the largest share of the dissipated
+  energy, split by mechanism.
 
-Every figure is written atomically (:func:`jointnet._atomic.save_figure`).
+``plot_envelope``, ``plot_log_decrement``, ``plot_frequency``, ``plot_contact_timeline``
+and ``plot_loss_share`` write the same figures atomically
+(:func:`jointnet._atomic.save_figure`, 130 dpi) and return the path.
 """
 
 from __future__ import annotations
@@ -20,12 +26,18 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from matplotlib.figure import Figure
 
 from jointnet._atomic import save_figure
 from jointnet.report._figure import new_figure
 from jointnet.report.decay_writers import ModeResult, joint_energy
 
 __all__ = [
+    "envelope_figure",
+    "log_decrement_figure",
+    "frequency_figure",
+    "contact_timeline_figure",
+    "loss_share_figure",
     "plot_envelope",
     "plot_log_decrement",
     "plot_frequency",
@@ -37,12 +49,12 @@ __all__ = [
 _MAX_SAMPLES = 200_000
 
 
-def _figure(figsize=(8.0, 4.5)):
+def _figure(figsize: tuple[float, float] = (8.0, 4.5)) -> tuple[Figure, Any]:
     fig = new_figure(figsize, constrained_layout=True)
     return fig, fig.subplots()
 
 
-def _save(fig: Any, path: str | os.PathLike[str]) -> Path:
+def _save(fig: Figure, path: str | os.PathLike[str]) -> Path:
     """Write ``fig`` atomically (130 dpi)."""
     return save_figure(fig, path, dpi=130)
 
@@ -102,8 +114,18 @@ def signal_from_envelope(
     return t, x
 
 
-def plot_envelope(path: str | os.PathLike[str], res: ModeResult) -> Path:
-    """Displacement history implied by the envelope, with the envelope ``+-W``."""
+def envelope_figure(res: ModeResult) -> Figure:
+    """Displacement history implied by the envelope, with the envelope ``+-W``.
+
+    Parameters
+    ----------
+    res : ModePrediction
+        One mode's result.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     d = res.decay
     fig, ax = _figure()
     s, unit = _scale(d.peak0)
@@ -146,11 +168,21 @@ def plot_envelope(path: str | os.PathLike[str], res: ModeResult) -> Path:
     )
     ax.legend(loc="upper right", fontsize=8)
     ax.grid(alpha=0.3)
-    return _save(fig, path)
+    return fig
 
 
-def plot_log_decrement(path: str | os.PathLike[str], res: ModeResult) -> Path:
-    """Logarithmic decrement of each cycle against its starting peak (the paper's Figs. 14-16a)."""
+def log_decrement_figure(res: ModeResult) -> Figure:
+    """Logarithmic decrement of each cycle against its starting peak (the paper's Figs. 14-16a).
+
+    Parameters
+    ----------
+    res : ModePrediction
+        One mode's result.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     d = res.decay
     fig, ax = _figure()
     s, unit = _scale(d.peak0)
@@ -175,11 +207,21 @@ def plot_log_decrement(path: str | os.PathLike[str], res: ModeResult) -> Path:
             ax.set_yscale("log")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
-    return _save(fig, path)
+    return fig
 
 
-def plot_frequency(path: str | os.PathLike[str], res: ModeResult) -> Path:
-    """Frequency of each cycle against time, with the limits and the joints' switch times."""
+def frequency_figure(res: ModeResult) -> Figure:
+    """Frequency of each cycle against time, with the limits and the joints' switch times.
+
+    Parameters
+    ----------
+    res : ModePrediction
+        One mode's result.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     d = res.decay
     fig, ax = _figure()
     edges = np.concatenate((d.t_start, d.t_s[-1:]))
@@ -217,17 +259,26 @@ def plot_frequency(path: str | os.PathLike[str], res: ModeResult) -> Path:
     ax.set_title(f"mode {d.mode}: frequency against time")
     ax.legend(fontsize=8, loc="best")
     ax.grid(alpha=0.3)
-    return _save(fig, path)
+    return fig
 
 
-def plot_contact_timeline(
-    path: str | os.PathLike[str], res: ModeResult, max_columns: int = 1500
-) -> Path:
+def contact_timeline_figure(res: ModeResult, max_columns: int = 1500) -> Figure:
     """Joint-contact timeline: one row per joint (largest eps_ref on top), dark while in contact.
 
     Drawn on a uniform time grid of at most ``max_columns`` columns, each joint dark from
     the start until its switch time, so the image stays small for 10^4 cycles x 500
     joints.
+
+    Parameters
+    ----------
+    res : ModePrediction
+        One mode's result.
+    max_columns : int
+        Columns of the image at the most.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
     """
     d = res.decay
     nj = len(d.joint_names)
@@ -280,11 +331,23 @@ def plot_contact_timeline(
         handles.append(ax.get_lines()[-1])
     ax.legend(handles=handles, fontsize=8, loc="lower right", framealpha=0.9)
     ax.set_title(f"mode {d.mode}: joint contact timeline (mode-switch history)")
-    return _save(fig, path)
+    return fig
 
 
-def plot_loss_share(path: str | os.PathLike[str], res: ModeResult, top: int = 20) -> Path:
-    """Share of the dissipated energy of the ``top`` joints, stacked by mechanism."""
+def loss_share_figure(res: ModeResult, top: int = 20) -> Figure:
+    """Share of the dissipated energy of the ``top`` joints, stacked by mechanism (%).
+
+    Parameters
+    ----------
+    res : ModePrediction
+        One mode's result.
+    top : int
+        Joints shown at the most (those that dissipate most).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     d = res.decay
     e = joint_energy(res)
     v_total = float(e["total"].sum())
@@ -318,7 +381,34 @@ def plot_loss_share(path: str | os.PathLike[str], res: ModeResult, top: int = 20
     if order.size:
         ax.legend(fontsize=8, loc="lower right")
     ax.grid(axis="x", alpha=0.3)
-    return _save(fig, path)
+    return fig
+
+
+def plot_envelope(path: str | os.PathLike[str], res: ModeResult) -> Path:
+    """Write :func:`envelope_figure` to ``path`` atomically; return the path."""
+    return _save(envelope_figure(res), path)
+
+
+def plot_log_decrement(path: str | os.PathLike[str], res: ModeResult) -> Path:
+    """Write :func:`log_decrement_figure` to ``path`` atomically; return the path."""
+    return _save(log_decrement_figure(res), path)
+
+
+def plot_frequency(path: str | os.PathLike[str], res: ModeResult) -> Path:
+    """Write :func:`frequency_figure` to ``path`` atomically; return the path."""
+    return _save(frequency_figure(res), path)
+
+
+def plot_contact_timeline(
+    path: str | os.PathLike[str], res: ModeResult, max_columns: int = 1500
+) -> Path:
+    """Write :func:`contact_timeline_figure` to ``path`` atomically; return the path."""
+    return _save(contact_timeline_figure(res, max_columns), path)
+
+
+def plot_loss_share(path: str | os.PathLike[str], res: ModeResult, top: int = 20) -> Path:
+    """Write :func:`loss_share_figure` to ``path`` atomically; return the path."""
+    return _save(loss_share_figure(res, top), path)
 
 
 def _cut_note(res: ModeResult, t_show: float) -> str:

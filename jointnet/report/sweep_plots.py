@@ -1,20 +1,28 @@
 """Plots of a sweep (:func:`jointnet.sweeps.sweep`) on ``matplotlib.figure.Figure`` objects.
 
-No pyplot state and no backend change: each function builds a Figure and writes it
-atomically (``docs/sweep.md`` shows and explains each).
+No pyplot state and no backend change: each ``*_figure`` function builds and returns a
+Figure, :func:`sweep_figures` all four by name, and the ``plot_*`` functions and
+:func:`write_plots` write them atomically (``docs/sweep.md`` shows and explains each).
 """
 
 from __future__ import annotations
 
 import os
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+from matplotlib.figure import Figure
 
 from jointnet._atomic import save_figure
 from jointnet.report._figure import new_figure
 
 __all__ = [
+    "histograms_figure",
+    "tornado_figure",
+    "envelope_band_figure",
+    "switch_first_figure",
+    "sweep_figures",
     "plot_histograms",
     "plot_tornado",
     "plot_envelope_band",
@@ -23,18 +31,32 @@ __all__ = [
 ]
 
 
-def _fig(w=8.0, h=4.5):
+def _fig(w: float = 8.0, h: float = 4.5) -> Figure:
     return new_figure((w, h))
 
 
-def _save(fig, path) -> Path:
-    # "tight": the tornado's long parameter labels are not clipped at the left edge
+def _done(fig: Figure) -> Figure:
     fig.tight_layout()
+    return fig
+
+
+def _save(fig: Figure, path: str | os.PathLike[str]) -> Path:
+    # "tight": the tornado's long parameter labels are not clipped at the left edge
     return save_figure(fig, path, dpi=90, bbox_inches="tight")
 
 
-def plot_histograms(path: str | os.PathLike[str], res) -> Path:
-    """Histograms of t50 and t10 (s) and of the frequency drop (Hz)."""
+def histograms_figure(res: Any) -> Figure:
+    """Histograms of t50 and t10 (s) and of the frequency drop (Hz) over the samples.
+
+    Parameters
+    ----------
+    res : SweepResult
+        From :func:`jointnet.sweeps.sweep`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     fig = _fig(10.0, 3.4)
     for ax, (key, label) in zip(
         fig.subplots(1, 3),
@@ -48,11 +70,22 @@ def plot_histograms(path: str | os.PathLike[str], res) -> Path:
             ax.hist(x, bins=40, color="tab:blue", alpha=0.8)
         ax.set_xlabel(label)
         ax.set_ylabel("samples")
-    return _save(fig, path)
+    return _done(fig)
 
 
-def plot_tornado(path: str | os.PathLike[str], res, top: int = 15) -> Path:
-    """Spearman rank correlation of each parameter with t50 and t10 (the largest ``top``)."""
+def tornado_figure(res: Any, top: int = 15) -> Figure:
+    """Spearman rank correlation of each parameter with t50 and t10 (the largest ``top``).
+
+    Parameters
+    ----------
+    res : SweepResult
+    top : int
+        Parameters shown at the most.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     corr = res.summary["spearman"]
     items = [(k, v["t50_s"] or 0.0, v["t10_s"] or 0.0) for k, v in corr.items()]
     items.sort(key=lambda r: max(abs(r[1]), abs(r[2])), reverse=True)
@@ -66,11 +99,20 @@ def plot_tornado(path: str | os.PathLike[str], res, top: int = 15) -> Path:
     ax.axvline(0.0, color="k", lw=0.8)
     ax.set_xlabel("Spearman rank correlation with the decay time (-)")
     ax.legend(loc="lower right")
-    return _save(fig, path)
+    return _done(fig)
 
 
-def plot_envelope_band(path: str | os.PathLike[str], res) -> Path:
-    """Median and 5-95 % band of the peak ``W(t)/W0`` over the samples."""
+def envelope_band_figure(res: Any) -> Figure:
+    """Median and 5-95 % band of the peak ``W(t)/W0`` (-) over the samples, against t (s).
+
+    Parameters
+    ----------
+    res : SweepResult
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     fig = _fig()
     ax = fig.subplots()
     env = res.envelope
@@ -83,11 +125,22 @@ def plot_envelope_band(path: str | os.PathLike[str], res) -> Path:
     ax.set_xlabel("time (s)")
     ax.set_ylabel("peak / initial peak (-)")
     ax.legend()
-    return _save(fig, path)
+    return _done(fig)
 
 
-def plot_switch_first(path: str | os.PathLike[str], res, top: int = 12) -> Path:
-    """Which joints stop contact first and last, and when (probability and times)."""
+def switch_first_figure(res: Any, top: int = 12) -> Figure:
+    """Which joints stop contact first and last: their probability over the samples.
+
+    Parameters
+    ----------
+    res : SweepResult
+    top : int
+        Joints shown at the most, per panel.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     s = res.summary
     fig = _fig(10.0, 4.0)
     ax1, ax2 = fig.subplots(1, 2)
@@ -98,14 +151,41 @@ def plot_switch_first(path: str | os.PathLike[str], res, top: int = 12) -> Path:
         ax.set_yticks(range(len(items)), [k for k, _ in items], fontsize=7)
         ax.set_xlabel("probability (-)")
         ax.set_title(title)
-    return _save(fig, path)
+    return _done(fig)
 
 
-def write_plots(out: str | os.PathLike[str], res) -> list[Path]:
+def sweep_figures(res: Any) -> dict[str, Figure]:
+    """The four figures by name: ``histograms``, ``tornado``, ``envelope_band``,
+    ``switch_first`` (the files :func:`write_plots` writes, ``<name>.png``)."""
+    return {
+        "histograms": histograms_figure(res),
+        "tornado": tornado_figure(res),
+        "envelope_band": envelope_band_figure(res),
+        "switch_first": switch_first_figure(res),
+    }
+
+
+def plot_histograms(path: str | os.PathLike[str], res: Any) -> Path:
+    """Write :func:`histograms_figure` to ``path`` atomically; return the path."""
+    return _save(histograms_figure(res), path)
+
+
+def plot_tornado(path: str | os.PathLike[str], res: Any, top: int = 15) -> Path:
+    """Write :func:`tornado_figure` to ``path`` atomically; return the path."""
+    return _save(tornado_figure(res, top), path)
+
+
+def plot_envelope_band(path: str | os.PathLike[str], res: Any) -> Path:
+    """Write :func:`envelope_band_figure` to ``path`` atomically; return the path."""
+    return _save(envelope_band_figure(res), path)
+
+
+def plot_switch_first(path: str | os.PathLike[str], res: Any, top: int = 12) -> Path:
+    """Write :func:`switch_first_figure` to ``path`` atomically; return the path."""
+    return _save(switch_first_figure(res, top), path)
+
+
+def write_plots(out: str | os.PathLike[str], res: Any) -> list[Path]:
+    """Write :func:`sweep_figures` into ``out`` as ``<name>.png``; return the paths."""
     out = Path(out)
-    return [
-        plot_histograms(out / "histograms.png", res),
-        plot_tornado(out / "tornado.png", res),
-        plot_envelope_band(out / "envelope_band.png", res),
-        plot_switch_first(out / "switch_first.png", res),
-    ]
+    return [_save(fig, out / f"{name}.png") for name, fig in sweep_figures(res).items()]
