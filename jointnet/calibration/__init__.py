@@ -43,7 +43,13 @@ from jointnet.calibration.measure import (
     measure_decrement_gradient,
     run_sweeps,
 )
-from jointnet.calibration.plots import plot_amplitude_table, plot_sweeps
+from jointnet.calibration.plots import (
+    amplitude_table_figure,
+    calibration_sweep_figure,
+    calibration_sweep_figures,
+    plot_amplitude_table,
+    plot_sweeps,
+)
 
 __all__ = [
     "BASELINE",
@@ -57,6 +63,8 @@ __all__ = [
     "fit_impact_law",
     "calibrate",
     "plot_sweeps",
+    "calibration_sweep_figure",
+    "calibration_sweep_figures",
     "CycleDecrements",
     "measure_cycle_decrements",
     "AmplitudeFit",
@@ -67,4 +75,5 @@ __all__ = [
     "TABLE_S",
     "tabulate_amplitude_law",
     "plot_amplitude_table",
+    "amplitude_table_figure",
 ]
