@@ -287,3 +287,18 @@ def test_the_figures_example_runs(tmp_path):
     assert f"t50 = {out['t50_s']:.3g} s" in _labels(ax)
     for name in out["figures"]:
         assert (tmp_path / f"{name}.png").stat().st_size > 0
+
+
+def test_the_old_keyword_warns_at_the_callers_line(inputs, tmp_path):
+    # xi_by_mechanism= (deprecated) still works through the writers and the figures, and
+    # the warning names this file, not the module that passes the keyword on
+    from jointnet._deprecated import RenamedWarning
+    from jointnet.report import decay_plots as dp
+
+    run = inputs["run"]
+    kw = {"xi_by_mechanism": run.decay.xi_mechanism, "xi": run.decay.xi}
+    for call in (lambda: dp.plot_decay(tmp_path, run.pred, **kw),
+                 lambda: dp.log_decrement_figure(run.pred, **kw)):  # fmt: skip
+        with pytest.warns(RenamedWarning) as rec:
+            call()
+        assert [w.filename for w in rec] == [__file__]

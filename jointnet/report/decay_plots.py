@@ -18,6 +18,7 @@ and return the paths. Lengths are drawn in mm, times in s, frequencies in Hz.
 from __future__ import annotations
 
 import os
+import sys
 import warnings
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -59,11 +60,16 @@ def _renamed_keyword(new: Any, old: Any) -> Any:
     """``xi_mechanism``, or the deprecated ``xi_by_mechanism`` when only it is given."""
     if old is None:
         return new
+    # the warning points at the first caller outside this module (a writer passes the
+    # keyword on to its figure function)
+    frame, level = sys._getframe(0), 1
+    while frame.f_back is not None and frame.f_code.co_filename == __file__:
+        frame, level = frame.f_back, level + 1
     warnings.warn(
         "xi_by_mechanism= is deprecated: use xi_mechanism= (the old keyword goes in the "
         "next release)",
         RenamedWarning,
-        stacklevel=3,
+        stacklevel=level,
     )
     return old if new is None else new
 
