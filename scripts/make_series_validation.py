@@ -1,0 +1,357 @@
+"""Joints that share a load path, against the exact reference: docs/validation-series.md.
+
+Usage::
+
+    python scripts/make_series_validation.py
+
+Two questions the whole-truss validation leaves open (docs/theory.md §4b):
+
+1. **Are the measured drops of joints in the same truss additive?** Sub-structures of the
+   2- and 6-bay masts (``scripts/make_looped_exact.py``'s ``substructure``: the listed
+   joints keep one translation clearance, every other joint is rigid) with one or two
+   gaps, and of the antenna's module-connection hinges, run by the exact event-driven
+   reference (``jointnet.sim.exact``) and predicted with the measured law (the sum of the
+   joints' drops measured one by one). For each
+   pair, the *load relief*: the contact-mode force left in joint ``j`` (per metre of the
+   reference DOF) when joint ``i`` floats, as a fraction of its all-contact force (the
+   tracked mode of the Craig-Bampton model with ``i``'s opening free).
+2. **Where does the combined slack of many joints put the force law's breakpoints?** A
+   static pushover of the whole gap structure under the followed mode's inertia load
+   ``lambda M phi`` (every impacting joint a gap of its clearance along its opening
+   direction, a bounded least-squares problem per load, scipy's BVLS): joint ``j``'s
+   breakpoint is the reference displacement above which it stays closed. The force law
+   is rebuilt with these breakpoints in place of each joint's own ``eps_ref`` (the same
+   nested states, released in the pushover's order) and its frequency at equal peak is
+   compared with the penalty references of docs/validation.md (their saved histories,
+   ``docs/validation/<case>/history.pkl``, which scripts/make_validation.py writes).
+
+Nothing here changes the prediction: it measures what a sharing model would have to
+reproduce. The page is generated; do not edit it by hand.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import pickle
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from make_looped_exact import substructure  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+PAGE = ROOT / "docs" / "validation-series.md"
+#: The sub-structures: (example, its options, joints that keep a clearance).
+_M2, _M6, _ANT = ("mast", (("bays", 2),)), ("mast", (("bays", 6),)), ("antenna", ())
+CASES = (
+    (*_M2, ("knee_b0_c0",)), (*_M2, ("knee_b0_c2",)), (*_M2, ("knee_b1_c0",)),
+    (*_M2, ("knee_b1_c2",)), (*_M2, ("batten_l2_c3_a",)),
+    (*_M2, ("knee_b0_c0", "knee_b1_c0")), (*_M2, ("knee_b0_c0", "knee_b0_c2")),
+    (*_M2, ("knee_b0_c0", "knee_b1_c2")), (*_M2, ("knee_b0_c0", "batten_l2_c3_a")),
+    (*_M2, ("knee_b1_c0", "knee_b1_c2")), (*_M2, ("knee_b0_c2", "knee_b1_c2")),
+    (*_M2, ("knee_b1_c0", "batten_l2_c3_a")),
+    (*_M6, ("knee_b0_c0",)), (*_M6, ("knee_b1_c0",)), (*_M6, ("knee_b3_c0",)),
+    (*_M6, ("knee_b4_c0",)),
+    (*_M6, ("knee_b0_c0", "knee_b1_c0")), (*_M6, ("knee_b1_c0", "knee_b4_c0")),
+    (*_M6, ("knee_b3_c0", "knee_b4_c0")), (*_M6, ("knee_b1_c0", "knee_b3_c0")),
+    (*_ANT, ("conn_m0_m6_v9_f",)), (*_ANT, ("conn_m0_m6_v9_r",)),
+    (*_ANT, ("conn_m3_m4_v18_r",)), (*_ANT, ("conn_m0_m6_v9_f", "conn_m0_m6_v9_r")),
+)  # fmt: skip
+#: Exact reference: cycles and wall time per case (a chattering pair stops at the wall).
+CYCLES, WALL_S = 250, 150.0
+#: Peaks (m) at which the frequencies are compared, per validation case.
+PEAKS = {
+    "mast-2bays": (4.5e-3, 3e-3, 2e-3, 1.5e-3, 1e-3, 0.8e-3, 0.6e-3, 0.43e-3, 0.25e-3),
+    "mast": (4.8e-3, 4e-3, 3e-3, 2.5e-3, 2e-3, 1.5e-3, 1.2e-3),
+}
+
+
+def _gap_coordinates(jm, cb):
+    """Per impacting joint: its position in ``jm``, its column of ``T`` (the opening along
+    its direction) and its clearance along it; the rest of ``T`` is the modal block."""
+    cs = jm.system.clearance
+    er = np.asarray(jm.eps_ref, float)
+    P = [p for p in range(len(jm.names)) if np.isfinite(er[p]) and er[p] > 0]
+    nr, nz = cb.n_r, cb.nz
+    T = np.zeros((nz, len(P) + nz - nr))
+    eps = np.zeros(len(P))
+    for c, p in enumerate(P):
+        ent = np.asarray(jm.entries[p], int)
+        d = np.asarray(jm.delta[p, np.asarray(cs.rel_dof[ent], int)], float)
+        d = d / np.linalg.norm(d)
+        T[ent, c] = d
+        e_e = np.asarray(cs.eps, float)[ent]
+        big = np.abs(d) > 1e-12
+        eps[c] = float(np.min(e_e[big] / np.abs(d[big])))
+    T[nr:, len(P):] = np.eye(nz - nr)
+    return P, T, eps
+
+
+def relief(model) -> tuple[list[str], np.ndarray]:
+    """``R[i, j]``: joint j's contact-mode force with joint i floating, over its force
+    with every joint in contact (per metre of the reference DOF, the tracked mode)."""
+    import scipy.linalg as sl
+
+    from jointnet.impact.law import _mode_index
+    from jointnet.reduction import joint_modes
+    from jointnet.sim.reduced import craig_bampton
+
+    jm = joint_modes(model, 1)
+    cb = craig_bampton(jm.system)
+    mi = _mode_index(cb, jm)
+    M, K, ref = np.asarray(cb.M), np.asarray(cb.K), np.asarray(cb.ref)
+    P, T, _ = _gap_coordinates(jm, cb)
+    n = len(P)
+    D = T[:, :n].T  # opening directions in z
+
+    def mode(free: list[int]):
+        cols = [*free, *range(n, T.shape[1])]
+        Tf = T[:, cols]
+        w, V = sl.eigh(Tf.T @ K @ Tf, Tf.T @ M @ Tf)
+        return w, Tf @ V
+
+    w0, Z0 = mode([])
+    z0, l0 = Z0[:, mi], w0[mi]
+
+    def force(z, lam):
+        return (D @ (K @ z - lam * (M @ z))) / (ref @ z)
+
+    F0 = force(z0, l0)
+    R = np.ones((n, n))
+    for i in range(n):
+        w, Z = mode([i])
+        mac = (Z.T @ M @ z0) ** 2 / np.einsum("ij,ij->j", Z, M @ Z)
+        k = int(np.argmax(mac))
+        R[i] = force(Z[:, k], w[k]) / F0
+    return [jm.names[p] for p in P], R
+
+
+def _exact(model) -> tuple[float, float, str, float]:
+    from jointnet.sim.exact import simulate_exact
+    from jointnet.validation import time_to_fraction
+
+    t0 = time.perf_counter()
+    h = simulate_exact(model, cycles=CYCLES, wall_time=WALL_S)
+    a = np.asarray(h.peak_w) - h.w_centre
+    t = np.asarray(h.peak_t)
+    return (time_to_fraction(t, a, 0.5), time_to_fraction(t, a, 0.1), h.stop_reason,
+            time.perf_counter() - t0)  # fmt: skip
+
+
+def _measured(model) -> tuple[float, float]:
+    from jointnet.decay.structure import predict_decay
+    from jointnet.validation import time_to_fraction
+
+    d = predict_decay(model, mode=1, impact_law="auto")
+    return (time_to_fraction(np.asarray(d.t_s), np.asarray(d.peak_m), 0.5),
+            time_to_fraction(np.asarray(d.t_s), np.asarray(d.peak_m), 0.1))  # fmt: skip
+
+
+def pushover_breakpoints(model, jm, n_loads: int = 240) -> np.ndarray:
+    """``eps_ref`` of ``jm`` with each impacting joint's entry replaced by its pushover
+    breakpoint (module notes); joints closed at every load keep 1e-3 of their own."""
+    from scipy.optimize import lsq_linear
+
+    from jointnet.impact.law import _mode_index
+    from jointnet.sim.reduced import craig_bampton
+
+    cb = craig_bampton(jm.system)
+    mi = _mode_index(cb, jm)
+    P, T, eps = _gap_coordinates(jm, cb)
+    n = len(P)
+    KT = T.T @ np.asarray(cb.K) @ T
+    f = T.T @ np.asarray(cb.M)[:, cb.n_r + mi]
+    rT = T.T @ np.asarray(cb.ref)
+    x_lock = np.linalg.solve(KT[n:, n:], f[n:])
+    if rT[n:] @ x_lock < 0:
+        f, x_lock = -f, -x_lock
+    w, V = np.linalg.eigh(KT)
+    w = np.maximum(w, 1e-12 * w.max())  # mechanisms: a floor far below every elastic mode
+    A = np.sqrt(w)[:, None] * V.T  # A^T A = KT: min |A x - y|^2 = min x^T K x - 2 lam f^T x
+    g = (V.T @ f) / np.sqrt(w)
+    lb, ub = np.full(KT.shape[0], -np.inf), np.full(KT.shape[0], np.inf)
+    lb[:n], ub[:n] = -eps, eps
+    amp = float(model.analysis.amplitude)
+    lams = np.geomspace(1e-4, 10.0, n_loads) * amp / float(rT[n:] @ x_lock)
+    Ws, closed = [], []
+    for lam in lams:
+        x = lsq_linear(A, lam * g, bounds=(lb, ub), method="bvls", tol=1e-14).x
+        Ws.append(float(rT @ x))
+        closed.append(np.abs(np.abs(x[:n]) - eps) <= 1e-7 * eps)
+    Ws_a, C = np.asarray(Ws), np.asarray(closed)
+    out = np.asarray(jm.eps_ref, float).copy()
+    for c, p in enumerate(P):
+        opened = np.flatnonzero(~C[:, c])
+        if opened.size == 0:
+            out[p] = 1e-3 * out[p]
+        elif opened[-1] + 1 < Ws_a.size:
+            out[p] = Ws_a[opened[-1] + 1]
+    return out
+
+
+def _law_from_states(jm, ns):
+    """The force law :func:`jointnet.decay.structure.decay_input` builds from nested
+    states ``ns`` (the same four lines), here from states with other breakpoints."""
+    from jointnet.decay.force_law import force_law
+
+    m_c = float(jm.m_star_contact)
+    eps_desc = np.asarray(ns.eps_ref, dtype=float)
+    n_fin = int(np.count_nonzero(np.isfinite(eps_desc)))
+    freq = np.asarray(ns.freq_hz, dtype=float)
+    k_seg = m_c * (2.0 * np.pi * freq[eps_desc.size - np.arange(n_fin + 1)]) ** 2
+    return force_law(np.sort(eps_desc[np.isfinite(eps_desc)]), k_seg, m_c)
+
+
+def frequency_rows(case: str, model) -> list[dict] | None:
+    """Frequency at the compared peaks: reference, the prediction, and the prediction with
+    the pushover's breakpoints in its force law."""
+    from jointnet.decay import structure as ds
+    from jointnet.reduction import joint_modes, nested_states
+
+    path = ROOT / "docs" / "validation" / case / "history.pkl"
+    if not path.exists():
+        return None
+    with open(path, "rb") as fh:
+        h = pickle.load(fh)
+    pt = np.asarray(h.peak_t)
+    pw = np.asarray(h.peak_w) - h.w_centre
+    f_ref = 1.0 / np.diff(pt)
+    jm = joint_modes(model, 1)
+    amp = float(model.analysis.amplitude)
+    curves = {}
+    inp = ds.decay_input(model, jm, 1, peak0=amp)
+    ns = nested_states(dataclasses.replace(jm, eps_ref=pushover_breakpoints(model, jm)))
+    pushed = dataclasses.replace(inp)  # a copy, checked as built
+    # the pushover's force law with each joint's losses on its own eps_ref: set past the
+    # input's check that the law's breakpoints are the joints' eps_ref (probe only)
+    object.__setattr__(pushed, "law", _law_from_states(jm, ns))
+    for label, one in (("own", inp), ("pushover", pushed)):
+        d = ds.step_decay(one, amp, cycles=int(model.analysis.cycles),
+                          peak_floor=model.analysis.amplitude_floor)  # fmt: skip
+        curves[label] = (np.asarray(d.peak_m), np.asarray(d.freq_hz))
+    rows = []
+    for w in PEAKS[case]:
+        row = {"peak_mm": w * 1e3, "ref": float(f_ref[np.argmin(np.abs(pw[1:] - w))])}
+        for label, (pk, fr) in curves.items():
+            row[label] = float(fr[np.argmin(np.abs(pk - w))])
+        rows.append(row)
+    return rows
+
+
+def _pct(x: float, r: float) -> str:
+    return "n/a" if not (math.isfinite(x) and math.isfinite(r)) else f"{100 * (x / r - 1):+.1f} %"
+
+
+def _f(x: float, digits: int = 3) -> str:
+    return "n/a" if not math.isfinite(x) else f"{x:.{digits}g}"
+
+
+def main() -> int:
+    from jointnet.catalogue import write_structure_files
+    from jointnet.io import load
+
+    bases = {}
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for example, opts, keep in CASES:
+            key = (example, opts)
+            if key not in bases:
+                files = write_structure_files(example, Path(tmp) / f"{example}{len(bases)}",
+                                              force=True, options=dict(opts))  # fmt: skip
+                bases[key] = load(files["model"])
+            m = substructure(bases[key], keep)
+            t50x, t10x, stop, run_s = _exact(m)
+            t50m, t10m = _measured(m)
+            R = relief(m)[1] if len(keep) == 2 else None
+            name = f"{example} {' '.join(f'{k}={v}' for k, v in opts)}".strip()
+            rows.append(dict(case=name, keep=keep, t50x=t50x, t10x=t10x, stop=stop,
+                             run_s=run_s, t50m=t50m, t10m=t10m, R=R))  # fmt: skip
+            sys.stderr.write(f"{rows[-1]}\n")
+        freq = {}
+        for case, key in (("mast-2bays", _M2), ("mast", _M6)):
+            freq[case] = frequency_rows(case, bases[key])
+    single = {(r["case"], r["keep"][0]): r["t50x"] for r in rows if len(r["keep"]) == 1}
+    lines = [
+        "# Joints that share a load path, against the exact reference",
+        "",
+        "Generated by `python scripts/make_series_validation.py`; do not edit by hand. What",
+        "it measures and why: the script's docstring and docs/theory.md §4b. Sub-structures",
+        "of the 2- and 6-bay masts (`jointnet example mast --bays N`) and of the antenna",
+        "(`jointnet example antenna`): the listed joints keep",
+        "one translation clearance, every other joint is rigid. Exact: the event-driven",
+        f"reference, at most {CYCLES} cycles or {WALL_S:g} s. Measured: the prediction with the",
+        "default impact law, i.e. the sum of the listed joints' drops, each measured alone.",
+        "Relief `R(i -> j)`: the contact-mode force left in joint j when joint i floats, as a",
+        "fraction of its all-contact force (0: i's release unloads j entirely, 1: no effect).",
+        "",
+        "## 1. One and two gaps",
+        "",
+        "| structure | joints with a clearance | exact t50 / t10 s (stop, run s) | "
+        "measured t50 (err) | measured t10 (err) | R(1 -> 2), R(2 -> 1) | "
+        "each alone, exact t50 s |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        alone = " / ".join(_f(single.get((r["case"], k), math.nan)) for k in r["keep"])
+        R = r["R"]
+        rel = "" if R is None else f"{R[0, 1]:.2f}, {R[1, 0]:.2f}"
+        lines.append(
+            f"| {r['case']} | {', '.join(r['keep'])} | {_f(r['t50x'])} / {_f(r['t10x'])} "
+            f"({r['stop']}, {r['run_s']:.3g}) | {_f(r['t50m'])} ({_pct(r['t50m'], r['t50x'])}) | "
+            f"{_f(r['t10m'])} ({_pct(r['t10m'], r['t10x'])}) | {rel} | "
+            f"{alone if len(r['keep']) > 1 else ''} |"
+        )
+    lines += [
+        "",
+        "Each joint alone is measured within a few per cent. The sum holds for every pair",
+        "of the 2-bay mast, including pairs in which one joint's release unloads the other",
+        "almost entirely; on the 6-bay mast's longeron a pair decays about as slowly as its",
+        "stronger member alone, and the sum of the two drops is far too lossy. The load",
+        "relief does not tell the two apart (both masts have pairs that unload each other), so",
+        "a sharing factor computed from it would be wrong on one of them.",
+        "",
+        "## 2. Breakpoints of the combined slack (static pushover)",
+        "",
+    ]
+    for case, fr in freq.items():
+        if fr is None:
+            lines += [f"{case}: no saved reference (run scripts/make_validation.py).", ""]
+            continue
+        lines += [
+            f"**{case}**: frequency (Hz) at equal peak, the reference, the prediction, and the "
+            "prediction with the pushover's breakpoints.",
+            "",
+            "| peak mm | reference | prediction (err) | with pushover breakpoints (err) |",
+            "|---|---|---|---|",
+        ]
+        for r in fr:
+            lines.append(
+                f"| {r['peak_mm']:.2f} | {r['ref']:.1f} | {r['own']:.1f} "
+                f"({_pct(r['own'], r['ref'])}) | {r['pushover']:.1f} "
+                f"({_pct(r['pushover'], r['ref'])}) |"
+            )
+        lines.append("")
+    lines += [
+        "On the 2-bay mast the pushover's breakpoints (up to 20 times the joints' own",
+        "`eps_ref`) put the frequency at equal peak on the reference's down to a tenth of",
+        "the start peak, where each joint's own `eps_ref` leaves it high. On the 6-bay mast",
+        "the same construction is too soft from the start: in the static solution many",
+        "lightly loaded joints float at the peak and the nested states release them",
+        "entirely, which the reference's motion does not show. Neither construction is",
+        "right on both masts; the prediction keeps the joints' own `eps_ref`.",
+        "",
+    ]
+    from jointnet._atomic import write_text
+
+    write_text(PAGE, "\n".join(lines))
+    print(f"wrote {PAGE}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
