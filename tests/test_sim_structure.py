@@ -271,7 +271,8 @@ def test_initial_state_is_the_pressed_contact_shape():
 def test_static_paths_agree():
     # The active-set iteration and the energy minimisation (its fallback when the
     # contact set cycles) solve the same piecewise-linear static problem.
-    from jointnet.sim.structure import _setup, _static, _static_energy
+    from jointnet.sim.setup import _setup
+    from jointnet.sim.static import _static, _static_energy
 
     st = _setup(truss_mast(bays=2), 1, 5e-3, 4, None, 1e-3)
     cb, jf = st.cb, st.jf

@@ -739,8 +739,9 @@ def simulate_exact(
     """
     from pathlib import Path
 
+    from jointnet.sim.history import history_from
     from jointnet.sim.joint_forces import CONTACT_FREQ_TOL
-    from jointnet.sim.structure import DEFAULT_FLOOR, _amplitude, _setup, history_from
+    from jointnet.sim.setup import DEFAULT_FLOOR, _amplitude, _setup
 
     if isinstance(model, str | Path):
         from jointnet.io import load
