@@ -40,7 +40,7 @@ _RESYNC = 128
 
 def one_gap_arrays(sys, p_tol: float, f_tol: float) -> dict:
     """The three states of a one-gap :class:`~jointnet.sim.exact.GapSystem` as arrays."""
-    from jointnet.sim.exact import _State
+    from jointnet.sim.gaps import _State
 
     n = sys.n
     nc = 2 * n

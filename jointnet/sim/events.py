@@ -1,0 +1,433 @@
+"""The event loop of the exact reference: :func:`integrate_exact` of a :class:`GapSystem`.
+
+From one event to the next, each contact state is propagated by its exact modal solution
+(:class:`jointnet.sim.gaps._State`); impacts, sticking and releases are located on it and
+applied (:func:`_impulse`); peaks, cycles, samples and contact intervals are recorded on
+the way. The equations, the event rules and the tolerances are in the notes of
+:mod:`jointnet.sim.exact`.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from jointnet.errors import InputError
+from jointnet.model import frozen_array
+from jointnet.sim._gap1 import _inside, _root
+from jointnet.sim.gaps import FORCE_TOL, POS_TOL, GapSystem, _State
+
+__all__ = ["ExactRun", "integrate_exact", "STICK_VELOCITY", "EXACT_STOP_REASONS"]
+
+#: Impacts slower than this fraction of ``omega_1 eps`` stick (the accumulation rule).
+STICK_VELOCITY = 1e-6
+#: Values of :attr:`ExactRun.stop_reason`.
+EXACT_STOP_REASONS = ("cycles", "t_end", "peak_floor", "max_events", "wall_time", "no_crossing")
+#: Grid points evaluated at once: the first block after an event, and the largest.
+_CHUNK_FIRST = 32
+_CHUNK = 256
+
+
+@dataclass(frozen=True)
+class ExactRun:
+    """What :func:`integrate_exact` returns (times in s, ``w`` in the reference's unit).
+
+    Attributes
+    ----------
+    t, w : ndarray
+        Samples of the reference coordinate (decimated to at most ``max_samples``).
+    peak_t, peak_w : ndarray, shape (n_cycles + 1,)
+        Largest maximum of each cycle (up-crossing of the centre to the next); entry 0
+        is the release.
+    intervals : tuple of ndarray
+        Per joint (``GapSystem.group`` value ``0..J-1``), ``(n_i, 2)`` contact intervals
+        (s); an impact that rebounds is an interval of zero length.
+    energy0, energy_end : float
+        ``T + V`` at the start and at the end (J).
+    impact_loss, damping_loss : float
+        Energy lost at impacts and to damping (J).
+    n_impacts, n_events : int
+    stop_reason : str
+        One of :data:`EXACT_STOP_REASONS`.
+    t_end : float
+        Time reached (s).
+    run_time_s : float
+    z_end, v_end : ndarray
+    """
+
+    t: np.ndarray
+    w: np.ndarray
+    peak_t: np.ndarray
+    peak_w: np.ndarray
+    intervals: tuple[np.ndarray, ...]
+    energy0: float
+    energy_end: float
+    impact_loss: float
+    damping_loss: float
+    n_impacts: int
+    n_events: int
+    stop_reason: str
+    t_end: float
+    run_time_s: float
+    z_end: np.ndarray = field(repr=False)
+    v_end: np.ndarray = field(repr=False)
+
+    @property
+    def n_cycles(self) -> int:
+        return int(self.peak_t.size - 1)
+
+    @property
+    def balance_error(self) -> float:
+        """``|E_0 - (T + V + D_impact + D_damping)| / E_0`` at the end (-)."""
+        tot = self.energy_end + self.impact_loss + self.damping_loss
+        return abs(self.energy0 - tot) / max(abs(self.energy0), 1e-300)
+
+
+def _impulse(
+    sys: GapSystem, v: np.ndarray, held: list[tuple[int, int]], k: int, e_k: float
+) -> tuple[np.ndarray, list[tuple[int, int]]]:
+    """Post-impact velocity and the gaps that stay held (:mod:`jointnet.sim.exact`: impact)."""
+    held = list(held)
+    g_v = sys.G @ v
+    while True:
+        idx = [kk for kk, _ in held] + [k]
+        GS = sys.G[idx]
+        W = GS @ sys.Minv @ GS.T
+        target = np.zeros(len(idx))
+        target[-1] = -e_k * g_v[k]
+        P = np.linalg.solve(W, target - GS @ v)
+        # a held gap at side s is pushed by a wall impulse with s P <= 0
+        bad = [i for i, (_kk, s) in enumerate(held) if s * P[i] > 0]
+        if not bad:
+            return v + sys.Minv @ (GS.T @ P), held
+        held = [h for i, h in enumerate(held) if i not in bad]
+
+
+def integrate_exact(
+    sys: GapSystem,
+    z0: np.ndarray,
+    v0: np.ndarray | None = None,
+    *,
+    w_centre: float = 0.0,
+    cycles: int | None = None,
+    t_end: float | None = None,
+    peak_floor: float | None = None,
+    max_events: int = 2_000_000,
+    wall_time: float | None = None,
+    samples_per_period: int = 32,
+    max_samples: int = 200_000,
+    period_hint: float | None = None,
+    v_stick: float | None = None,
+    progress=None,
+) -> ExactRun:
+    """Integrate a :class:`GapSystem` exactly from ``(z0, v0)`` (:mod:`jointnet.sim.exact`).
+
+    Parameters
+    ----------
+    sys : GapSystem
+    z0, v0 : ndarray, shape (n,)
+        Initial displacement and velocity; gaps at or beyond a wall are put on it, and
+        held there if the structure presses them on it.
+    w_centre : float
+        The reference coordinate's oscillation centre (cycles run from one up-crossing
+        of it to the next), m.
+    cycles, t_end, peak_floor : optional
+        Stop after this many cycles, at this time (s), or after the first cycle whose
+        peak about the centre is at or below ``peak_floor`` (m).
+    max_events : int
+        Stop after this many impacts and releases.
+    wall_time : float, optional
+        Stop after this many seconds of computing.
+    samples_per_period : int
+        Output samples per ``period_hint`` (0: none).
+    max_samples : int
+        Samples kept (thinned by 2 beyond).
+    period_hint : float, optional
+        Typical period (s), for the sampling and the ``no_crossing`` stop; default the
+        free state's slowest mode.
+    v_stick : float, optional
+        Impact speed below which a gap sticks (:mod:`jointnet.sim.exact` notes), gap units
+        per s; default :data:`STICK_VELOCITY` ``omega eps``.
+    progress : callable, optional
+        Called with the number of cycles completed after each cycle.
+
+    Returns
+    -------
+    ExactRun
+
+    Examples
+    --------
+    Two masses on springs, the second in a gap of +-1 mm with a plastic stop (``e = 0``),
+    started at the centre at 0.1 m/s: it reaches the wall, and the impact takes its
+    speed.
+
+    >>> s = GapSystem(np.eye(2), np.array([[2.0, -1.0], [-1.0, 1.0]]), np.zeros((2, 2)),
+    ...               np.zeros(2), np.array([[0.0, 1.0]]), [1e-3], [0.0], [0.0, 1.0], [0])
+    >>> run = integrate_exact(s, np.zeros(2), np.array([0.0, 0.1]), t_end=2.0,
+    ...                       samples_per_period=0)
+    >>> run.n_impacts >= 1, run.balance_error < 1e-12
+    (True, True)
+    """
+    t_start = time.perf_counter()
+    n = sys.n
+    z = np.array(z0, dtype=float).reshape(n)
+    v = np.zeros(n) if v0 is None else np.array(v0, dtype=float).reshape(n)
+    if cycles is None and t_end is None and peak_floor is None:
+        raise InputError("needs cycles, t_end or peak_floor", item="cycles")
+    kdiag = np.einsum("ij,jk,ik->i", sys.G, sys.K, sys.G)
+    f_tol = FORCE_TOL * np.maximum(np.abs(kdiag), 1e-300) * sys.eps
+    p_tol = POS_TOL * sys.eps
+    cache: dict[tuple, _State] = {}
+
+    def state_of(active) -> _State:
+        key = tuple(sorted(active))
+        st = cache.get(key)
+        if st is None:
+            st = _State(sys, key, p_tol, f_tol)
+            cache[key] = st
+        return st
+
+    def wall_force(active, z_, v_) -> np.ndarray:
+        """``s mu`` of each held gap in sorted order (> 0: the wall pulls)."""
+        st_ = state_of(active)
+        mu = st_.mu_rows @ (sys.C @ v_ + sys.K @ z_ - sys.f)
+        return np.array([s_ for _, s_ in st_.active]) * mu
+
+    free0 = state_of(())
+    lam_im = np.abs(free0.lam.imag)
+    slow = float(np.min(lam_im[lam_im > 0], initial=0.0))
+    period = period_hint if period_hint is not None else (2 * math.pi / slow if slow else 1.0)
+    omega = 2 * math.pi / period
+    vst = STICK_VELOCITY * omega * sys.eps if v_stick is None else np.full(sys.n_gaps, v_stick)
+
+    # initial contact set: gaps at or beyond a wall that the structure presses on it
+    g = sys.G @ z
+    active: list[tuple[int, int]] = [
+        (int(k), 1 if g[k] > 0 else -1) for k in np.flatnonzero(np.abs(g) >= sys.eps * (1 - 1e-9))
+    ]
+    for k, s_ in active:
+        gk = sys.G[k]
+        z = z + gk * ((s_ * sys.eps[k] - gk @ z) / (gk @ gk))
+    while active:
+        srt = sorted(active)
+        bad = np.flatnonzero(wall_force(srt, z, v) > 0)
+        if not bad.size:
+            break
+        active = [a_ for i, a_ in enumerate(srt) if i not in set(bad.tolist())]
+    if active:
+        GA = sys.G[[k for k, _ in sorted(active)]]
+        v = v - GA.T @ np.linalg.lstsq(GA @ GA.T, GA @ v, rcond=None)[0]
+
+    J = int(np.max(sys.group, initial=-1)) + 1
+    open_at = np.full(J, np.nan)
+    intervals: list[list[list[float]]] = [[] for _ in range(J)]
+    for k, _s in active:
+        open_at[sys.group[k]] = 0.0
+
+    E0 = sys.energy(z, v)
+    imp_loss = 0.0
+    damp_loss = 0.0
+    t = 0.0
+    sampling = samples_per_period > 0
+    dt_out = period / samples_per_period if sampling else math.inf
+    ts_out: list[float] = [0.0]
+    ws_out: list[float] = [float(sys.ref @ z)]
+    next_sample = dt_out
+    peak_t = [0.0]
+    peak_w = [float(sys.ref @ z)]
+    cur_max: tuple[float, float] | None = None
+    started = False
+    last_cross = 0.0
+    n_imp = n_ev = 0
+    reason = ""
+    x_last = float(sys.ref @ z) - w_centre
+    wd_last = float(sys.ref @ v)
+    h_cap = period / 16
+
+    while not reason:
+        st = state_of(active)
+        c = st.coefficients(z, v)
+        B = st.RV * c[None, :]
+        ones = np.ones(c.size, dtype=complex)
+        off = st.o_s
+        E_phase = sys.energy(z, v)
+        h = min(st.h, h_cap)
+        chunk = _CHUNK_FIRST
+        tau0 = 0.0
+        event = None
+        while True:
+            taus = tau0 + h * np.arange(1, chunk + 1)
+            chunk = min(2 * chunk, _CHUNK)
+            out = (B @ np.exp(np.outer(st.lam, taus))).real
+            out += off[:, None]
+            over = out[2:] > st.lim[:, None]
+            hit = over.any(axis=0)
+            upto = taus.size
+            if hit.any():
+                first = int(np.argmax(hit))
+                a_tau = float(taus[first - 1]) if first else tau0
+                b_tau = float(taus[first])
+                best = (math.inf, -1)
+                for r in np.flatnonzero(over[:, first]):
+                    row = 2 + r
+                    lo = a_tau
+                    o_r = off[row] - st.root_at[r]
+                    fa = float((B[row] @ np.exp(st.lam * lo)).real) + o_r
+                    if fa >= 0:
+                        # at the state's start on the wall (released, or just stuck):
+                        # the first point of (a, b) inside is the bracket's left end
+                        lo = _inside(B[row], ones, st.lam, o_r, lo, b_tau)
+                    tr = lo if math.isnan(lo) else _root(
+                        B[row], ones, st.lam, o_r, lo, b_tau, bool(st.kind[r] == 1)
+                    )
+                    if math.isnan(tr):
+                        tr = a_tau
+                    if tr < best[0]:
+                        best = (tr, int(r))
+                event = best
+                upto = first + 1
+            tg = taus[:upto]
+            wg = out[0, :upto]
+            wdg = out[1, :upto]
+            if event is not None:
+                e_t = np.exp(st.lam * event[0])
+                tg = np.append(tg[:-1], event[0])
+                wg = np.append(wg[:-1], float((B[0] @ e_t).real) + off[0])
+                wdg = np.append(wdg[:-1], float((B[1] @ e_t).real) + off[1])
+            # peaks (largest maximum per cycle) and up-crossings of the centre
+            wd_all = np.concatenate(([wd_last], wdg))
+            x_all = np.concatenate(([x_last], wg - w_centre))
+            falls = np.flatnonzero((wd_all[:-1] > 0) & (wd_all[1:] <= 0))
+            ups = np.flatnonzero((x_all[:-1] < 0) & (x_all[1:] >= 0))
+            if falls.size or ups.size:
+                tl = np.concatenate(([tau0], tg))
+                marks = sorted([(int(i), 0) for i in falls] + [(int(i), 1) for i in ups])
+                for i, kind in marks:
+                    if kind == 0:
+                        if not started:
+                            continue
+                        cand = max(x_all[i], x_all[i + 1]) + w_centre
+                        if cur_max is not None and cand < cur_max[1] - 1e-3 * abs(cand - w_centre):
+                            continue
+                        tp = _root(
+                            -B[1], ones, st.lam, -off[1], float(tl[i]), float(tl[i + 1]), False
+                        ) if wd_all[i + 1] < 0 else tl[i + 1]
+                        wp = float((B[0] @ np.exp(st.lam * tp)).real) + off[0]
+                        if cur_max is None or wp > cur_max[1]:
+                            cur_max = (t + tp, wp)
+                    else:
+                        if started and cur_max is not None:
+                            peak_t.append(cur_max[0])
+                            peak_w.append(cur_max[1])
+                            if len(peak_t) > 2:
+                                period = peak_t[-1] - peak_t[-2]
+                            if progress is not None:
+                                progress(len(peak_t) - 1)
+                            if cycles is not None and len(peak_t) - 1 >= cycles:
+                                reason = "cycles"
+                            if peak_floor is not None and cur_max[1] - w_centre <= peak_floor:
+                                reason = "peak_floor"
+                        started = True
+                        cur_max = None
+                        last_cross = t + float(tl[i + 1])
+            x_last, wd_last = float(x_all[-1]), float(wd_all[-1])
+            tau_end = float(tg[-1])
+            if sampling and next_sample <= t + tau_end:
+                tt = np.arange(next_sample, t + tau_end + 1e-15, dt_out)
+                if tt.size:
+                    ws = (B[0] @ np.exp(np.outer(st.lam, tt - t))).real + off[0]
+                    ts_out.extend(tt.tolist())
+                    ws_out.extend(ws.tolist())
+                    next_sample = float(tt[-1]) + dt_out
+                    if len(ts_out) > max_samples:
+                        ts_out, ws_out = ts_out[::2], ws_out[::2]
+                        dt_out *= 2
+                        next_sample = ts_out[-1] + dt_out
+            tau0 = tau_end
+            if not reason:
+                if t_end is not None and t + tau0 >= t_end:
+                    reason = "t_end"
+                elif t + tau0 - last_cross > 20.0 * period:
+                    reason = "no_crossing"
+                elif wall_time is not None and time.perf_counter() - t_start > wall_time:
+                    reason = "wall_time"
+            if reason or event is not None:
+                break
+        Zt = st.state(c, tau0)
+        z, v = Zt[:n], Zt[n:]
+        t += tau0
+        damp_loss += E_phase - sys.energy(z, v)
+        if reason:
+            break
+        assert event is not None  # no reason: the search stopped on an event
+        r_ev = event[1]
+        k = int(st.gap[r_ev])
+        n_ev += 1
+        grp = int(sys.group[k])
+        before = {int(sys.group[kk]) for kk, _ in active}
+        if st.kind[r_ev] == 0:  # impact
+            s_ = 1 if sys.G[k] @ z > 0 else -1
+            gk = sys.G[k]
+            z = z + gk * ((s_ * sys.eps[k] - gk @ z) / (gk @ gk))
+            T0 = 0.5 * v @ sys.M @ v
+            e_k = float(sys.restitution[k])
+            vk = float(gk @ v)
+            if abs(vk) < vst[k] or s_ * vk <= 0.0:
+                # too slow to rebound (the accumulation rule), or not approaching the wall
+                # at all (a wall reached within rounding): the gap stops on it
+                e_k = 0.0
+            v, held = _impulse(sys, v, sorted(active), k, e_k)
+            imp_loss += T0 - 0.5 * v @ sys.M @ v
+            n_imp += 1
+            active = list(held)
+            if e_k == 0.0:
+                # the stopped gap's velocity exactly 0 (the impulse leaves rounding)
+                mg = sys.Minv @ gk
+                v = v - mg * (float(gk @ v) / float(gk @ mg))
+                trial = sorted([*active, (k, s_)])
+                if wall_force(trial, z, v)[trial.index((k, s_))] <= f_tol[k]:
+                    active = trial
+            if e_k > 0.0 or (k, s_) not in active:
+                if grp not in {int(sys.group[kk]) for kk, _ in active}:
+                    intervals[grp].append([t, t])
+        else:  # release
+            active = [a_ for a_ in active if a_[0] != k]
+        after = {int(sys.group[kk]) for kk, _ in active}
+        for gi in after - before:
+            open_at[gi] = t
+        for gi in before - after:
+            intervals[gi].append([float(open_at[gi]), t])
+            open_at[gi] = np.nan
+        wd_new = float(sys.ref @ v)
+        if wd_last > 0 >= wd_new and started:
+            # the reference's rate reverses at the event itself: a maximum there
+            w_ev = float(sys.ref @ z)
+            if cur_max is None or w_ev > cur_max[1]:
+                cur_max = (t, w_ev)
+        wd_last = wd_new
+        if n_ev >= max_events:
+            reason = "max_events"
+    for gi in range(J):
+        if not np.isnan(open_at[gi]):
+            intervals[gi].append([float(open_at[gi]), t])
+    return ExactRun(
+        t=frozen_array(ts_out),
+        w=frozen_array(ws_out),
+        peak_t=frozen_array(peak_t),
+        peak_w=frozen_array(peak_w),
+        intervals=tuple(frozen_array(np.array(iv, float).reshape(-1, 2)) for iv in intervals),
+        energy0=E0,
+        energy_end=sys.energy(z, v),
+        impact_loss=float(imp_loss),
+        damping_loss=float(damp_loss),
+        n_impacts=n_imp,
+        n_events=n_ev,
+        stop_reason=reason,
+        t_end=t,
+        run_time_s=time.perf_counter() - t_start,
+        z_end=frozen_array(z),
+        v_end=frozen_array(v),
+    )
