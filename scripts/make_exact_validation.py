@@ -41,7 +41,7 @@ def exact_reference(model, amplitude: float, floor: float, max_cycles: int = 500
     from jointnet.sim._gap1 import one_gap_arrays, run_one_gap
     from jointnet.sim.exact import FORCE_TOL, POS_TOL, STICK_VELOCITY, gap_system
     from jointnet.sim.joint_forces import CONTACT_FREQ_TOL
-    from jointnet.sim.structure import _setup
+    from jointnet.sim.setup import _setup
 
     t0 = time.perf_counter()
     st = _setup(model, 1, amplitude, None, None, CONTACT_FREQ_TOL, constricted="rigid")
