@@ -172,123 +172,163 @@ def integrate_exact(
     (True, True)
     """
     t_start = time.perf_counter()
-    n = sys.n
-    z = np.array(z0, dtype=float).reshape(n)
-    v = np.zeros(n) if v0 is None else np.array(v0, dtype=float).reshape(n)
     if cycles is None and t_end is None and peak_floor is None:
         raise InputError("needs cycles, t_end or peak_floor", item="cycles")
-    kdiag = np.einsum("ij,jk,ik->i", sys.G, sys.K, sys.G)
-    f_tol = FORCE_TOL * np.maximum(np.abs(kdiag), 1e-300) * sys.eps
-    p_tol = POS_TOL * sys.eps
-    cache: dict[tuple, _State] = {}
+    loop = _ExactLoop(
+        sys, z0, v0, w_centre, period_hint, v_stick, samples_per_period, max_samples
+    )
+    loop.stops(cycles, t_end, peak_floor, max_events, wall_time, t_start, progress)
+    return loop.run(t_start)
 
-    def state_of(active) -> _State:
+
+class _ExactLoop:
+    """The state of one :func:`integrate_exact` run, and its stages.
+
+    :meth:`run` goes from event to event: :meth:`_phase` propagates one contact state
+    (:meth:`_first_event` on its grid, :meth:`_peaks` and :meth:`_samples` on the way)
+    and :meth:`_apply_event` applies the event that ends it.
+    """
+
+    def __init__(
+        self, sys: GapSystem, z0, v0, w_centre: float, period_hint: float | None,
+        v_stick: float | None, samples_per_period: int, max_samples: int,
+    ) -> None:
+        self.sys = sys
+        n = sys.n
+        self.z = np.array(z0, dtype=float).reshape(n)
+        self.v = np.zeros(n) if v0 is None else np.array(v0, dtype=float).reshape(n)
+        kdiag = np.einsum("ij,jk,ik->i", sys.G, sys.K, sys.G)
+        self.f_tol = FORCE_TOL * np.maximum(np.abs(kdiag), 1e-300) * sys.eps
+        self.p_tol = POS_TOL * sys.eps
+        self.cache: dict[tuple, _State] = {}
+        free0 = self.state_of(())
+        lam_im = np.abs(free0.lam.imag)
+        slow = float(np.min(lam_im[lam_im > 0], initial=0.0))
+        period = period_hint if period_hint is not None else (2 * math.pi / slow if slow else 1.0)
+        omega = 2 * math.pi / period
+        self.vst = (
+            STICK_VELOCITY * omega * sys.eps if v_stick is None else np.full(sys.n_gaps, v_stick)
+        )
+        self.period = period
+        self.h_cap = period / 16
+        self.w_centre = w_centre
+        self._initial_contacts()
+        z, v = self.z, self.v
+        self.E0 = sys.energy(z, v)
+        self.imp_loss = 0.0
+        self.damp_loss = 0.0
+        self.t = 0.0
+        self.sampling = samples_per_period > 0
+        self.dt_out = period / samples_per_period if self.sampling else math.inf
+        self.max_samples = max_samples
+        self.ts_out: list[float] = [0.0]
+        self.ws_out: list[float] = [float(sys.ref @ z)]
+        self.next_sample = self.dt_out
+        self.peak_t = [0.0]
+        self.peak_w = [float(sys.ref @ z)]
+        self.cur_max: tuple[float, float] | None = None
+        self.started = False
+        self.last_cross = 0.0
+        self.n_imp = self.n_ev = 0
+        self.reason = ""
+        self.x_last = float(sys.ref @ z) - w_centre
+        self.wd_last = float(sys.ref @ v)
+
+    def stops(self, cycles, t_end, peak_floor, max_events, wall_time, t_start, progress) -> None:
+        """The stop rules (as :func:`integrate_exact`'s arguments) and the progress call."""
+        self.cycles, self.t_end, self.peak_floor = cycles, t_end, peak_floor
+        self.max_events, self.wall_time, self.t_start = max_events, wall_time, t_start
+        self.progress = progress
+
+    def state_of(self, active) -> _State:
         key = tuple(sorted(active))
-        st = cache.get(key)
+        st = self.cache.get(key)
         if st is None:
-            st = _State(sys, key, p_tol, f_tol)
-            cache[key] = st
+            st = _State(self.sys, key, self.p_tol, self.f_tol)
+            self.cache[key] = st
         return st
 
-    def wall_force(active, z_, v_) -> np.ndarray:
+    def wall_force(self, active, z_, v_) -> np.ndarray:
         """``s mu`` of each held gap in sorted order (> 0: the wall pulls)."""
-        st_ = state_of(active)
+        sys = self.sys
+        st_ = self.state_of(active)
         mu = st_.mu_rows @ (sys.C @ v_ + sys.K @ z_ - sys.f)
         return np.array([s_ for _, s_ in st_.active]) * mu
 
-    free0 = state_of(())
-    lam_im = np.abs(free0.lam.imag)
-    slow = float(np.min(lam_im[lam_im > 0], initial=0.0))
-    period = period_hint if period_hint is not None else (2 * math.pi / slow if slow else 1.0)
-    omega = 2 * math.pi / period
-    vst = STICK_VELOCITY * omega * sys.eps if v_stick is None else np.full(sys.n_gaps, v_stick)
+    def _initial_contacts(self) -> None:
+        """Gaps at or beyond a wall put on it, and held if the structure presses them on it."""
+        sys, z, v = self.sys, self.z, self.v
+        g = sys.G @ z
+        active: list[tuple[int, int]] = [
+            (int(k), 1 if g[k] > 0 else -1)
+            for k in np.flatnonzero(np.abs(g) >= sys.eps * (1 - 1e-9))
+        ]
+        for k, s_ in active:
+            gk = sys.G[k]
+            z = z + gk * ((s_ * sys.eps[k] - gk @ z) / (gk @ gk))
+        while active:
+            srt = sorted(active)
+            bad = np.flatnonzero(self.wall_force(srt, z, v) > 0)
+            if not bad.size:
+                break
+            active = [a_ for i, a_ in enumerate(srt) if i not in set(bad.tolist())]
+        if active:
+            GA = sys.G[[k for k, _ in sorted(active)]]
+            v = v - GA.T @ np.linalg.lstsq(GA @ GA.T, GA @ v, rcond=None)[0]
+        J = int(np.max(sys.group, initial=-1)) + 1
+        self.open_at = np.full(J, np.nan)
+        self.intervals: list[list[list[float]]] = [[] for _ in range(J)]
+        for k, _s in active:
+            self.open_at[sys.group[k]] = 0.0
+        self.z, self.v, self.active = z, v, active
 
-    # initial contact set: gaps at or beyond a wall that the structure presses on it
-    g = sys.G @ z
-    active: list[tuple[int, int]] = [
-        (int(k), 1 if g[k] > 0 else -1) for k in np.flatnonzero(np.abs(g) >= sys.eps * (1 - 1e-9))
-    ]
-    for k, s_ in active:
-        gk = sys.G[k]
-        z = z + gk * ((s_ * sys.eps[k] - gk @ z) / (gk @ gk))
-    while active:
-        srt = sorted(active)
-        bad = np.flatnonzero(wall_force(srt, z, v) > 0)
-        if not bad.size:
-            break
-        active = [a_ for i, a_ in enumerate(srt) if i not in set(bad.tolist())]
-    if active:
-        GA = sys.G[[k for k, _ in sorted(active)]]
-        v = v - GA.T @ np.linalg.lstsq(GA @ GA.T, GA @ v, rcond=None)[0]
+    def run(self, t_start: float) -> ExactRun:
+        """Event to event until a stop; the :class:`ExactRun`."""
+        while not self.reason:
+            self._phase()
+        sys, z, v, t = self.sys, self.z, self.v, self.t
+        intervals, open_at = self.intervals, self.open_at
+        for gi in range(open_at.size):
+            if not np.isnan(open_at[gi]):
+                intervals[gi].append([float(open_at[gi]), t])
+        return ExactRun(
+            t=frozen_array(self.ts_out),
+            w=frozen_array(self.ws_out),
+            peak_t=frozen_array(self.peak_t),
+            peak_w=frozen_array(self.peak_w),
+            intervals=tuple(frozen_array(np.array(iv, float).reshape(-1, 2)) for iv in intervals),
+            energy0=self.E0,
+            energy_end=sys.energy(z, v),
+            impact_loss=float(self.imp_loss),
+            damping_loss=float(self.damp_loss),
+            n_impacts=self.n_imp,
+            n_events=self.n_ev,
+            stop_reason=self.reason,
+            t_end=t,
+            run_time_s=time.perf_counter() - t_start,
+            z_end=frozen_array(z),
+            v_end=frozen_array(v),
+        )
 
-    J = int(np.max(sys.group, initial=-1)) + 1
-    open_at = np.full(J, np.nan)
-    intervals: list[list[list[float]]] = [[] for _ in range(J)]
-    for k, _s in active:
-        open_at[sys.group[k]] = 0.0
-
-    E0 = sys.energy(z, v)
-    imp_loss = 0.0
-    damp_loss = 0.0
-    t = 0.0
-    sampling = samples_per_period > 0
-    dt_out = period / samples_per_period if sampling else math.inf
-    ts_out: list[float] = [0.0]
-    ws_out: list[float] = [float(sys.ref @ z)]
-    next_sample = dt_out
-    peak_t = [0.0]
-    peak_w = [float(sys.ref @ z)]
-    cur_max: tuple[float, float] | None = None
-    started = False
-    last_cross = 0.0
-    n_imp = n_ev = 0
-    reason = ""
-    x_last = float(sys.ref @ z) - w_centre
-    wd_last = float(sys.ref @ v)
-    h_cap = period / 16
-
-    while not reason:
-        st = state_of(active)
-        c = st.coefficients(z, v)
+    def _phase(self) -> None:
+        """One contact state, from the current state to its first event or a stop."""
+        sys, n = self.sys, self.sys.n
+        st = self.state_of(self.active)
+        c = st.coefficients(self.z, self.v)
         B = st.RV * c[None, :]
         ones = np.ones(c.size, dtype=complex)
         off = st.o_s
-        E_phase = sys.energy(z, v)
-        h = min(st.h, h_cap)
+        E_phase = sys.energy(self.z, self.v)
+        h = min(st.h, self.h_cap)
         chunk = _CHUNK_FIRST
         tau0 = 0.0
-        event = None
+        t = self.t
         while True:
             taus = tau0 + h * np.arange(1, chunk + 1)
             chunk = min(2 * chunk, _CHUNK)
             out = (B @ np.exp(np.outer(st.lam, taus))).real
             out += off[:, None]
-            over = out[2:] > st.lim[:, None]
-            hit = over.any(axis=0)
-            upto = taus.size
-            if hit.any():
-                first = int(np.argmax(hit))
-                a_tau = float(taus[first - 1]) if first else tau0
-                b_tau = float(taus[first])
-                best = (math.inf, -1)
-                for r in np.flatnonzero(over[:, first]):
-                    row = 2 + r
-                    lo = a_tau
-                    o_r = off[row] - st.root_at[r]
-                    fa = float((B[row] @ np.exp(st.lam * lo)).real) + o_r
-                    if fa >= 0:
-                        # at the state's start on the wall (released, or just stuck):
-                        # the first point of (a, b) inside is the bracket's left end
-                        lo = _inside(B[row], ones, st.lam, o_r, lo, b_tau)
-                    tr = lo if math.isnan(lo) else _root(
-                        B[row], ones, st.lam, o_r, lo, b_tau, bool(st.kind[r] == 1)
-                    )
-                    if math.isnan(tr):
-                        tr = a_tau
-                    if tr < best[0]:
-                        best = (tr, int(r))
-                event = best
-                upto = first + 1
+            event, upto = self._first_event(st, B, ones, off, out, taus, tau0)
             tg = taus[:upto]
             wg = out[0, :upto]
             wdg = out[1, :upto]
@@ -297,75 +337,129 @@ def integrate_exact(
                 tg = np.append(tg[:-1], event[0])
                 wg = np.append(wg[:-1], float((B[0] @ e_t).real) + off[0])
                 wdg = np.append(wdg[:-1], float((B[1] @ e_t).real) + off[1])
-            # peaks (largest maximum per cycle) and up-crossings of the centre
-            wd_all = np.concatenate(([wd_last], wdg))
-            x_all = np.concatenate(([x_last], wg - w_centre))
-            falls = np.flatnonzero((wd_all[:-1] > 0) & (wd_all[1:] <= 0))
-            ups = np.flatnonzero((x_all[:-1] < 0) & (x_all[1:] >= 0))
-            if falls.size or ups.size:
-                tl = np.concatenate(([tau0], tg))
-                marks = sorted([(int(i), 0) for i in falls] + [(int(i), 1) for i in ups])
-                for i, kind in marks:
-                    if kind == 0:
-                        if not started:
-                            continue
-                        cand = max(x_all[i], x_all[i + 1]) + w_centre
-                        if cur_max is not None and cand < cur_max[1] - 1e-3 * abs(cand - w_centre):
-                            continue
-                        tp = _root(
-                            -B[1], ones, st.lam, -off[1], float(tl[i]), float(tl[i + 1]), False
-                        ) if wd_all[i + 1] < 0 else tl[i + 1]
-                        wp = float((B[0] @ np.exp(st.lam * tp)).real) + off[0]
-                        if cur_max is None or wp > cur_max[1]:
-                            cur_max = (t + tp, wp)
-                    else:
-                        if started and cur_max is not None:
-                            peak_t.append(cur_max[0])
-                            peak_w.append(cur_max[1])
-                            if len(peak_t) > 2:
-                                period = peak_t[-1] - peak_t[-2]
-                            if progress is not None:
-                                progress(len(peak_t) - 1)
-                            if cycles is not None and len(peak_t) - 1 >= cycles:
-                                reason = "cycles"
-                            if peak_floor is not None and cur_max[1] - w_centre <= peak_floor:
-                                reason = "peak_floor"
-                        started = True
-                        cur_max = None
-                        last_cross = t + float(tl[i + 1])
-            x_last, wd_last = float(x_all[-1]), float(wd_all[-1])
+            self._peaks(st, B, ones, off, tg, wg, wdg, tau0)
             tau_end = float(tg[-1])
-            if sampling and next_sample <= t + tau_end:
-                tt = np.arange(next_sample, t + tau_end + 1e-15, dt_out)
-                if tt.size:
-                    ws = (B[0] @ np.exp(np.outer(st.lam, tt - t))).real + off[0]
-                    ts_out.extend(tt.tolist())
-                    ws_out.extend(ws.tolist())
-                    next_sample = float(tt[-1]) + dt_out
-                    if len(ts_out) > max_samples:
-                        ts_out, ws_out = ts_out[::2], ws_out[::2]
-                        dt_out *= 2
-                        next_sample = ts_out[-1] + dt_out
+            self._samples(st, B, off, tau_end)
             tau0 = tau_end
-            if not reason:
-                if t_end is not None and t + tau0 >= t_end:
-                    reason = "t_end"
-                elif t + tau0 - last_cross > 20.0 * period:
-                    reason = "no_crossing"
-                elif wall_time is not None and time.perf_counter() - t_start > wall_time:
-                    reason = "wall_time"
-            if reason or event is not None:
+            if not self.reason:
+                if self.t_end is not None and t + tau0 >= self.t_end:
+                    self.reason = "t_end"
+                elif t + tau0 - self.last_cross > 20.0 * self.period:
+                    self.reason = "no_crossing"
+                elif (
+                    self.wall_time is not None
+                    and time.perf_counter() - self.t_start > self.wall_time
+                ):
+                    self.reason = "wall_time"
+            if self.reason or event is not None:
                 break
         Zt = st.state(c, tau0)
-        z, v = Zt[:n], Zt[n:]
-        t += tau0
-        damp_loss += E_phase - sys.energy(z, v)
-        if reason:
-            break
+        self.z, self.v = Zt[:n], Zt[n:]
+        self.t = t + tau0
+        self.damp_loss += E_phase - sys.energy(self.z, self.v)
+        if self.reason:
+            return
         assert event is not None  # no reason: the search stopped on an event
-        r_ev = event[1]
+        self._apply_event(st, event[1])
+        if self.n_ev >= self.max_events:
+            self.reason = "max_events"
+
+    @staticmethod
+    def _first_event(st: _State, B, ones, off, out, taus, tau0) -> tuple[tuple | None, int]:
+        """The first event on a grid block ``(tau, row)`` or None, and the points up to it."""
+        over = out[2:] > st.lim[:, None]
+        hit = over.any(axis=0)
+        if not hit.any():
+            return None, taus.size
+        first = int(np.argmax(hit))
+        a_tau = float(taus[first - 1]) if first else tau0
+        b_tau = float(taus[first])
+        best = (math.inf, -1)
+        for r in np.flatnonzero(over[:, first]):
+            row = 2 + r
+            lo = a_tau
+            o_r = off[row] - st.root_at[r]
+            fa = float((B[row] @ np.exp(st.lam * lo)).real) + o_r
+            if fa >= 0:
+                # at the state's start on the wall (released, or just stuck):
+                # the first point of (a, b) inside is the bracket's left end
+                lo = _inside(B[row], ones, st.lam, o_r, lo, b_tau)
+            tr = lo if math.isnan(lo) else _root(
+                B[row], ones, st.lam, o_r, lo, b_tau, bool(st.kind[r] == 1)
+            )
+            if math.isnan(tr):
+                tr = a_tau
+            if tr < best[0]:
+                best = (tr, int(r))
+        return best, first + 1
+
+    def _peaks(self, st: _State, B, ones, off, tg, wg, wdg, tau0: float) -> None:
+        """Peaks (largest maximum per cycle) and up-crossings of the centre on the points."""
+        w_centre, t = self.w_centre, self.t
+        wd_all = np.concatenate(([self.wd_last], wdg))
+        x_all = np.concatenate(([self.x_last], wg - w_centre))
+        falls = np.flatnonzero((wd_all[:-1] > 0) & (wd_all[1:] <= 0))
+        ups = np.flatnonzero((x_all[:-1] < 0) & (x_all[1:] >= 0))
+        if falls.size or ups.size:
+            tl = np.concatenate(([tau0], tg))
+            marks = sorted([(int(i), 0) for i in falls] + [(int(i), 1) for i in ups])
+            for i, kind in marks:
+                if kind == 0:
+                    if not self.started:
+                        continue
+                    cur_max = self.cur_max
+                    cand = max(x_all[i], x_all[i + 1]) + w_centre
+                    if cur_max is not None and cand < cur_max[1] - 1e-3 * abs(cand - w_centre):
+                        continue
+                    tp = _root(
+                        -B[1], ones, st.lam, -off[1], float(tl[i]), float(tl[i + 1]), False
+                    ) if wd_all[i + 1] < 0 else tl[i + 1]
+                    wp = float((B[0] @ np.exp(st.lam * tp)).real) + off[0]
+                    if cur_max is None or wp > cur_max[1]:
+                        self.cur_max = (t + tp, wp)
+                else:
+                    self._up_crossing(t + float(tl[i + 1]))
+        self.x_last, self.wd_last = float(x_all[-1]), float(wd_all[-1])
+
+    def _up_crossing(self, t_cross: float) -> None:
+        """A cycle boundary at ``t_cross`` (s): the cycle's peak recorded, the stops checked."""
+        cur_max, peak_t = self.cur_max, self.peak_t
+        if self.started and cur_max is not None:
+            peak_t.append(cur_max[0])
+            self.peak_w.append(cur_max[1])
+            if len(peak_t) > 2:
+                self.period = peak_t[-1] - peak_t[-2]
+            if self.progress is not None:
+                self.progress(len(peak_t) - 1)
+            if self.cycles is not None and len(peak_t) - 1 >= self.cycles:
+                self.reason = "cycles"
+            if self.peak_floor is not None and cur_max[1] - self.w_centre <= self.peak_floor:
+                self.reason = "peak_floor"
+        self.started = True
+        self.cur_max = None
+        self.last_cross = t_cross
+
+    def _samples(self, st: _State, B, off, tau_end: float) -> None:
+        """Uniform samples of the reference up to ``t + tau_end``, thinned beyond the bound."""
+        t = self.t
+        if self.sampling and self.next_sample <= t + tau_end:
+            tt = np.arange(self.next_sample, t + tau_end + 1e-15, self.dt_out)
+            if tt.size:
+                ws = (B[0] @ np.exp(np.outer(st.lam, tt - t))).real + off[0]
+                self.ts_out.extend(tt.tolist())
+                self.ws_out.extend(ws.tolist())
+                self.next_sample = float(tt[-1]) + self.dt_out
+                if len(self.ts_out) > self.max_samples:
+                    self.ts_out, self.ws_out = self.ts_out[::2], self.ws_out[::2]
+                    self.dt_out *= 2
+                    self.next_sample = self.ts_out[-1] + self.dt_out
+
+    def _apply_event(self, st: _State, r_ev: int) -> None:
+        """The impact (with sticking) or release of event row ``r_ev``, at the current state."""
+        sys, z, v, t, active = self.sys, self.z, self.v, self.t, self.active
+        intervals, open_at = self.intervals, self.open_at
         k = int(st.gap[r_ev])
-        n_ev += 1
+        self.n_ev += 1
         grp = int(sys.group[k])
         before = {int(sys.group[kk]) for kk, _ in active}
         if st.kind[r_ev] == 0:  # impact
@@ -375,20 +469,20 @@ def integrate_exact(
             T0 = 0.5 * v @ sys.M @ v
             e_k = float(sys.restitution[k])
             vk = float(gk @ v)
-            if abs(vk) < vst[k] or s_ * vk <= 0.0:
+            if abs(vk) < self.vst[k] or s_ * vk <= 0.0:
                 # too slow to rebound (the accumulation rule), or not approaching the wall
                 # at all (a wall reached within rounding): the gap stops on it
                 e_k = 0.0
             v, held = _impulse(sys, v, sorted(active), k, e_k)
-            imp_loss += T0 - 0.5 * v @ sys.M @ v
-            n_imp += 1
+            self.imp_loss += T0 - 0.5 * v @ sys.M @ v
+            self.n_imp += 1
             active = list(held)
             if e_k == 0.0:
                 # the stopped gap's velocity exactly 0 (the impulse leaves rounding)
                 mg = sys.Minv @ gk
                 v = v - mg * (float(gk @ v) / float(gk @ mg))
                 trial = sorted([*active, (k, s_)])
-                if wall_force(trial, z, v)[trial.index((k, s_))] <= f_tol[k]:
+                if self.wall_force(trial, z, v)[trial.index((k, s_))] <= self.f_tol[k]:
                     active = trial
             if e_k > 0.0 or (k, s_) not in active:
                 if grp not in {int(sys.group[kk]) for kk, _ in active}:
@@ -402,32 +496,10 @@ def integrate_exact(
             intervals[gi].append([float(open_at[gi]), t])
             open_at[gi] = np.nan
         wd_new = float(sys.ref @ v)
-        if wd_last > 0 >= wd_new and started:
+        if self.wd_last > 0 >= wd_new and self.started:
             # the reference's rate reverses at the event itself: a maximum there
             w_ev = float(sys.ref @ z)
-            if cur_max is None or w_ev > cur_max[1]:
-                cur_max = (t, w_ev)
-        wd_last = wd_new
-        if n_ev >= max_events:
-            reason = "max_events"
-    for gi in range(J):
-        if not np.isnan(open_at[gi]):
-            intervals[gi].append([float(open_at[gi]), t])
-    return ExactRun(
-        t=frozen_array(ts_out),
-        w=frozen_array(ws_out),
-        peak_t=frozen_array(peak_t),
-        peak_w=frozen_array(peak_w),
-        intervals=tuple(frozen_array(np.array(iv, float).reshape(-1, 2)) for iv in intervals),
-        energy0=E0,
-        energy_end=sys.energy(z, v),
-        impact_loss=float(imp_loss),
-        damping_loss=float(damp_loss),
-        n_impacts=n_imp,
-        n_events=n_ev,
-        stop_reason=reason,
-        t_end=t,
-        run_time_s=time.perf_counter() - t_start,
-        z_end=frozen_array(z),
-        v_end=frozen_array(v),
-    )
+            if self.cur_max is None or w_ev > self.cur_max[1]:
+                self.cur_max = (t, w_ev)
+        self.wd_last = wd_new
+        self.z, self.v, self.active = z, v, active

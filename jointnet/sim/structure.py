@@ -240,6 +240,7 @@ class _Run:
         self.solver, self.st, self.rec, self.bar = solver, st, rec, bar
         self.n_cyc, self.floor, self.wall_time = n_cyc, floor, wall_time
         self.ref = np.asarray(st.cb.ref)
+        self.jf, self.nz, self.nr, self.w_centre = st.jf, st.cb.nz, st.cb.n_r, st.w_centre
         self.damped = bool(np.any(st.C))
         self.f_c_hz = st.omega_contact / (2 * math.pi)
         self.n_steps = 0
@@ -281,7 +282,7 @@ class _Run:
         if solver.status == "failed":
             raise InputError(f"the integration failed: {solver.message}", item="model")
         t_new = solver.t
-        self.st.jf.commit(solver.y[: self.st.cb.n_r])
+        self.jf.commit(solver.y[: self.nr])
         x_new, v_new, d_new = self._record()
         finished_cycle = False
         if self.x_old < 0.0 <= x_new:
@@ -308,12 +309,11 @@ class _Run:
         Returns the reference DOF about the centre (m), its rate (m/s) and the
         penetrations at the step's end.
         """
-        solver, rec, ref, jf = self.solver, self.rec, self.ref, self.st.jf
-        nz, nr = self.st.cb.nz, self.st.cb.n_r
+        solver, rec, ref, jf, nz, nr = self.solver, self.rec, self.ref, self.jf, self.nz, self.nr
         t_old_s, t_new, y = solver.t_old, solver.t, solver.y
         w_new = float(ref @ y[:nz])
         v_new = float(ref @ y[nz:])
-        x_new = w_new - self.st.w_centre
+        x_new = w_new - self.w_centre
         dense = None
         if rec.next_sample <= t_new:
             dense = solver.dense_output()
@@ -355,12 +355,12 @@ class _Run:
         rec.contact_since_cycle = False
         if n_done >= self.n_cyc:
             return self._stop("cycles")
-        if rec.peak_w[-1] - self.st.w_centre < float(self.floor):
+        if rec.peak_w[-1] - self.w_centre < float(self.floor):
             return self._stop("peak_floor")
         if (
             self.no_contact_cycles >= _NO_LOSS_CYCLES
             and not self.damped
-            and not self.st.jf.has_friction
+            and not self.jf.has_friction
         ):
             return self._stop("no_loss")
         return False
