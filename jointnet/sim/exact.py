@@ -65,6 +65,7 @@ from __future__ import annotations
 import math
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -86,7 +87,7 @@ from jointnet.sim.gaps import (
 )
 from jointnet.sim.history import TimeHistory, history_from
 from jointnet.sim.joint_forces import CONTACT_FREQ_TOL
-from jointnet.sim.setup import _peak_floor, _progress_bar, _run_args, _setup
+from jointnet.sim.setup import _peak_floor, _progress_bar, _run_args, _Setup, _setup
 
 __all__ = [
     "GapSystem",
@@ -174,11 +175,23 @@ def simulate_exact(
     finally:
         if bar is not None:
             bar.close()
+    settings = _settings(st, run, amp, setup_s)
+    reason = run.stop_reason
     in_contact = np.array(
         [iv.size > 0 and abs(iv[-1, 1] - run.t_end) <= 1e-12 * max(1.0, run.t_end)
          for iv in run.intervals], dtype=bool,
     )  # fmt: skip
-    settings = {
+    return history_from(
+        mode, run.t, run.w, run.peak_t, run.peak_w, st.w_centre, st.joint_names,
+        list(run.intervals), in_contact, st.omega_contact / (2 * math.pi), settings,
+        run.run_time_s, run.n_events, reason == "wall_time", reason,
+    )  # fmt: skip
+
+
+def _settings(st: _Setup, run: ExactRun, amp: float, setup_s: float) -> dict[str, Any]:
+    """What :func:`simulate_exact` used and the run's energy balance (J) and counts."""
+    cb = st.cb
+    return {
         "method": "exact",
         "n_modes": cb.n_modes,
         "n_joint_dofs": cb.n_r,
@@ -203,9 +216,3 @@ def simulate_exact(
         "contact_freq_error": 0.0,
         "friction_not_modelled": list(st.friction_missing),
     }
-    reason = run.stop_reason
-    return history_from(
-        mode, run.t, run.w, run.peak_t, run.peak_w, st.w_centre, st.joint_names,
-        list(run.intervals), in_contact, st.omega_contact / (2 * math.pi), settings,
-        run.run_time_s, run.n_events, reason == "wall_time", reason,
-    )  # fmt: skip
