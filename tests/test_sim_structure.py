@@ -396,3 +396,18 @@ def test_motion_settled_off_the_centre_stops_as_no_crossing(tmp_path) -> None:
     period = max(float(np.diff(h.t[up[-2:] + 1])[0]), 1.0 / h.f_contact_hz)
     tol = (2 * S._STALL_PERIODS + 1) / (32 * h.f_contact_hz)
     np.testing.assert_allclose(span, S._STALL_PERIODS * period, atol=tol)
+
+
+def test_public_names_stay_where_users_import_them():
+    # sim.structure and sim.exact were split along their stages; what users import from
+    # them is the stage modules' own object, not a copy
+    from jointnet.sim import events, exact, gaps, history, setup, structure
+
+    assert structure.TimeHistory is history.TimeHistory
+    assert structure.history_from is history.history_from
+    assert structure.initial_state is setup.initial_state
+    assert structure.DEFAULT_FLOOR == setup.DEFAULT_FLOOR
+    assert exact.GapSystem is gaps.GapSystem and exact.gap_system is gaps.gap_system
+    assert exact.integrate_exact is events.integrate_exact and exact.ExactRun is events.ExactRun
+    for mod in (structure, exact):
+        assert all(hasattr(mod, name) for name in mod.__all__), mod.__name__
