@@ -317,6 +317,29 @@ def test_lockstep_with_measured_tables_matches_step_decay(mast2_measured):
     assert np.all(np.isfinite(res.samples["t50_s"]))
 
 
+def test_segments_equal_the_blended_tables(mast2_measured):
+    # the lockstep's per-sample segments (restitution weights fixed per sample) against the
+    # grid tables evaluated one by one and blended with the same weights
+    from jointnet.sweeps.base import _restitution_tables
+    from jointnet.sweeps.stepper import _Segments
+
+    _, base = mast2_measured
+    rng = np.random.default_rng(3)
+    n = 7
+    e = {j: rng.uniform(0.1, 0.5, n) for j in range(base.inp.n_joints)
+         if base.inp.joints[j].impact_drop is not None}  # fmt: skip
+    sets, wts = _restitution_tables(base, e, n)
+    seg = _Segments.of(sets, wts)
+    hi = 4.0 * float(np.max(sets[0].eps_ref * sets[0].rho[:, -1]))
+    for w in (rng.uniform(0.0, hi, n), np.full(n, 1e-9), np.full(n, 10.0 * hi)):
+        k = seg.start(w)
+        d0, b, w0, _ = seg.pick(k, np.arange(n)[:, None], np.arange(k.shape[1])[None, :])
+        got = d0 + b * (w[:, None] - w0)
+        want = sum(wts[:, :, g] * tb(w) for g, tb in enumerate(sets))
+        # the same linear interpolation in another form: rounding only
+        np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-20)
+
+
 def test_geometry_sample_matches_the_edited_model_file(mast, tmp_path):
     path, model, _ = mast
     from jointnet.reduction import joint_modes

@@ -11,6 +11,10 @@ turned into array operations over the samples still moving:
 - Eqs. (23)/(25) friction, (37) gravity and the structural loss per sample and joint;
 - the impact drop of Eq. (32) with its per-joint contact fractions ``tau_j`` (the same
   crossing rule: joints stop adding as the peak falls through their ``eps_ref``);
+- measured drop tables (docs/theory.md §4b) as per-sample piecewise-linear segments
+  (:class:`_Segments`: a restitution sample's blend of the grid tables is formed once, on
+  the union of their levels), each sample and joint keeping its current segment, which
+  only moves down as the peaks fall: a cycle's lookup is a compare and a multiply-add;
 - the next peak from ``V(W^i) + D F(\bar W) = (1 - x) V(W)`` by a vectorised safeguarded
   Newton iteration (the scalar stepper solves the same equation; the roots agree to
   rounding, tested).
@@ -187,6 +191,69 @@ def _next_peaks(law, dead, w, v, fw, x, dsum):
     return w2, fbar
 
 
+@dataclass(frozen=True)
+class _Segments:
+    """Measured drop tables of every sample and joint as piecewise-linear segments.
+
+    Joint ``t``'s levels ``U[t]`` are the union of its tables' (each table linear between
+    its levels and held outside, so a blend of them is exact on the union:
+    :func:`jointnet.impact.law.blend_drops`). Segment ``k`` of ``P + 1`` holds
+    ``eps_ref U[k-1] <= W < eps_ref U[k]`` (``k = 0``: below the first level, ``k = P``:
+    above the last, both held); on it the drop per cycle is ``D0 + B (W - W0)`` (m).
+    ``D0``, ``B`` are ``(n, t, P + 1)`` per sample (restitution samples, the weights fixed
+    per sample) or ``(1, t, P + 1)`` shared; ``LO`` and ``W0`` ``(t, P + 1)`` (m).
+    """
+
+    D0: np.ndarray
+    B: np.ndarray
+    W0: np.ndarray
+    LO: np.ndarray
+    shared: bool
+
+    @classmethod
+    def of(cls, sets: list, weights: np.ndarray | None) -> _Segments:
+        """From :class:`~jointnet.decay.structure._DropTables` with the same joints and
+        each sample's and joint's weights ``(n, t, len(sets))`` on them (None: one set,
+        shared by every sample)."""
+        first = sets[0]
+        eps = np.asarray(first.eps_ref, dtype=float)
+        t = eps.size
+
+        def levels(tb, q):
+            r, d = tb.rho[q], tb.drop[q]
+            keep = np.concatenate(([True], np.diff(r) > 0))  # the padded levels dropped
+            return r[keep], d[keep]
+
+        us = [np.unique(np.concatenate([levels(tb, q)[0] for tb in sets])) for q in range(t)]
+        P = max(u.size for u in us)
+        U = np.array([np.pad(u, (0, P - u.size), mode="edge") for u in us])
+        vals = np.empty((len(sets), t, P))
+        for g, tb in enumerate(sets):
+            for q in range(t):
+                r, d = levels(tb, q)
+                vals[g, q] = np.interp(U[q], r, d)
+        D = vals[:1] if weights is None else np.einsum("stg,gtp->stp", weights, vals)
+        span = np.diff(U, axis=1)
+        ok = span > 0
+        b = np.where(ok, np.diff(D, axis=2) / np.where(ok, span, 1.0), 0.0)
+        m = D.shape[0]
+        D0 = np.concatenate([D[:, :, :1], D], axis=2) * eps[None, :, None]
+        B = np.concatenate([np.zeros((m, t, 1)), b, np.zeros((m, t, 1))], axis=2)
+        Ue = U * eps[:, None]
+        W0 = np.concatenate([np.zeros((t, 1)), Ue], axis=1)
+        LO = np.concatenate([np.full((t, 1), -np.inf), Ue], axis=1)
+        return cls(D0, B, W0, LO, weights is None)
+
+    def start(self, w: np.ndarray) -> np.ndarray:
+        """The segment of every sample and joint at peaks ``w`` (n,): ``(n, t)`` int."""
+        return np.sum(w[:, None, None] >= self.LO[None, :, 1:], axis=2)
+
+    def pick(self, k: np.ndarray, rows: np.ndarray | slice, cols: np.ndarray | slice):
+        """``(D0, B, W0, LO)`` of segments ``k`` at sample ``rows`` and joint ``cols``."""
+        s = 0 if self.shared else rows
+        return self.D0[s, cols, k], self.B[s, cols, k], self.W0[cols, k], self.LO[cols, k]
+
+
 @dataclass
 class Batch:
     """Samples that share one force law, as arrays (one row per sample).
@@ -292,10 +359,27 @@ def step_many(batch: Batch, *, cycles: int, peak_floor: float | None, grid: np.n
     im_cum = np.concatenate([np.zeros((n, 1)), np.cumsum(im_c, axis=1)], axis=1)
     if tab is not None:
         # the measured drops D_j(W) per cycle: the rates are computed cycle by cycle, and
-        # each joint's impact energy sum_i tau_ij F(W_bar_i) D_ij accumulated on the way
+        # each joint's impact energy sum_i tau_ij F(W_bar_i) D_ij accumulated on the way.
+        # Each sample's tables (its restitution blend fixed for the run) become segments,
+        # and each sample and joint keeps its current one: peaks fall, so a segment only
+        # moves down, and a cycle's lookup is one compare and a multiply-add
         pos = {int(j): q for q, j in enumerate(im_idx)}
         tab_cols = np.array([pos[int(j)] for j in tab.index], dtype=int)
         e_tab = np.zeros((n, im_idx.size))
+        if tab_grid is None or tab_w is None:
+            seg = _Segments.of([tab], None)
+        else:
+            seg = _Segments.of(tab_grid, tab_w)
+        # current segment per sample and impact column (columns without a table: none,
+        # a zero drop that never moves); q_of maps an impact column to its table
+        q_of = np.full(im_idx.size, -1)
+        q_of[tab_cols] = np.arange(tab.index.size)
+        s_d0, s_b, s_w0 = (np.zeros((n, im_idx.size)) for _ in range(3))
+        s_lo = np.full((n, im_idx.size), -np.inf)
+        seg_k = np.zeros((n, im_idx.size), dtype=np.intp)
+        seg_k[:, tab_cols] = seg.start(np.asarray(batch.peak0, dtype=float))
+        first = seg.pick(seg_k[:, tab_cols], np.arange(n)[:, None], q_of[tab_cols][None, :])
+        s_d0[:, tab_cols], s_b[:, tab_cols], s_w0[:, tab_cols], s_lo[:, tab_cols] = first
     xi_sl = batch.xi_sl
     peak0 = batch.peak0
 
@@ -357,21 +441,28 @@ def step_many(batch: Batch, *, cycles: int, peak_floor: float | None, grid: np.n
             if tab is None:
                 cum = im_cum[sel] / f[:, None]
             else:
-                rates = im_c[sel] / f[:, None]
-                if tab_grid is None or tab_w is None:
-                    rates[:, tab_cols] += tab(wa)
-                else:
-                    tw = tab_w[sel]
-                    rates[:, tab_cols] += sum(
-                        tw[:, :, g] * tg(wa) for g, tg in enumerate(tab_grid)
-                    )
-                rates *= wa[:, None] > im_eps[None, :]
-                cum = np.concatenate([np.zeros((act.size, 1)), np.cumsum(rates, axis=1)], axis=1)
-                tau = (np.arange(im_idx.size)[None, :] < k[:, None]).astype(float)
+                wc = wa[:, None]
+                down = wc < s_lo[sel]
+                if down.any():
+                    r_, c_ = np.nonzero(down)
+                    r_ = act[r_]
+                    while r_.size:
+                        seg_k[r_, c_] -= 1
+                        (s_d0[r_, c_], s_b[r_, c_], s_w0[r_, c_],
+                         s_lo[r_, c_]) = seg.pick(seg_k[r_, c_], r_, q_of[c_])  # fmt: skip
+                        again = w[r_] < s_lo[r_, c_]
+                        r_, c_ = r_[again], c_[again]
+                rates = im_c[sel] / f[:, None] + (s_d0[sel] + s_b[sel] * (wc - s_w0[sel]))
+                # joints in contact (j < k): the others add nothing
+                rates *= wc > im_eps[None, :]
+                # the drop rate of the joints still in contact: all of a row (the others
+                # are 0), then less the joints crossed (positive terms: no cancellation)
+                rate_k = rates.sum(axis=1)
+                crossed: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
             while live.any():
                 ii = np.flatnonzero(live)
                 kk = k[ii]
-                rate = cum[ii, kk]
+                rate = cum[ii, kk] if tab is None else rate_k[ii]
                 e = im_eps[kk - 1]
                 with np.errstate(divide="ignore", invalid="ignore"):
                     need = (w_cur[ii] - e) / rate
@@ -387,12 +478,21 @@ def step_many(batch: Batch, *, cycles: int, peak_floor: float | None, grid: np.n
                 # joint k of sample n_i was in contact for the fraction used of cycle i
                 cross.append((act[n_i], k[n_i].copy(), i, used[n_i].copy()))
                 if tab is not None:
-                    tau[n_i, k[n_i]] = used[n_i]
+                    crossed.append((n_i, k[n_i].copy(), used[n_i].copy()))
+                    rows = rates[n_i]
+                    rate_k[n_i] = np.where(
+                        np.arange(im_idx.size)[None, :] < k[n_i, None], rows, 0.0
+                    ).sum(axis=1)
                 live[n_i] = k[n_i] > 0
             dsum = wa - w_cur
         w2, fbar = _next_peaks(law, dead, wa, v, fw, x, dsum)
         if tab is not None and im_idx.size:
-            e_tab[sel] += (tau * rates) * fbar[:, None]
+            # sum_i tau_ij F(W_bar_i) D_ij: tau = 1 in contact (rates are 0 out of it), the
+            # fraction used in the cycle where the drop crosses the joint's eps_ref
+            part = rates * fbar[:, None]
+            for r_, c_, u_ in crossed:
+                part[r_, c_] = (u_ * rates[r_, c_]) * fbar[r_]
+            e_tab[sel] += part
         w2 = np.minimum(w2, wa)
         snap = (w2 - stop_at > 0.0) & (w2 - stop_at <= 8.0 * np.spacing(np.abs(stop_at)))
         w2 = np.where(snap, stop_at, w2)
