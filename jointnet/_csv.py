@@ -12,11 +12,11 @@ import csv
 import io
 import math
 from collections.abc import Iterable, Sequence
-from typing import Any
+from typing import IO, Any
 
 import numpy as np
 
-__all__ = ["csv_text", "cell"]
+__all__ = ["csv_text", "write_csv", "cell"]
 
 
 def cell(v: Any) -> Any:
@@ -50,8 +50,23 @@ def csv_text(header: Sequence[str], rows: Iterable[Sequence[Any]]) -> str:
     0.5,
     """
     buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
+    write_csv(buf, header, rows)
+    return buf.getvalue()
+
+
+def write_csv(fh: IO[str], header: Sequence[str], rows: Iterable[Sequence[Any]]) -> None:
+    """Stream ``header`` and ``rows`` to the text file ``fh`` as :func:`csv_text` writes
+    them (for tables too large to hold as one string; open ``fh`` with ``newline=""``,
+    e.g. through :func:`jointnet._atomic.atomic_open`).
+
+    Examples
+    --------
+    >>> buf = io.StringIO()
+    >>> write_csv(buf, ["n", "x"], [[1, 0.25]])
+    >>> buf.getvalue() == csv_text(["n", "x"], [[1, 0.25]])
+    True
+    """
+    w = csv.writer(fh, lineterminator="\n")
     w.writerow(header)
     for r in rows:
         w.writerow([cell(v) for v in r])
-    return buf.getvalue()

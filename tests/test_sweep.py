@@ -201,6 +201,17 @@ def test_cli_sweep_and_model_table(mast, tmp_path):
     out = tmp_path / "o"
     assert main(["sweep", str(model), "-o", str(out), "--csv", "--no-plot", "--no-progress"]) == 0
     assert (out / "samples.csv").is_file() and (out / "joints.csv").is_file()
+    import csv
+
+    with open(out / "samples.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    with open(out / "joints.csv", newline="") as fh:
+        jrows = list(csv.DictReader(fh))
+    # jointnet._csv's cells: floats in full (repr), NaN empty
+    assert len(rows) == 8 and len(jrows) == 8 * len(mast[2].names)
+    assert all(float(r["t50_s"]) > 0 and r["t50_s"] == repr(float(r["t50_s"])) for r in rows)
+    assert {r["analysis.amplitude"] for r in rows} <= {"0.003", "0.005"}
+    assert all(c == "" or float(c) >= 0 for c in (r["switch_t_s"] for r in jrows))
     summ = json.loads((out / "summary.json").read_text())
     assert summ["n"] == 8 and summ["sampler"] == "lhs"
     assert abs(sum(summ["p_last_to_rattle"].values()) - 1.0) < 1e-12  # fractions of 8

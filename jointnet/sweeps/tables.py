@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
@@ -230,16 +229,12 @@ def write_tables(out, res, *, csv: bool = False) -> list:
     files = []
     for name, table in (("samples", res.samples), ("joints", res.joints)):
         if csv:
-            import csv as csvmod
+            from jointnet._csv import write_csv
 
             path = out / f"{name}.csv"
+            keys = list(table)
             with atomic_open(path, "w", newline="") as fh:
-                w = csvmod.writer(fh)
-                keys = list(table)
-                w.writerow(keys)
-                cols = [table[k] for k in keys]
-                for row in zip(*cols, strict=True):
-                    w.writerow([_cell(v) for v in row])
+                write_csv(fh, keys, zip(*(table[k] for k in keys), strict=True))
         else:
             try:
                 import pyarrow as pa
@@ -256,9 +251,3 @@ def write_tables(out, res, *, csv: bool = False) -> list:
         files.append(path)
     files.append(write_json(out / "summary.json", res.summary))
     return files
-
-
-def _cell(v):
-    if isinstance(v, float | np.floating):
-        return "" if math.isnan(v) else repr(float(v))
-    return v
