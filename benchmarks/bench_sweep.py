@@ -104,7 +104,7 @@ def main(argv=None):
 def fast(a, model, runs):
     """Friction / restitution / amplitude: lockstep."""
     t, t_run = runs.around(lambda: sweep(model, FAST, a.fast, seed=1))
-    t_prep, base = timed(lambda: prepare(model, restitution=(0.3, 0.8)))
+    t_prep, base = timed(lambda: prepare(model, restitution=(0.3, 0.8), peak_max=5e-3))
     t_step, _ = timed(lambda: sweep(model, FAST, a.fast, seed=1, base=base))
     print(f"fresh `jointnet run`: {t_run:.2f} s (mean of the two around the sweep)")
     print(f"friction/restitution/amplitude per joint, {a.fast} samples: {t:.2f} s end to end "
@@ -142,8 +142,23 @@ def geometry(a, model, path, runs):
 
 
 
+def _timed_chunk(base, arg, kind, grid):
+    """One chunk on a worker: its wall time and the CPU time of the thread that ran it."""
+    from jointnet.sweeps.run import run_chunk
+
+    w, c = time.perf_counter(), time.thread_time()
+    run_chunk(base, arg, kind, grid)
+    return time.perf_counter() - w, time.thread_time() - c, os.getpid()
+
+
+def _load() -> str:
+    return "load average " + ", ".join(f"{x:.2f}" for x in os.getloadavg())
+
+
 def dask(a, model):
-    """1 and 2 workers alive side by side, timed alternately ``--repeat`` times."""
+    """1 and 2 workers alive side by side, timed alternately ``--repeat`` times; then the
+    chunks of one sweep timed on the 2 workers (wall and CPU per chunk, per worker), which
+    shows what the pair would give on two free cores."""
     try:
         from dask.distributed import Client, LocalCluster
     except ModuleNotFoundError:
@@ -151,7 +166,10 @@ def dask(a, model):
         return
     import contextlib
 
-    base = prepare(model, restitution=(0.3, 0.8))  # FAST's restitution range
+    from jointnet.sweeps.run import CHUNK_FAST, _grid, design
+
+    base = prepare(model, restitution=(0.3, 0.8), peak_max=5e-3)  # FAST's restitution range
+    print(f"Dask: {_load()} before")
     with contextlib.ExitStack() as stack:
         clients = {}
         for w in (1, 2):
@@ -166,9 +184,41 @@ def dask(a, model):
                                             base=base))[0] for w, c in clients.items()}  # fmt: skip
             ratios.append(t[1] / t[2])
             print(f"Dask, {a.dask} lockstep samples: 1 worker {t[1]:.2f} s, 2 workers "
-                  f"{t[2]:.2f} s: {t[1] / t[2]:.2f}x")
-    print(f"Dask 2 workers / 1, median of {len(ratios)} alternating pairs: "
-          f"{sorted(ratios)[len(ratios) // 2]:.2f}x")
+                  f"{t[2]:.2f} s: {t[1] / t[2]:.2f}x ({_load()})")
+        print(f"Dask 2 workers / 1, median of {len(ratios)} alternating pairs: "
+              f"{sorted(ratios)[len(ratios) // 2]:.2f}x")
+        # the breakdown: the same chunks as the sweep, timed where they run
+        dsg = design(model, FAST, a.dask, 1)
+        grid = _grid(base)
+        args = [(dsg.arrays(slice(s, min(s + CHUNK_FAST, a.dask))), min(CHUNK_FAST, a.dask - s))
+                for s in range(0, a.dask, CHUNK_FAST)]  # fmt: skip
+        for w, c in clients.items():
+            t0 = time.perf_counter()
+            bf = c.scatter(base, broadcast=True, hash=False)
+            futs = [c.submit(_timed_chunk, bf, arg, "fast", grid, pure=False) for arg in args]
+            got = c.gather(futs)
+            wall = time.perf_counter() - t0
+            per: dict[int, list[float]] = {}
+            for cw, cc, pid in got:
+                per.setdefault(pid, [0.0, 0.0])
+                per[pid][0] += cw
+                per[pid][1] += cc
+            busy = max(v[0] for v in per.values())
+            cpu = sum(v[1] for v in per.values())
+            print(f"Dask {w} worker(s), {len(args)} chunks of {CHUNK_FAST}: driver wall "
+                  f"{wall:.2f} s; per worker wall/CPU "
+                  + ", ".join(f"{v[0]:.2f}/{v[1]:.2f} s" for v in per.values())
+                  + f"; CPU of all chunks {cpu:.2f} s; driver overhead (wall - busiest "
+                  f"worker) {wall - busy:.2f} s")  # fmt: skip
+            if w == 1:
+                one = (cpu, wall - busy)
+            else:
+                # two free cores: each worker's wall equals its CPU; the overheads stay
+                ideal = (one[0] + one[1]) / (max(v[1] for v in per.values()) + (wall - busy))
+                print(f"Dask on two free cores (wall = CPU per worker, overheads as measured): "
+                      f"{ideal:.2f}x; CPU time of the chunks 1 worker / 2 workers "
+                      f"{one[0]:.2f} / {cpu:.2f} s")
+    print(f"Dask: {_load()} after")
 
 
 if __name__ == "__main__":

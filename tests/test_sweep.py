@@ -326,6 +326,11 @@ def test_lockstep_with_measured_tables_matches_step_decay(mast2_measured):
         assert not lockstep_ok([base.inp, e_inp])
     res = sweep(model, ["joints.*.e=uniform(0.1, 0.5)"], 6, seed=1, base=base)
     assert np.all(np.isfinite(res.samples["t50_s"]))
+    # a start peak above what the base's tables cover is refused, in one line
+    big = 2.0 * base.peak_max
+    with pytest.raises(InputError) as exc:
+        sweep(model, [f"analysis.amplitude=[{base.amplitude!r}, {big!r}]"], 2, base=base)
+    assert "peak_max" in str(exc.value) and "\n" not in str(exc.value)
 
 
 def test_segments_equal_the_blended_tables(mast2_measured):

@@ -101,6 +101,8 @@ class SweepBase:
         The basis' projected static vectors (clearance sweeps), once for every order.
     eigensolver : str
         ``nested_states``' eigensolver for the samples' states (:func:`_sample_solver`).
+    peak_max : float
+        The largest initial peak the measured impact tables cover (m or rad).
     e_grid, e_tables : ndarray and dict, or None
         Restitution sweeps of joints with a measured impact law: the grid of ``e``
         (:data:`E_GRID` values over the sampled range) and, per joint position, its
@@ -123,6 +125,7 @@ class SweepBase:
     eigensolver: str = "warm"
     e_grid: np.ndarray | None = None
     e_tables: dict[int, list[Any]] | None = None
+    peak_max: float = np.inf
     _states: OrderedDict = field(default_factory=OrderedDict, repr=False)
     _models: OrderedDict = field(default_factory=OrderedDict, repr=False)
 
@@ -148,6 +151,7 @@ def prepare(
     path: str | Path | None = None,
     eigensolver: str | None = None,
     restitution: tuple[float, float] | None = None,
+    peak_max: float | None = None,
 ) -> SweepBase:
     """Compute the shared stages of a sweep of ``model`` (module notes).
 
@@ -171,6 +175,10 @@ def prepare(
         The range of ``e`` a restitution sweep draws: joints whose impact drop is measured
         get their tables at :data:`E_GRID` values over it (the measurement is repeated
         per grid value; the samples interpolate).
+    peak_max : float, optional
+        The largest initial peak a sample will start from (m or rad): the measured impact
+        tables are built up to it (:func:`jointnet.sweeps.sweep` passes its design's
+        largest amplitude). Default :data:`_PEAK_MARGIN` times the nominal amplitude.
 
     Returns
     -------
@@ -187,11 +195,17 @@ def prepare(
             file=str(model.source) if model.source else None,
             item="analysis.amplitude",
         )
+    from jointnet.impact.law import DropCache
+
     jm = joint_modes(model, mode)
     stats: dict = {}
     ns = nested_states(jm, stats=stats, eigensolver=eigensolver or "warm")
-    # the measured impact tables cover the largest start peak a sample may draw
-    inp = decay_input(model, jm, mode, states=ns, peak0=float(amp) * _PEAK_MARGIN)
+    # the measured impact tables cover the largest start peak a sample may draw; one cache
+    # for the nominal tables and the restitution grid's, so that a grid value equal to a
+    # joint's nominal e (a range centred on it) is not measured twice
+    cache = DropCache()
+    top = float(amp) * _PEAK_MARGIN if peak_max is None else max(float(peak_max), float(amp))
+    inp = decay_input(model, jm, mode, states=ns, peak0=top, impact_cache=cache)
     types = {j.name: j.type for j in model.joints}
     base = SweepBase(
         mode=mode,
@@ -202,13 +216,11 @@ def prepare(
         names=inp.names,
         types=tuple(types[n] for n in inp.names),
         eigensolver=eigensolver or _sample_solver(stats),
+        peak_max=top,
     )
     if restitution is not None and any(j.impact_drop is not None for j in inp.joints):
-        from jointnet.impact.law import DropCache
-
         lo, hi = float(restitution[0]), float(restitution[1])
         grid = np.unique(np.linspace(lo, hi, E_GRID)) if hi > lo else np.array([lo])
-        cache = DropCache()
         tabs: dict[int, list[Any]] = {
             j: [] for j, jt in enumerate(inp.joints) if jt.impact_drop is not None
         }
@@ -216,7 +228,7 @@ def prepare(
             types = {k: dataclasses.replace(v, params={**v.params, "e": float(e)})
                      for k, v in model.joint_types.items()}  # fmt: skip
             inp_e = decay_input(dataclasses.replace(model, joint_types=types), jm, mode,
-                                states=ns, peak0=float(amp) * _PEAK_MARGIN,
+                                states=ns, peak0=top,
                                 impact_cache=cache)  # fmt: skip
             for j in tabs:
                 tabs[j].append(inp_e.joints[j].impact_drop)
@@ -280,7 +292,8 @@ def law_from_states(ns, m_star_contact: float) -> ForceLaw:
     return force_law(np.sort(eps_desc[np.isfinite(eps_desc)]), k_seg, m_star_contact)
 
 
-#: The measured impact tables are built up to this multiple of the base start peak.
+#: The measured impact tables are built up to this multiple of the base start peak when
+#: :func:`prepare` is not told the largest one (``peak_max``).
 _PEAK_MARGIN = 3.0
 #: Restitution values at which a measured joint's table is built for a restitution sweep
 #: (the drop moves little with ``e``: linear between them).
@@ -464,7 +477,7 @@ def _geometry_base(base: SweepBase, values: Mapping[str, float]) -> SweepBase:
     e_range = None if base.e_grid is None else (float(base.e_grid[0]), float(base.e_grid[-1]))
     sub = prepare(model, base.mode, amplitude=base.amplitude, cycles=base.cycles,
                   clearance=clearance, eigensolver=base.eigensolver,
-                  restitution=e_range)  # fmt: skip
+                  restitution=e_range, peak_max=base.peak_max)  # fmt: skip
     base._models[geo] = sub
     if len(base._models) > GEOMETRY_CACHE:
         base._models.popitem(last=False)

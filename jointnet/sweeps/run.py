@@ -289,8 +289,14 @@ def sweep(
             (float(np.min(dsg.values[:, e_cols])), float(np.max(dsg.values[:, e_cols])))
             if e_cols else None
         )  # fmt: skip
+        a_cols = [c for c, col in enumerate(dsg.columns) if col.label == "analysis.amplitude"]
+        # the measured tables up to the largest start peak drawn (the nominal one when the
+        # amplitude is not varied: then the nominal sample's tables are `jointnet run`'s)
+        peak_max = float(np.max(dsg.values[:, a_cols])) if a_cols else None
+        if peak_max is None and model.analysis.amplitude is not None:
+            peak_max = float(model.analysis.amplitude)
         base = prepare(model, mode, clearance=kind != "fast", geometry=kind == "geometry",
-                       restitution=e_range)  # fmt: skip
+                       restitution=e_range, peak_max=peak_max)  # fmt: skip
     _check_amplitudes(base, dsg)
     grid = _grid(base)
     size = CHUNK_FAST if kind == "fast" else CHUNK_SLOW
@@ -329,6 +335,13 @@ def _check_amplitudes(base: SweepBase, dsg: Design) -> None:
 
     for c, col in enumerate(dsg.columns):
         if col.label == "analysis.amplitude":
+            hi = float(np.max(dsg.values[:, c]))
+            if base.inp._tab.index.size and hi > base.peak_max * (1.0 + 1e-12):
+                raise InputError(
+                    f"{col.variation.dist.text} reaches {hi:g} m, above the {base.peak_max:g} m "
+                    "the base's measured impact tables cover: prepare it with peak_max",
+                    item="analysis.amplitude",
+                )
             lo = float(np.min(dsg.values[:, c]))
             if not potential_energy(base.inp.law, lo) > 0:
                 raise InputError(
