@@ -319,6 +319,14 @@ def test_lockstep_with_measured_tables_matches_step_decay(mast2_measured):
         np.testing.assert_allclose(getattr(a, f), getattr(b, f), rtol=1e-9, atol=1e-18,
                                    equal_nan=True, err_msg=f)  # fmt: skip
     np.testing.assert_array_equal(a.n_cycles, b.n_cycles)
+    # samples that stop at different cycles (the lockstep's gathers of the moving ones)
+    a = step_many(batch, cycles=400, peak_floor=1e-3, grid=grid)
+    b = step_each(inps, cols["analysis.amplitude"], cycles=400, peak_floor=1e-3, grid=grid)
+    assert np.unique(b.n_cycles).size > 1
+    np.testing.assert_array_equal(a.n_cycles, b.n_cycles)
+    for f in ("t50", "peak_end", "e_impact", "energy", "envelope"):
+        np.testing.assert_allclose(getattr(a, f), getattr(b, f), rtol=1e-9, atol=1e-18,
+                                   equal_nan=True, err_msg=f)  # fmt: skip
     # a restitution sample of a measured joint has its own table (the scalar stepper's
     # inputs differ), and a sweep of it runs on the lockstep path
     e_inp = apply_sample(base, {f"joints.{base.names[0]}.e": 0.45})
