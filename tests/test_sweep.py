@@ -208,6 +208,17 @@ def test_cli_sweep_and_model_table(mast, tmp_path):
     out = tmp_path / "o"
     assert main(["sweep", str(model), "-o", str(out), "--csv", "--no-plot", "--no-progress"]) == 0
     assert (out / "samples.csv").is_file() and (out / "joints.csv").is_file()
+    import csv
+
+    with open(out / "samples.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    with open(out / "joints.csv", newline="") as fh:
+        jrows = list(csv.DictReader(fh))
+    # jointnet._csv's cells: floats in full (repr), NaN empty
+    assert len(rows) == 8 and len(jrows) == 8 * len(mast[2].names)
+    assert all(float(r["t50_s"]) > 0 and r["t50_s"] == repr(float(r["t50_s"])) for r in rows)
+    assert {r["analysis.amplitude"] for r in rows} <= {"0.003", "0.005"}
+    assert all(c == "" or float(c) >= 0 for c in (r["switch_t_s"] for r in jrows))
     summ = json.loads((out / "summary.json").read_text())
     assert summ["n"] == 8 and summ["sampler"] == "lhs"
     assert abs(sum(summ["p_last_to_rattle"].values()) - 1.0) < 1e-12  # fractions of 8
@@ -303,8 +314,18 @@ def test_lockstep_with_measured_tables_matches_step_decay(mast2_measured):
     cols.update({f"joints.{nm}.e": rng.uniform(0.1, 0.5, n) for nm in base.names})
     cols["analysis.amplitude"] = rng.choice([2e-3, 5e-3], n)
     cols["analysis.delta_sl"] = rng.uniform(0.0, 0.02, n)
-    batch, _ = _assert_lockstep_matches_scalar(base, cols, n, 400, np.linspace(0, 0.3, 20))
+    grid = np.linspace(0, 0.3, 20)
+    batch, inps = _assert_lockstep_matches_scalar(base, cols, n, 400, grid)
     assert batch.tab_grid is not None  # the restitutions blend the grid tables
+    # samples that stop at different cycles (the lockstep's gathers of the moving ones)
+    a = step_many(batch, cycles=400, peak_floor=1e-3, grid=grid)
+    b = step_each(inps, cols["analysis.amplitude"], cycles=400, peak_floor=1e-3, grid=grid)
+    assert np.unique(b.n_cycles).size > 1
+    np.testing.assert_array_equal(a.n_cycles, b.n_cycles)
+    for f in ("t50", "peak_end", "e_impact", "energy", "envelope"):
+        # the same equations in another order (as the Eq. 28 lockstep test): 1e-9
+        np.testing.assert_allclose(getattr(a, f), getattr(b, f), rtol=1e-9, atol=1e-18,
+                                   equal_nan=True, err_msg=f)  # fmt: skip
     # a restitution sample of a measured joint has its own table (the scalar stepper's
     # inputs differ), and a sweep of it runs on the lockstep path
     e_inp = apply_sample(base, {f"joints.{base.names[0]}.e": 0.45})
@@ -312,6 +333,34 @@ def test_lockstep_with_measured_tables_matches_step_decay(mast2_measured):
         assert not lockstep_ok([base.inp, e_inp])
     res = sweep(model, ["joints.*.e=uniform(0.1, 0.5)"], 6, seed=1, base=base)
     assert np.all(np.isfinite(res.samples["t50_s"]))
+    # a start peak above what the base's tables cover is refused, in one line
+    big = 2.0 * base.peak_max
+    with pytest.raises(InputError) as exc:
+        sweep(model, [f"analysis.amplitude=[{base.amplitude!r}, {big!r}]"], 2, base=base)
+    assert "peak_max" in str(exc.value) and "\n" not in str(exc.value)
+
+
+def test_segments_equal_the_blended_tables(mast2_measured):
+    # the lockstep's per-sample segments (restitution weights fixed per sample) against the
+    # grid tables evaluated one by one and blended with the same weights
+    from jointnet.sweeps.base import _restitution_tables
+    from jointnet.sweeps.stepper import _Segments
+
+    _, base = mast2_measured
+    rng = np.random.default_rng(3)
+    n = 7
+    e = {j: rng.uniform(0.1, 0.5, n) for j in range(base.inp.n_joints)
+         if base.inp.joints[j].impact_drop is not None}  # fmt: skip
+    sets, wts = _restitution_tables(base, e, n)
+    seg = _Segments.of(sets, wts)
+    hi = 4.0 * float(np.max(sets[0].eps_ref * sets[0].rho[:, -1]))
+    for w in (rng.uniform(0.0, hi, n), np.full(n, 1e-9), np.full(n, 10.0 * hi)):
+        k = seg.start(w)
+        d0, b, w0, _ = seg.pick(k, np.arange(n)[:, None], np.arange(k.shape[1])[None, :])
+        got = d0 + b * (w[:, None] - w0)
+        want = sum(wts[:, :, g] * tb(w) for g, tb in enumerate(sets))
+        # the same linear interpolation in another form: rounding only
+        np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-20)
 
 
 def test_geometry_sample_matches_the_edited_model_file(mast, tmp_path):
