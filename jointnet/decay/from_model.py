@@ -1,0 +1,416 @@
+r"""From a model to a mode's decay input: :func:`decay_input`, and :func:`predict_decay`.
+
+:func:`decay_input` maps one mode's joint modes (:func:`jointnet.reduction.joint_modes`)
+and the model's joint parameters to a
+:class:`~jointnet.decay.inputs.ModeDecayInput` in the mode's reference coordinate: the
+force law from the nested release states, then per joint its friction (Eq. 23 or 25),
+gravity friction (Eq. 37) and impact (Eq. 28 mapped by
+:func:`~jointnet.decay.inputs.impact_share`, or the drop per cycle measured on the
+joint's own sides), and the constricted joints that have no clearance.
+:func:`predict_decay` is the whole path from a model to a
+:class:`~jointnet.decay.cycle_stepper.Decay`.
+"""
+
+# ruff: noqa: E741  (l and I are the paper's symbols for the joint length and area moment)
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from jointnet.decay.cycle_stepper import Decay
+from jointnet.decay.inputs import Friction, JointDecayInput, ModeDecayInput, impact_share
+from jointnet.decay.single import (
+    ConstrictedFriction,
+    GravityFriction,
+    Impact,
+    SmallClearanceFriction,
+)
+from jointnet.errors import InputError
+from jointnet.model import IMPACT_LAWS
+
+__all__ = [
+    "decay_input",
+    "predict_decay",
+]
+
+
+def _side_mass(model, nodes: np.ndarray) -> float:
+    """Mass of a node set (kg): beam elements with both ends in it, and point masses."""
+    from jointnet.graph import element_lengths
+
+    inside = np.zeros(model.n_nodes, dtype=bool)
+    inside[nodes] = True
+    el = np.asarray(model.elements, dtype=int)
+    keep = inside[el[:, 0]] & inside[el[:, 1]]
+    rho_a = np.array([model.materials[s.material].rho * s.A for s in model.sections])
+    beam = float(np.sum((rho_a[model.element_section] * element_lengths(model))[keep]))
+    point = sum(pm.mass * int(np.count_nonzero(inside[pm.nodes])) for pm in model.masses)
+    return beam + float(point)
+
+
+def _contact_psi(jm, p: int) -> float:
+    """``psi``: joint ``p``'s motion along its clearance direction in the contact mode.
+
+    The direction is the unit opening ``Delta / |Delta|`` of the joint's noncontact shape
+    over its clearance entries, the direction along which ``JointModes`` measures the
+    side masses; the motion is that of node b (in contact, side a's rigid extension at
+    node b moves the same along the clearance entries). Per unit reference amplitude.
+    """
+    from jointnet.reduction.joint_frame import joint_rows_compact
+
+    S = jm.entries[p]
+    rel = jm.system.clearance.rel_dof[S]
+    d = np.asarray(jm.delta[p, rel], dtype=float)
+    nd = float(np.linalg.norm(d))
+    if not np.isfinite(nd) or nd == 0.0:
+        return 0.0
+    cols, _, gb = joint_rows_compact(jm.system, int(jm.joints[p]))
+    u = gb[rel] @ np.asarray(jm.shape_contact, dtype=float)[cols]
+    return abs(float(d @ u)) / nd
+
+
+def _param(jt, key: str, joint: str) -> float:
+    if key not in jt.params or jt.params[key] is None:
+        raise InputError(
+            f"needs '{key}' for the {jt.kind} friction law", item=f"joints.{jt.name}.{key}"
+        )
+    return float(jt.params[key])
+
+
+def _friction(model, jt, joint_name: str, M0: float, P: float) -> Friction | None:
+    """The friction mechanism of a joint type (per metre of reference overshoot)."""
+    if jt.kind not in ("small_clearance", "constricted"):
+        return None
+    mu = _param(jt, "mu", joint_name)
+    h = _param(jt, "h", joint_name)
+    l_ = _param(jt, "l", joint_name)
+    E = _param(jt, "E", joint_name)
+    b = _param(jt, "b", joint_name)
+    # the joint's own section: b x h rectangle unless the model gives I
+    I_ = float(jt.params["I"]) if jt.params.get("I") is not None else b * h**3 / 12.0
+    name = f"{joint_name}:friction"
+    if jt.kind == "small_clearance":
+        return SmallClearanceFriction(mu, h, E, I_, l_, M0, P, name=name)
+    n = _param(jt, "n", joint_name)
+    k_alpha = jt.params.get("k_alpha")
+    if k_alpha is not None:
+        return ConstrictedFriction(
+            mu, b, h, n, E, I_, M0, P, k_alpha=float(k_alpha),
+            k_beta=float(jt.params.get("k_beta") or 0.0), l_max=l_, name=name,
+        )  # fmt: skip
+    return ConstrictedFriction(mu, b, h, n, E, I_, M0, P, l=l_, name=name)
+
+
+def _constricted_m0_p(model, jm, joints: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``M0`` (N m) and ``P`` (N) per unit reference amplitude of joints with no clearance.
+
+    The contact mode's joint forces (inertia included), read as
+    :func:`jointnet.reduction.joint_modes` reads them for a rotation clearance about the
+    pin axis ``e3``: the bending moment about ``e3`` and the shear across it.
+    """
+    from jointnet.fe import joint_forces
+    from jointnet.reduction.joint_frame import m0_p
+
+    if not joints.size:
+        return np.zeros(0), np.zeros(0)
+    omega = 2.0 * np.pi * jm.f_contact
+    forces = joint_forces(jm.system, np.asarray(jm.shape_contact), omega=omega)
+    m0 = np.zeros(joints.size)
+    p = np.zeros(joints.size)
+    for i, j in enumerate(joints):
+        m0[i], p[i] = m0_p(model, int(j), np.array([5]), forces[int(j)])
+    return m0, p
+
+
+def decay_input(
+    model, jm, mode: int | None = None, *, states=None, calibration=None, peak0=None,
+    impact_law: str | None = None, impact_cache=None, progress=None,
+) -> ModeDecayInput:
+    r"""Map one mode's joint modes and the model's joint parameters to a mode's input.
+
+    The result is a :class:`~jointnet.decay.inputs.ModeDecayInput`.
+
+    .. math::
+
+        k_s = m^*_c\,(2\pi f_s)^2, \qquad a_j = W - \varepsilon_{ref,j}, \qquad
+        M_{0,j} = \hat M_{0,j}\, a_j, \quad P_j = \hat P_j\, a_j
+
+    Readings (documented in ``docs/decay.md``):
+
+    - **Force law.** Breakpoints: the finite ``eps_ref`` of the clearance joints. The
+      slope of each segment is ``m*_c (2 pi f_s)^2`` with ``f_s`` the frequency of the
+      nested release state in which the joints whose ``eps_ref`` exceeds the segment
+      float (:func:`jointnet.reduction.nested_states`) and ``m*_c`` the contact mode's
+      modal mass: each state keeps its own frequency in a one-mass model. Joints that
+      the mode never closes (``eps_ref = inf``) float in every state.
+    - **Friction.** ``small_clearance`` joints: Eq. (25) with ``mu, h, l, E`` and
+      ``I = b h^3 / 12`` (or ``I`` given) and ``M0, P`` per unit reference amplitude from
+      the contact mode (``JointModes.M0, P``). ``constricted`` joints have no clearance:
+      ``eps_ref = 0`` (always in contact, ``a_j = W``), Eq. (23) with ``n`` and the
+      length ``l`` (or solved from Eq. 21 when ``k_alpha`` is given, capped at ``l``);
+      their ``M0, P`` come from the contact mode's joint forces. Pins (``clearance``)
+      carry no friction (the paper's configuration 2: ``M0 = 0``).
+    - **Gravity** (``analysis.gravity``): Eq. (37) for a rotation clearance with ``d``
+      given, with ``m`` the mass carried by the joint: the unsupported side's mass where
+      the joint is a bridge with exactly one supported side (``jointnet.graph``), and
+      ``g = |gravity|``. Elsewhere the weight on the joint is not determined by the
+      graph and Eq. (37) is not applied.
+    - **Impact.** Every clearance joint whose two sides both move: Eq. (28) at its own
+      clearance with ``rho = m_a / m_b``, ``f_a, f_b`` of the sides (``JointModes``),
+      ``e`` (default 0) and ``analysis.impact_calibration`` (default the paper's
+      constants), with ``psi`` the joint's motion along its clearance direction in the
+      contact mode per unit reference and the share
+      ``s = min(1, (m_a + m_b) psi^2 / m*)`` of the mode its sides carry (1 for a graph
+      bridge: the sides are the whole structure), so ``C_ref = s C / psi``; ``m_a, m_b``
+      (in ``s`` and in ``rho``) capped at the structure's mass
+      (:func:`~jointnet.decay.inputs.impact_share`). A side held by a support has
+      ``m = inf``: ``rho = 0`` and no impact loss, as for the paper's configuration 1
+      (impact negligible). A joint that does not move in the contact mode (``psi = 0``)
+      has no impact loss.
+
+    Parameters
+    ----------
+    model : Model
+    jm : JointModes
+        From :func:`jointnet.reduction.joint_modes` for the mode.
+    mode : int, optional
+        Checked against ``jm.mode``.
+    states : NestedStates, optional
+        Computed from ``jm`` when not given.
+    calibration : ImpactCalibration, optional
+        Constants of Eq. (28); default ``analysis.impact_calibration`` or the paper's.
+    peak0 : float, optional
+        Initial peak of the reference (m): the measured impact tables cover it; default
+        ``analysis.amplitude`` (else up to ``jointnet.impact.measure.RHO_MAX``).
+    impact_law : {"auto", "structure", "paper"}, optional
+        Default ``analysis.impact_law``. ``"auto"`` (the default) or ``"structure"``:
+        every impacting joint's drop per cycle measured on its own sides
+        (:func:`jointnet.impact.law.structure_drops`), bridges and joints in loops
+        alike; ``"paper"``: Eq. (28) mapped as described above (docs/theory.md §4b).
+    impact_cache : DropCache, optional
+        Reused measured tables (:class:`jointnet.impact.law.DropCache`).
+    progress : callable, optional
+        ``progress(done, total)`` over the nested release states.
+
+    Returns
+    -------
+    ModeDecayInput
+
+    Raises
+    ------
+    InputError
+        No reference DOF (the force law lives in the reference coordinate), or a joint
+        parameter missing for its friction law.
+
+    Examples
+    --------
+    The paper's configuration 2: the pin closes at 1 mm of the reference (its own
+    clearance: the reference is the pin node), 10.2 Hz in contact, 8.2 Hz floating.
+
+    >>> import tempfile, jointnet
+    >>> from jointnet.catalogue import write_structure_files
+    >>> from jointnet.reduction import joint_modes
+    >>> files = write_structure_files("paper-config2", tempfile.mkdtemp(), options={"elements": 20})
+    >>> model = jointnet.load(files["model"])
+    >>> inp = decay_input(model, joint_modes(model, 1))
+    >>> round(inp.f_contact_hz, 3), round(inp.f_floating_hz, 3), round(float(inp.eps_ref[0]), 6)
+    (10.215, 8.215, 0.001)
+    """
+    from jointnet.laws.impact import PAPER_IMPACT, load_impact_calibration
+    from jointnet.reduction import nested_states
+
+    if mode is not None and int(mode) != int(jm.mode):
+        raise InputError(f"the joint modes are of mode {jm.mode}, not {mode}", item="mode")
+    if jm.reference is None or jm.normalisation_contact != "reference":
+        raise InputError(
+            "needs a reference DOF: the decay is stepped in its coordinate",
+            file=str(model.source) if model.source else None,
+            item="analysis.reference",
+        )
+    an = model.analysis
+    if calibration is not None:
+        cal = calibration
+    elif an.impact_calibration:
+        cal = load_impact_calibration(an.impact_calibration)
+    else:
+        cal = PAPER_IMPACT
+    ns = nested_states(jm, progress=progress) if states is None else states
+    m_c = float(jm.m_star_contact)
+    eps_desc = np.asarray(ns.eps_ref, dtype=float)
+    n_fin = int(np.count_nonzero(np.isfinite(eps_desc)))
+    n_all = eps_desc.size
+    # segment s (ascending) has the n_all - s joints with the largest eps_ref floating
+    freq = np.asarray(ns.freq_hz, dtype=float)
+    k_seg = m_c * (2.0 * np.pi * freq[n_all - np.arange(n_fin + 1)]) ** 2
+    bps = np.sort(eps_desc[np.isfinite(eps_desc)])
+    from jointnet.decay.force_law import force_law
+
+    law = force_law(bps, k_seg, m_c)
+
+    gvec = an.gravity
+    g = float(np.linalg.norm(gvec)) if gvec is not None else 0.0
+    law_name = an.impact_law if impact_law is None else impact_law
+    if law_name not in IMPACT_LAWS:
+        raise InputError(
+            f"must be one of {', '.join(IMPACT_LAWS)}, got {law_name!r}", item="impact_law"
+        )
+    joints: list[JointDecayInput] = []
+    m_total = None
+    bridges = None
+    measured: list[int] = []
+    measured_e: list[float] = []
+    for p, j in enumerate(np.asarray(jm.joints, dtype=int)):
+        joint = model.joints[int(j)]
+        jt = model.joint_types[joint.type]
+        eps_row = np.asarray(jm.eps[p], dtype=float)
+        eps_own = float(np.nanmax(eps_row)) if np.any(np.isfinite(eps_row)) else 0.0
+        fr = _friction(model, jt, joint.name, float(jm.M0[p]), float(jm.P[p]))
+        grav = None
+        rot = np.isfinite(eps_row[3:]).any()
+        if g > 0 and rot and jt.params.get("d") is not None and fr is not None:
+            from jointnet.graph import joint_sides
+
+            sides = joint_sides(model, int(j))
+            if sides.is_bridge and sides.supported_a != sides.supported_b:
+                free = sides.side_b if sides.supported_a else sides.side_a
+                theta0 = float(np.nanmax(eps_row[3:]))
+                grav = GravityFriction(
+                    fr.mu, _side_mass(model, free), g, float(jt.params["d"]), theta0,
+                    name=f"{joint.name}:gravity",
+                )  # fmt: skip
+        imp = None
+        psi, share = None, 1.0
+        m_a, m_b = float(jm.m_a[p]), float(jm.m_b[p])
+        f_a, f_b = float(jm.f_a[p]), float(jm.f_b[p])
+        if (
+            np.isfinite(jm.eps_ref[p])
+            and all(np.isfinite(v) for v in (m_a, m_b, f_a, f_b))
+            and m_b > 0
+        ):
+            psi = _contact_psi(jm, p)
+            if m_total is None:
+                from jointnet.graph import structural_mass
+
+                m_total = float(sum(structural_mass(model)))
+            # the law's lumped side masses, capped at the structure's (impact_share)
+            m_a, m_b = min(m_a, m_total), min(m_b, m_total)
+            if psi > 0:
+                if bridges is None:
+                    from jointnet.graph import joint_bridges
+
+                    bridges = joint_bridges(model)
+                share = float(impact_share(m_a, m_b, psi, m_c, bool(bridges[int(j)])))
+            measure = law_name in ("auto", "structure")
+            if psi > 0 and share > 0 and measure:
+                measured.append(p)
+                measured_e.append(float(jt.params.get("e") or 0.0))
+                psi, share = None, 1.0
+            elif psi > 0 and share > 0:
+                imp = Impact(
+                    min(m_a, m_b) / max(m_a, m_b), f_a, f_b, float(jt.params.get("e") or 0.0),
+                    calibration=cal, name=f"{joint.name}:impact",
+                )  # fmt: skip
+            else:
+                # the joint does not move in the contact mode: its pair holds none of it
+                psi, share = None, 1.0
+        er = float(jm.eps_ref[p])
+        joints.append(
+            JointDecayInput(joint.name, eps_own, er, fr, grav, imp, impact_psi=psi,
+                            impact_share=share)
+        )  # fmt: skip
+    if measured:
+        from jointnet.impact.law import structure_drops
+
+        w0 = an.amplitude if peak0 is None else peak0
+        drops = structure_drops(model, jm, w0, measured, measured_e, cache=impact_cache)
+        joints = [
+            dataclasses.replace(jt, impact_drop=drops[p]) if p in drops else jt
+            for p, jt in enumerate(joints)
+        ]
+    constricted = np.array(
+        [
+            int(j)
+            for j in np.asarray(jm.not_switching, dtype=int)
+            if model.joint_types[model.joints[int(j)].type].kind == "constricted"
+        ],
+        dtype=int,
+    )
+    m0, pp = _constricted_m0_p(model, jm, constricted)
+    for i, j in enumerate(constricted):
+        joint = model.joints[int(j)]
+        jt = model.joint_types[joint.type]
+        fr = _friction(model, jt, joint.name, float(m0[i]), float(pp[i]))
+        joints.append(JointDecayInput(joint.name, 0.0, 0.0, fr))
+    return ModeDecayInput(law, tuple(joints), delta_sl=float(an.delta_sl), mode=int(jm.mode))
+
+
+def predict_decay(
+    model,
+    mode: int = 1,
+    amplitude: float | None = None,
+    cycles: int | None = None,
+    *,
+    exact: bool = False,
+    calibration=None,
+    impact_law: str | None = None,
+    impact_cache=None,
+) -> Decay:
+    r"""Whole-structure free decay of one mode from a model (docs/theory.md §2).
+
+    .. math:: V(W^i) = (1 - \xi^i)\, V(W^{i-1}), \qquad W^0 = \text{amplitude}
+
+    ``jointnet.decay.prediction.predict_mode(...).decay``: the one path that
+    ``jointnet run`` also takes (:func:`jointnet.reduction.joint_modes` and
+    ``nested_states`` for the mode, then :func:`decay_input` and
+    :func:`~jointnet.decay.cycle_stepper.step_decay`).
+
+    Parameters
+    ----------
+    model : Model
+    mode : int
+        1-based elastic mode.
+    amplitude : float, optional
+        Initial peak of the reference DOF (m); default ``analysis.amplitude``, else
+        :func:`jointnet.decay.prediction.default_amplitude` (3 x the largest eps_ref).
+    cycles : int, optional
+        Maximum number of cycles; default ``analysis.cycles``.
+    exact : bool
+        Full re-solves instead of the Ritz reduction (verification).
+    calibration : ImpactCalibration, optional
+        Constants of Eq. (28), overriding ``analysis.impact_calibration``.
+    impact_law : {"auto", "structure", "paper"}, optional
+        Default ``analysis.impact_law`` (:func:`decay_input`).
+    impact_cache : DropCache, optional
+        Measured impact tables to reuse (:class:`jointnet.impact.law.DropCache`).
+
+    Returns
+    -------
+    Decay
+        Stops also at ``analysis.amplitude_floor`` when given.
+
+    Raises
+    ------
+    InputError
+        No reference DOF, or one that does not move in the mode (the message names the
+        modes where it does).
+    InternalError
+        The joint modes came out NaN.
+
+    Examples
+    --------
+    >>> import tempfile, jointnet
+    >>> from jointnet.catalogue import write_structure_files
+    >>> files = write_structure_files("paper-config2", tempfile.mkdtemp(), options={"elements": 20})
+    >>> d = predict_decay(jointnet.load(files["model"]), 1)
+    >>> # the pin keeps impacting for several seconds (measured impact law; the chaotic
+    >>> # impact sequence makes the exact time depend on rounding, docs/theory.md §4b)
+    >>> d.stop_reason, bool(d.switch_t_s[0] > 5.0)
+    ('peak_floor', True)
+    """
+    from jointnet.decay.prediction import predict_mode
+
+    return predict_mode(
+        model, mode, amplitude, cycles, exact=exact, calibration=calibration,
+        impact_law=impact_law, impact_cache=impact_cache,
+    ).decay  # fmt: skip
