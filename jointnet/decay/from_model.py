@@ -15,10 +15,12 @@ joint's own sides), and the constricted joints that have no clearance.
 from __future__ import annotations
 
 import dataclasses
+import functools
 
 import numpy as np
 
 from jointnet.decay.cycle_stepper import Decay
+from jointnet.decay.force_law import ForceLaw
 from jointnet.decay.inputs import Friction, JointDecayInput, ModeDecayInput, impact_share
 from jointnet.decay.single import (
     ConstrictedFriction,
@@ -78,7 +80,7 @@ def _param(jt, key: str, joint: str) -> float:
     return float(jt.params[key])
 
 
-def _friction(model, jt, joint_name: str, M0: float, P: float) -> Friction | None:
+def _friction_input(model, jt, joint_name: str, M0: float, P: float) -> Friction | None:
     """The friction mechanism of a joint type (per metre of reference overshoot)."""
     if jt.kind not in ("small_clearance", "constricted"):
         return None
@@ -121,6 +123,209 @@ def _constricted_m0_p(model, jm, joints: np.ndarray) -> tuple[np.ndarray, np.nda
     for i, j in enumerate(joints):
         m0[i], p[i] = m0_p(model, int(j), np.array([5]), forces[int(j)])
     return m0, p
+
+
+# --- the stages of decay_input, one helper per loss mechanism --------------------------
+
+
+def _check_reference(model, jm, mode: int | None) -> None:
+    """Refuse joint modes of another mode, or without a reference DOF to step in."""
+    if mode is not None and int(mode) != int(jm.mode):
+        raise InputError(f"the joint modes are of mode {jm.mode}, not {mode}", item="mode")
+    if jm.reference is None or jm.normalisation_contact != "reference":
+        raise InputError(
+            "needs a reference DOF: the decay is stepped in its coordinate",
+            file=str(model.source) if model.source else None,
+            item="analysis.reference",
+        )
+
+
+def _impact_calibration(an, calibration):
+    """The constants of Eq. (28): the call's, else ``analysis.impact_calibration``, else
+    the paper's."""
+    from jointnet.laws.impact import PAPER_IMPACT, load_impact_calibration
+
+    if calibration is not None:
+        return calibration
+    if an.impact_calibration:
+        return load_impact_calibration(an.impact_calibration)
+    return PAPER_IMPACT
+
+
+def _force_law(jm, ns) -> ForceLaw:
+    """The mode's force law in the reference coordinate from its nested release states.
+
+    Breakpoints: the finite ``eps_ref``; segment ``s`` (ascending) has the joints with
+    the ``n_all - s`` largest ``eps_ref`` floating and the slope
+    ``m*_c (2 pi f_s)^2`` (N/m) of that state's frequency ``f_s`` (Hz).
+    """
+    from jointnet.decay.force_law import force_law
+
+    m_c = float(jm.m_star_contact)
+    eps_desc = np.asarray(ns.eps_ref, dtype=float)
+    n_fin = int(np.count_nonzero(np.isfinite(eps_desc)))
+    n_all = eps_desc.size
+    freq = np.asarray(ns.freq_hz, dtype=float)
+    k_seg = m_c * (2.0 * np.pi * freq[n_all - np.arange(n_fin + 1)]) ** 2
+    bps = np.sort(eps_desc[np.isfinite(eps_desc)])
+    return force_law(bps, k_seg, m_c)
+
+
+def _impact_law_name(an, impact_law: str | None) -> str:
+    """The impact law to use: the call's, else ``analysis.impact_law`` (checked)."""
+    law_name = an.impact_law if impact_law is None else impact_law
+    if law_name not in IMPACT_LAWS:
+        raise InputError(
+            f"must be one of {', '.join(IMPACT_LAWS)}, got {law_name!r}", item="impact_law"
+        )
+    return law_name
+
+
+def _restitution(jt) -> float:
+    """The joint type's coefficient of restitution ``e`` (-), default 0."""
+    return float(jt.params.get("e") or 0.0)
+
+
+def _clearance_joint(
+    model, jm, p: int, j: int, g: float, cal, law_name: str, whole: _Structure
+) -> tuple[JointDecayInput, bool]:
+    """Joint ``p`` of the joint modes (model joint ``j``) with its friction, gravity and
+    impact; True when its impact drop is to be measured (:func:`_with_measured_drops`)."""
+    joint = model.joints[j]
+    jt = model.joint_types[joint.type]
+    eps_row = np.asarray(jm.eps[p], dtype=float)
+    eps_own = float(np.nanmax(eps_row)) if np.any(np.isfinite(eps_row)) else 0.0
+    fr = _friction_input(model, jt, joint.name, float(jm.M0[p]), float(jm.P[p]))
+    grav = _gravity_input(model, jt, joint.name, j, eps_row, fr, g)
+    imp, psi, share, measure = _impact_input(model, jm, p, j, cal, law_name, whole)
+    inp = JointDecayInput(
+        joint.name, eps_own, float(jm.eps_ref[p]), fr, grav, imp, impact_psi=psi,
+        impact_share=share,
+    )  # fmt: skip
+    return inp, measure
+
+
+def _gravity_input(
+    model, jt, joint_name: str, j: int, eps_row: np.ndarray, fr: Friction | None, g: float
+) -> GravityFriction | None:
+    """Eq. (37) for a rotation clearance with ``d`` given, on a bridge with exactly one
+    supported side: ``m`` the unsupported side's mass (kg), ``g = |gravity|`` (m/s^2);
+    None elsewhere (the weight on the joint is not determined by the graph)."""
+    rot = np.isfinite(eps_row[3:]).any()
+    if not (g > 0 and rot and jt.params.get("d") is not None and fr is not None):
+        return None
+    from jointnet.graph import joint_sides
+
+    sides = joint_sides(model, j)
+    if not (sides.is_bridge and sides.supported_a != sides.supported_b):
+        return None
+    free = sides.side_b if sides.supported_a else sides.side_a
+    theta0 = float(np.nanmax(eps_row[3:]))
+    return GravityFriction(
+        fr.mu, _side_mass(model, free), g, float(jt.params["d"]), theta0,
+        name=f"{joint_name}:gravity",
+    )  # fmt: skip
+
+
+class _Structure:
+    """The whole structure's mass (kg) and graph bridges, computed on first use (only
+    joints that impact need them)."""
+
+    def __init__(self, model) -> None:
+        self._model = model
+
+    @functools.cached_property
+    def mass(self) -> float:
+        from jointnet.graph import structural_mass
+
+        return float(sum(structural_mass(self._model)))
+
+    @functools.cached_property
+    def bridges(self) -> np.ndarray:
+        from jointnet.graph import joint_bridges
+
+        return joint_bridges(self._model)
+
+
+def _impact_input(
+    model, jm, p: int, j: int, cal, law_name: str, whole: _Structure
+) -> tuple[Impact | None, float | None, float, bool]:
+    """Joint ``p``'s impact: ``(impact, psi, share, measure)``.
+
+    Every clearance joint whose two sides both move (finite masses and frequencies,
+    ``m_b > 0``) and that moves in the contact mode (``psi > 0``) with a share ``s > 0``
+    of it (:func:`~jointnet.decay.inputs.impact_share`, side masses capped at the
+    structure's) impacts: with the measured law (``"auto"``, ``"structure"``) it is
+    marked for measuring (``measure`` True, no Eq. 28 data); with ``"paper"`` it gets
+    Eq. (28) with ``rho = m_a / m_b``, its ``psi`` (m/m or rad/m) and ``s``. Any other
+    joint: ``(None, None, 1.0, False)``, no impact loss.
+    """
+    none = (None, None, 1.0, False)
+    m_a, m_b = float(jm.m_a[p]), float(jm.m_b[p])
+    f_a, f_b = float(jm.f_a[p]), float(jm.f_b[p])
+    if not (
+        np.isfinite(jm.eps_ref[p])
+        and all(np.isfinite(v) for v in (m_a, m_b, f_a, f_b))
+        and m_b > 0
+    ):
+        return none
+    psi = _contact_psi(jm, p)
+    if not psi > 0:
+        # the joint does not move in the contact mode: its pair holds none of it
+        return none
+    # the law's lumped side masses, capped at the structure's (impact_share)
+    m_a, m_b = min(m_a, whole.mass), min(m_b, whole.mass)
+    m_c = float(jm.m_star_contact)
+    share = float(impact_share(m_a, m_b, psi, m_c, bool(whole.bridges[j])))
+    if not share > 0:
+        return none
+    if law_name in ("auto", "structure"):
+        return None, None, 1.0, True
+    jt = model.joint_types[model.joints[j].type]
+    imp = Impact(
+        min(m_a, m_b) / max(m_a, m_b), f_a, f_b, _restitution(jt), calibration=cal,
+        name=f"{model.joints[j].name}:impact",
+    )  # fmt: skip
+    return imp, psi, share, False
+
+
+def _with_measured_drops(
+    model, jm, joints: list[JointDecayInput], measured: list[int], measured_e: list[float],
+    w0, cache,
+) -> list[JointDecayInput]:
+    """The joints with the impact drop per cycle measured on their own sides
+    (:func:`jointnet.impact.law.structure_drops`) for those at ``measured`` (indices
+    into ``joints``, restitutions ``measured_e``), up to the peak ``w0`` (m)."""
+    if not measured:
+        return joints
+    from jointnet.impact.law import structure_drops
+
+    drops = structure_drops(model, jm, w0, measured, measured_e, cache=cache)
+    return [
+        dataclasses.replace(jt, impact_drop=drops[p]) if p in drops else jt
+        for p, jt in enumerate(joints)
+    ]
+
+
+def _constricted_inputs(model, jm) -> list[JointDecayInput]:
+    """The constricted joints (no clearance: ``eps_ref = 0``, always in contact) with
+    their friction, Eq. (23), from the contact mode's joint forces."""
+    constricted = np.array(
+        [
+            int(j)
+            for j in np.asarray(jm.not_switching, dtype=int)
+            if model.joint_types[model.joints[int(j)].type].kind == "constricted"
+        ],
+        dtype=int,
+    )
+    m0, pp = _constricted_m0_p(model, jm, constricted)
+    out = []
+    for i, j in enumerate(constricted):
+        joint = model.joints[int(j)]
+        jt = model.joint_types[joint.type]
+        fr = _friction_input(model, jt, joint.name, float(m0[i]), float(pp[i]))
+        out.append(JointDecayInput(joint.name, 0.0, 0.0, fr))
+    return out
 
 
 def decay_input(
@@ -217,131 +422,28 @@ def decay_input(
     >>> round(inp.f_contact_hz, 3), round(inp.f_floating_hz, 3), round(float(inp.eps_ref[0]), 6)
     (10.215, 8.215, 0.001)
     """
-    from jointnet.laws.impact import PAPER_IMPACT, load_impact_calibration
     from jointnet.reduction import nested_states
 
-    if mode is not None and int(mode) != int(jm.mode):
-        raise InputError(f"the joint modes are of mode {jm.mode}, not {mode}", item="mode")
-    if jm.reference is None or jm.normalisation_contact != "reference":
-        raise InputError(
-            "needs a reference DOF: the decay is stepped in its coordinate",
-            file=str(model.source) if model.source else None,
-            item="analysis.reference",
-        )
+    _check_reference(model, jm, mode)
     an = model.analysis
-    if calibration is not None:
-        cal = calibration
-    elif an.impact_calibration:
-        cal = load_impact_calibration(an.impact_calibration)
-    else:
-        cal = PAPER_IMPACT
+    cal = _impact_calibration(an, calibration)
     ns = nested_states(jm, progress=progress) if states is None else states
-    m_c = float(jm.m_star_contact)
-    eps_desc = np.asarray(ns.eps_ref, dtype=float)
-    n_fin = int(np.count_nonzero(np.isfinite(eps_desc)))
-    n_all = eps_desc.size
-    # segment s (ascending) has the n_all - s joints with the largest eps_ref floating
-    freq = np.asarray(ns.freq_hz, dtype=float)
-    k_seg = m_c * (2.0 * np.pi * freq[n_all - np.arange(n_fin + 1)]) ** 2
-    bps = np.sort(eps_desc[np.isfinite(eps_desc)])
-    from jointnet.decay.force_law import force_law
-
-    law = force_law(bps, k_seg, m_c)
-
-    gvec = an.gravity
-    g = float(np.linalg.norm(gvec)) if gvec is not None else 0.0
-    law_name = an.impact_law if impact_law is None else impact_law
-    if law_name not in IMPACT_LAWS:
-        raise InputError(
-            f"must be one of {', '.join(IMPACT_LAWS)}, got {law_name!r}", item="impact_law"
-        )
+    law = _force_law(jm, ns)
+    law_name = _impact_law_name(an, impact_law)
+    g = float(np.linalg.norm(an.gravity)) if an.gravity is not None else 0.0
+    whole = _Structure(model)
     joints: list[JointDecayInput] = []
-    m_total = None
-    bridges = None
     measured: list[int] = []
     measured_e: list[float] = []
     for p, j in enumerate(np.asarray(jm.joints, dtype=int)):
-        joint = model.joints[int(j)]
-        jt = model.joint_types[joint.type]
-        eps_row = np.asarray(jm.eps[p], dtype=float)
-        eps_own = float(np.nanmax(eps_row)) if np.any(np.isfinite(eps_row)) else 0.0
-        fr = _friction(model, jt, joint.name, float(jm.M0[p]), float(jm.P[p]))
-        grav = None
-        rot = np.isfinite(eps_row[3:]).any()
-        if g > 0 and rot and jt.params.get("d") is not None and fr is not None:
-            from jointnet.graph import joint_sides
-
-            sides = joint_sides(model, int(j))
-            if sides.is_bridge and sides.supported_a != sides.supported_b:
-                free = sides.side_b if sides.supported_a else sides.side_a
-                theta0 = float(np.nanmax(eps_row[3:]))
-                grav = GravityFriction(
-                    fr.mu, _side_mass(model, free), g, float(jt.params["d"]), theta0,
-                    name=f"{joint.name}:gravity",
-                )  # fmt: skip
-        imp = None
-        psi, share = None, 1.0
-        m_a, m_b = float(jm.m_a[p]), float(jm.m_b[p])
-        f_a, f_b = float(jm.f_a[p]), float(jm.f_b[p])
-        if (
-            np.isfinite(jm.eps_ref[p])
-            and all(np.isfinite(v) for v in (m_a, m_b, f_a, f_b))
-            and m_b > 0
-        ):
-            psi = _contact_psi(jm, p)
-            if m_total is None:
-                from jointnet.graph import structural_mass
-
-                m_total = float(sum(structural_mass(model)))
-            # the law's lumped side masses, capped at the structure's (impact_share)
-            m_a, m_b = min(m_a, m_total), min(m_b, m_total)
-            if psi > 0:
-                if bridges is None:
-                    from jointnet.graph import joint_bridges
-
-                    bridges = joint_bridges(model)
-                share = float(impact_share(m_a, m_b, psi, m_c, bool(bridges[int(j)])))
-            measure = law_name in ("auto", "structure")
-            if psi > 0 and share > 0 and measure:
-                measured.append(p)
-                measured_e.append(float(jt.params.get("e") or 0.0))
-                psi, share = None, 1.0
-            elif psi > 0 and share > 0:
-                imp = Impact(
-                    min(m_a, m_b) / max(m_a, m_b), f_a, f_b, float(jt.params.get("e") or 0.0),
-                    calibration=cal, name=f"{joint.name}:impact",
-                )  # fmt: skip
-            else:
-                # the joint does not move in the contact mode: its pair holds none of it
-                psi, share = None, 1.0
-        er = float(jm.eps_ref[p])
-        joints.append(
-            JointDecayInput(joint.name, eps_own, er, fr, grav, imp, impact_psi=psi,
-                            impact_share=share)
-        )  # fmt: skip
-    if measured:
-        from jointnet.impact.law import structure_drops
-
-        w0 = an.amplitude if peak0 is None else peak0
-        drops = structure_drops(model, jm, w0, measured, measured_e, cache=impact_cache)
-        joints = [
-            dataclasses.replace(jt, impact_drop=drops[p]) if p in drops else jt
-            for p, jt in enumerate(joints)
-        ]
-    constricted = np.array(
-        [
-            int(j)
-            for j in np.asarray(jm.not_switching, dtype=int)
-            if model.joint_types[model.joints[int(j)].type].kind == "constricted"
-        ],
-        dtype=int,
-    )
-    m0, pp = _constricted_m0_p(model, jm, constricted)
-    for i, j in enumerate(constricted):
-        joint = model.joints[int(j)]
-        jt = model.joint_types[joint.type]
-        fr = _friction(model, jt, joint.name, float(m0[i]), float(pp[i]))
-        joints.append(JointDecayInput(joint.name, 0.0, 0.0, fr))
+        inp, measure = _clearance_joint(model, jm, p, int(j), g, cal, law_name, whole)
+        joints.append(inp)
+        if measure:
+            measured.append(p)
+            measured_e.append(_restitution(model.joint_types[model.joints[int(j)].type]))
+    w0 = an.amplitude if peak0 is None else peak0
+    joints = _with_measured_drops(model, jm, joints, measured, measured_e, w0, impact_cache)
+    joints.extend(_constricted_inputs(model, jm))
     return ModeDecayInput(law, tuple(joints), delta_sl=float(an.delta_sl), mode=int(jm.mode))
 
 

@@ -32,7 +32,7 @@ from jointnet.decay.cycle_stepper import (  # noqa: F401  (re-exported)
 from jointnet.decay.from_model import (  # noqa: F401  (re-exported)
     _constricted_m0_p,
     _contact_psi,
-    _friction,
+    _friction_input,
     _param,
     _side_mass,
     decay_input,
@@ -54,6 +54,9 @@ from jointnet.decay.inputs import (  # noqa: F401  (re-exported)
     impact_share,
 )
 from jointnet.model import IMPACT_LAWS  # noqa: F401  (re-exported, as before)
+
+#: The friction helper's name before the split (now ``from_model._friction_input``).
+_friction = _friction_input
 
 __all__ = [
     "JointDecayInput",
