@@ -314,12 +314,40 @@ _SCALAR_MAX = 8
 
 @dataclass(frozen=True)
 class _DropTables:
-    """The measured impact tables of a mode's joints, padded for vectorised lookup."""
+    """The measured impact tables of a mode's joints, padded for vectorised lookup.
+
+    Examples
+    --------
+    Two tables of different lengths (the shorter is padded), at peaks above both contact
+    points (below them the stepper masks the drop): each column is the row's
+    :meth:`ImpactDrop.__call__`, to rounding (``np.interp`` orders the same linear
+    interpolation's operations differently, hence the 1e-15 relative tolerance).
+
+    >>> a = ImpactDrop(np.array([1.0, 2.0, 4.0]), np.array([0.0, 0.1, 0.3]), 1e-3)
+    >>> b = ImpactDrop(np.array([1.5, 3.0]), np.array([0.05, 0.2]), 2e-3)
+    >>> tab = _DropTables.of([(0, a), (3, b)])
+    >>> w = np.array([2.1e-3, 3.1e-3, 5e-3, 9e-3])  # m
+    >>> d = tab(w)
+    >>> d.shape, bool(np.allclose(d[:, 0], a(w), rtol=1e-15, atol=0))
+    ((4, 2), True)
+    >>> bool(np.allclose(d[:, 1], b(w), rtol=1e-15, atol=0))
+    True
+    """
 
     index: np.ndarray  # (t,) joints with a table
     rho: np.ndarray  # (t, p) levels W / eps_ref, ascending, padded with the last
     drop: np.ndarray  # (t, p) D / eps_ref
     eps_ref: np.ndarray  # (t,)
+    #: Slope of each segment, ``(t, p - 1)`` (0 where padded or of zero width), derived
+    #: once here rather than per lookup.
+    slope: np.ndarray = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        span = np.diff(self.rho, axis=1)
+        ok = span > 0
+        slope = np.where(ok, np.diff(self.drop, axis=1) / np.where(ok, span, 1.0), 0.0)
+        slope.setflags(write=False)
+        object.__setattr__(self, "slope", slope)
 
     @classmethod
     def of(cls, tables: list[tuple[int, ImpactDrop]]) -> _DropTables:
@@ -349,14 +377,7 @@ class _DropTables:
         for s in range(1, p - 1):
             k += xc >= rho[None, :, s]
         cols = np.arange(rho.shape[0])[None, :]
-        return (drop[cols, k] + (xc - rho[cols, k]) * self._slope[cols, k]) * self.eps_ref[None, :]
-
-    @property
-    def _slope(self) -> np.ndarray:
-        """Slope of each segment, ``(t, p - 1)`` (0 where padded or of zero width)."""
-        span = np.diff(self.rho, axis=1)
-        ok = span > 0
-        return np.where(ok, np.diff(self.drop, axis=1) / np.where(ok, span, 1.0), 0.0)
+        return (drop[cols, k] + (xc - rho[cols, k]) * self.slope[cols, k]) * self.eps_ref[None, :]
 
 
 @dataclass(frozen=True, eq=False)
