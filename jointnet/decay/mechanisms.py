@@ -10,7 +10,7 @@ the impact decrement gradient ``C`` (:meth:`Impact.gradient`):
 - :class:`Impact` -- impact across the clearance (Eqs. 28, 29, 32).
 
 :func:`jointnet.decay.single.predict_single_joint` steps them cycle by cycle and
-:mod:`jointnet.decay.structure` reuses them per joint; :mod:`jointnet.decay.single`
+:mod:`jointnet.decay.inputs` reuses them per joint; :mod:`jointnet.decay.single`
 re-exports every public name here, so imports from it keep working.
 """
 

@@ -1,7 +1,7 @@
 r"""One path from a model to a mode's decay: :func:`predict_mode` (docs/decay.md §"One path").
 
 ``jointnet run`` is :func:`predict_mode` for each mode plus the writers of
-:mod:`jointnet.report`; :func:`jointnet.decay.structure.predict_decay` is
+:mod:`jointnet.report`; :func:`jointnet.decay.from_model.predict_decay` is
 ``predict_mode(...).decay``. Everything that both need lives here, once:
 
 - the **start amplitude** when neither the call nor ``analysis.amplitude`` gives one:
@@ -161,8 +161,8 @@ def predict_mode(
 
     :func:`jointnet.modes.reference_moves` (only when the contact mode's reference DOF
     is round-off), :func:`jointnet.reduction.joint_modes`,
-    :func:`jointnet.decay.structure.decay_input`, :func:`default_amplitude`,
-    :func:`jointnet.decay.structure.step_decay`.
+    :func:`jointnet.decay.from_model.decay_input`, :func:`default_amplitude`,
+    :func:`jointnet.decay.cycle_stepper.step_decay`.
 
     Parameters
     ----------
@@ -179,7 +179,7 @@ def predict_mode(
     calibration : ImpactCalibration, optional
         Constants of Eq. (28), overriding ``analysis.impact_calibration``.
     impact_law : {"auto", "structure", "paper"}, optional
-        Default ``analysis.impact_law`` (:func:`jointnet.decay.structure.decay_input`).
+        Default ``analysis.impact_law`` (:func:`jointnet.decay.from_model.decay_input`).
     impact_cache : DropCache, optional
         Measured impact tables to reuse (:class:`jointnet.impact.law.DropCache`).
     progress : callable, optional
@@ -198,7 +198,8 @@ def predict_mode(
     InternalError
         The joint modes came out NaN.
     """
-    from jointnet.decay.structure import decay_input, step_decay
+    from jointnet.decay.cycle_stepper import step_decay
+    from jointnet.decay.from_model import decay_input
     from jointnet.modes import reference_moves
     from jointnet.plausibility import check_amplitude
     from jointnet.reduction import joint_modes

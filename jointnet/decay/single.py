@@ -64,7 +64,7 @@ class SingleJointDecay:
 
     Entry ``i`` describes cycle ``i + 1``: it starts at amplitude ``a_m[i-1]``
     (``a0`` for the first) and ends at ``a_m[i]``. The names are the glossary's, as in
-    :class:`jointnet.decay.structure.Decay` and the CSV columns; the old ones (``t``,
+    :class:`jointnet.decay.cycle_stepper.Decay` and the CSV columns; the old ones (``t``,
     ``peak``, ``a``, ``xi_by_mechanism``, ``delta_paper``, ``delta_exact``) still read,
     with a ``DeprecationWarning``, for one release.
 
@@ -243,7 +243,7 @@ def predict_single_joint(
         Eqs. 33-35): ``k a^2 / 2`` of the overshoot. ``"bilinear"``: the potential of
         Eq. (1)'s bilinear spring at the peak ``w = eps + a``,
         ``k0 w^2 / 2 + (k - k0) a^2 / 2`` with ``k0 = k (f0/f1)^2`` (docs/theory.md §R2.5, the
-        reading of :mod:`jointnet.decay.structure`), and the next peak from the energy
+        reading of :mod:`jointnet.decay.cycle_stepper`), and the next peak from the energy
         balance ``V(a^i) + (C/f) F(eps + a_mean) = (1 - x) V(a^{i-1})``. The two are the
         same when ``f0 = 0``; when ``f0 > 0`` the paper's ``k a^2 / 2`` leaves out the
         energy the floating state stores (``k0 w^2 / 2``), which structural damping acts on
