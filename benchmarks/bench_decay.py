@@ -1,4 +1,4 @@
-"""Benchmark of the whole-structure decay stepper (jointnet.decay.structure.step_decay).
+"""Benchmark of the whole-structure decay stepper (jointnet.decay.cycle_stepper.step_decay).
 
 Target (issue 5): 10,000 cycles x 500 joints in under a second once the modes are
 known. Measures the time of ``step_decay`` on synthetic modes (every joint with

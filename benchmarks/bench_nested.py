@@ -6,7 +6,7 @@ to tridiagonal form from scratch (LAPACK ``?syevx``); the default ``"warm"`` ite
 from the previous state's pairs with one shift-invert factor for all states
 (:func:`jointnet.reduction.ritz.warm_lowest`). Both run here side by side on the bundled
 examples (the mast and the antenna, and whatever ``--examples`` names), with the whole
-prediction (:func:`jointnet.decay.structure.predict_decay`) timed next to them, and the
+prediction (:func:`jointnet.decay.from_model.predict_decay`) timed next to them, and the
 largest differences between the two solvers' states.
 
 Run (one BLAS thread, as the validation runs)::

@@ -12,7 +12,7 @@ one run, each case in fresh subprocesses under three settings:
 
 The cases: ``jointnet run`` on the antenna example (``python -m jointnet example
 antenna DIR``; the wall time of the command, imports included) and
-:func:`jointnet.decay.structure.predict_decay` on a 200-joint truss mast (100 bays, one
+:func:`jointnet.decay.from_model.predict_decay` on a 200-joint truss mast (100 bays, one
 longeron hinge and one batten pin per bay, as in ``bench_reduction.py``; the time of the
 call). The variants run interleaved (policy, one, pool, policy, ...) and the best of
 ``--repeat`` is kept, so that the load of a shared machine hits all of them alike.

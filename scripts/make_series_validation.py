@@ -195,7 +195,7 @@ def pushover_breakpoints(model, jm, n_loads: int = 240) -> np.ndarray:
 
 
 def _law_from_states(jm, ns):
-    """The force law :func:`jointnet.decay.structure.decay_input` builds from nested
+    """The force law :func:`jointnet.decay.from_model.decay_input` builds from nested
     states ``ns`` (the same four lines), here from states with other breakpoints."""
     from jointnet.decay.force_law import force_law
 

@@ -6,7 +6,7 @@ Usage::
     python scripts/make_validation.py [--wall-time S] [--only NAME ...] [--reuse | --repredict]
 
 For each case: write the example's files (``jointnet example``), predict its decay
-(:func:`jointnet.decay.structure.predict_decay`) and simulate it
+(:func:`jointnet.decay.from_model.predict_decay`) and simulate it
 (:func:`jointnet.sim.structure.simulate`) in the same process, and keep
 ``docs/validation/<case>/compare.json``, ``compare.png`` and ``history.pkl`` (the
 simulation without its samples). ``--reuse`` keeps the cases whose compare.json exists

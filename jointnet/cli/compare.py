@@ -1,6 +1,6 @@
 """``jointnet compare MODEL -o DIR``: the prediction against the time-domain reference.
 
-Runs :func:`jointnet.decay.structure.predict_decay` and
+Runs :func:`jointnet.decay.from_model.predict_decay` and
 :func:`jointnet.sim.structure.simulate` on the same model, mode and initial peak, times
 both in the same process, and writes into DIR (atomically):
 

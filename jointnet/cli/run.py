@@ -2,8 +2,8 @@
 
 For each mode in ``analysis.decay_modes`` (or ``--mode``): the contact and noncontact
 modes of the joints (:func:`jointnet.reduction.joint_modes`), the mode's force law and
-losses (:func:`jointnet.decay.structure.decay_input`) and the cycle stepping
-(:func:`jointnet.decay.structure.step_decay`). Prints a summary table and writes into
+losses (:func:`jointnet.decay.from_model.decay_input`) and the cycle stepping
+(:func:`jointnet.decay.cycle_stepper.step_decay`). Prints a summary table and writes into
 DIR (all atomically):
 
 - ``decay.csv``: one row per cycle and mode (time, peak, frequency, loss factors,

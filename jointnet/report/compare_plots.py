@@ -7,7 +7,7 @@ Each figure is a ``matplotlib.figure.Figure`` (no pyplot, no backend change); th
   peak envelope, the frequency per cycle, the log decrement against amplitude and each
   joint's contact timeline, from a :class:`jointnet.sim.structure.TimeHistory`.
 - :func:`compare_figure` (:func:`plot_compare`) -- the same four panels with the
-  prediction (:class:`jointnet.decay.structure.Decay`) overlaid.
+  prediction (:class:`jointnet.decay.cycle_stepper.Decay`) overlaid.
 """
 
 from __future__ import annotations
@@ -120,7 +120,7 @@ def compare_figure(history: Any, decay: Any, *, title: str = "") -> Figure:
     ----------
     history : TimeHistory
     decay : Decay
-        From :func:`jointnet.decay.structure.predict_decay` (``t_s``, ``peak_m``,
+        From :func:`jointnet.decay.from_model.predict_decay` (``t_s``, ``peak_m``,
         ``freq_hz``, ``contact``, ``joint_names``, ``peak0``).
     title : str
         Figure title; default "prediction against the time-domain reference".

@@ -1,7 +1,7 @@
 """Tables and JSON of a whole-structure decay (``jointnet run``): decay.csv, joints.csv, summary.
 
-Pure functions from a :class:`jointnet.decay.structure.Decay` (and its
-:class:`~jointnet.decay.structure.ModeDecayInput`) to rows and dicts, and atomic
+Pure functions from a :class:`jointnet.decay.cycle_stepper.Decay` (and its
+:class:`~jointnet.decay.inputs.ModeDecayInput`) to rows and dicts, and atomic
 writers for them. Column names follow ``docs/glossary.md``; ``docs/decay.md`` says how
 to read each one.
 """

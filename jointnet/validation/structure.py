@@ -1,6 +1,6 @@
 """Validation metrics of a structure's decay prediction against its time simulation.
 
-:func:`compare_metrics` measures a :class:`jointnet.decay.structure.Decay` against a
+:func:`compare_metrics` measures a :class:`jointnet.decay.cycle_stepper.Decay` against a
 :class:`jointnet.sim.structure.TimeHistory` of the same model, mode and initial peak;
 :func:`time_prediction` times the prediction as ``timeit`` does. ``jointnet compare``,
 ``scripts/make_validation.py`` and the tests call these; the single-joint curves are
