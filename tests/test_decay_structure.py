@@ -9,7 +9,9 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from jointnet.decay.cycle_stepper import MECHANISMS, step_decay
 from jointnet.decay.force_law import force_law, period, potential_energy
+from jointnet.decay.inputs import JointDecayInput, ModeDecayInput
 from jointnet.decay.single import (
     ConstrictedFriction,
     GravityFriction,
@@ -17,7 +19,6 @@ from jointnet.decay.single import (
     SmallClearanceFriction,
     predict_single_joint,
 )
-from jointnet.decay.structure import MECHANISMS, JointDecayInput, ModeDecayInput, step_decay
 from jointnet.errors import InputError
 from jointnet.laws import decrement_gradient, transition_frequency
 
@@ -421,7 +422,7 @@ def _cantilever_mode(sp, L):
 
 @pytest.mark.parametrize("root", ["small_clearance", "constricted"])
 def test_paper_configuration_1_fe_equals_the_single_joint_laws(tmp_path, root) -> None:
-    from jointnet.decay.structure import predict_decay
+    from jointnet.decay.from_model import predict_decay
     from jointnet.paper import Config1
 
     name = f"paper-config1-{root.replace('_', '-')}"
@@ -459,7 +460,7 @@ def test_paper_configuration_1_fe_equals_the_single_joint_laws(tmp_path, root) -
 
 @pytest.mark.parametrize("delta_sl", [0.0, 0.01])
 def test_paper_configuration_2_fe_equals_the_single_joint_laws(tmp_path, delta_sl) -> None:
-    from jointnet.decay.structure import decay_input, predict_decay
+    from jointnet.decay.from_model import decay_input, predict_decay
     from jointnet.paper import Config2, cantilever_frequency
     from jointnet.reduction import joint_modes
 
@@ -536,7 +537,7 @@ def test_a_peak_an_ulp_above_the_contact_point_is_not_contact(tmp_path) -> None:
 
     import jointnet
     from jointnet.catalogue import write_structure_files
-    from jointnet.decay.structure import predict_decay
+    from jointnet.decay.from_model import predict_decay
 
     files = write_structure_files("paper-config2", tmp_path / "c2", options={"elements": 40})
     m = jointnet.load(files["model"])
@@ -598,7 +599,7 @@ def test_fe_configurations_against_the_single_joint_examples(tmp_path) -> None:
     import jointnet
     from jointnet import paper as P
     from jointnet.catalogue import write_structure_files
-    from jointnet.decay.structure import predict_decay
+    from jointnet.decay.from_model import predict_decay
 
     # configuration 1, small clearance: the same problem in both
     case = P.case_from_config(P.configuration("paper-config1-small-clearance"))
@@ -637,7 +638,7 @@ def test_fe_configurations_against_the_single_joint_examples(tmp_path) -> None:
 
 
 def test_impact_share_is_the_pairs_kinetic_energy_share_capped_at_one() -> None:
-    from jointnet.decay.structure import impact_gradient_ref, impact_share
+    from jointnet.decay.inputs import impact_gradient_ref, impact_share
 
     m_star = 2.0
     # (m_a + m_b) psi^2 / m*: 0.3 * 0.25 / 2; capped at 1; a bridge holds the whole mode
@@ -677,7 +678,7 @@ def _pair_mode(shares, psi=0.5, eps_ref=1e-3, f1=10.0, m=1.0):
 
 
 def test_splitting_a_joint_into_two_half_mass_joints_keeps_the_loss() -> None:
-    from jointnet.decay.structure import impact_share
+    from jointnet.decay.inputs import impact_share
 
     # one joint, sides of 0.4 and 0.8 kg, against two at the same place with half the
     # masses each (same mass ratio, same frequencies: the same C): the property the
@@ -701,7 +702,7 @@ def test_splitting_a_joint_into_two_half_mass_joints_keeps_the_loss() -> None:
 
 
 def test_a_pair_with_a_vanishing_share_dissipates_vanishingly_little() -> None:
-    from jointnet.decay.structure import impact_share
+    from jointnet.decay.inputs import impact_share
 
     m_star, psi, eps_ref, f1, w0 = 1.0, 0.4, 1e-3, 10.0, 6e-3
     # Eq. (28) at the joint's own clearance psi eps_ref, the paper's constants
@@ -727,7 +728,7 @@ def test_model_shares_are_the_side_masses_share_of_the_contact_mode(tmp_path) ->
     """A looped truss: decay_input's C_ref against the shares recomputed from JointModes."""
     import jointnet
     from jointnet.catalogue import write_structure_files
-    from jointnet.decay.structure import decay_input
+    from jointnet.decay.from_model import decay_input
     from jointnet.graph import joint_sides, structural_mass
     from jointnet.reduction import joint_modes
     from jointnet.reduction.joint_modes import joint_rows
@@ -789,7 +790,7 @@ def test_looped_mast_decay_against_the_time_domain_reference(tmp_path) -> None:
 
     import jointnet
     from jointnet.catalogue import write_structure_files
-    from jointnet.decay.structure import decay_input
+    from jointnet.decay.from_model import decay_input
     from jointnet.reduction import joint_modes
     from jointnet.sim.structure import simulate
 
@@ -819,7 +820,7 @@ def test_looped_mast_decay_against_the_time_domain_reference(tmp_path) -> None:
 
 def test_constricted_loss_scalar_equals_the_vectorised_one() -> None:
     # the stepper sums the first few constricted joints in plain floats: same numbers
-    from jointnet.decay.structure import (
+    from jointnet.decay.inputs import (
         _constricted_loss,
         _constricted_loss_scalar,
         _ConstrictedGroup,

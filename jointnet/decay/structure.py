@@ -13,6 +13,14 @@ one module each (this module re-exports their names, public and private, so that
 3. :mod:`jointnet.decay.cycle_stepper`: the cycle stepper (:func:`step_decay`) and its
    result (:class:`Decay`); its docstring gives every reading of the paper (Eqs. 23/25,
    28, 32, 35, 37) that the stepping relies on.
+
+Examples
+--------
+>>> from jointnet.decay import cycle_stepper, from_model, inputs, structure
+>>> structure.step_decay is cycle_stepper.step_decay, structure.decay_input is from_model.decay_input
+(True, True)
+>>> structure._DropTables is inputs._DropTables
+True
 """
 
 from __future__ import annotations
