@@ -17,8 +17,10 @@ one module each (this module re-exports their names, public and private, so that
 Examples
 --------
 >>> from jointnet.decay import cycle_stepper, from_model, inputs, structure
->>> structure.step_decay is cycle_stepper.step_decay, structure.decay_input is from_model.decay_input
-(True, True)
+>>> structure.step_decay is cycle_stepper.step_decay
+True
+>>> structure.decay_input is from_model.decay_input
+True
 >>> structure._DropTables is inputs._DropTables
 True
 """
