@@ -454,95 +454,17 @@ class ModeDecayInput:
     _order: np.ndarray = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
-        if not isinstance(self.law, ForceLaw):
-            raise InputError("must be a ForceLaw", item="law")
-        joints = tuple(self.joints)
-        for jt in joints:
-            if not isinstance(jt, JointDecayInput):
-                raise InputError(f"not a JointDecayInput: {jt!r}", item="joints")
-        names = tuple(jt.name for jt in joints)
-        if len(set(names)) != len(names):
-            dup = next(n for n in names if names.count(n) > 1)
-            raise InputError(f"duplicate joint name {dup!r}", item="joints")
-        d = _num(self.delta_sl, "delta_sl")
-        if d >= 1.0:
-            raise InputError(f"must lie in [0, 1), got {d!r}", item="delta_sl")
-        if isinstance(self.mode, bool) or not isinstance(self.mode, int) or self.mode < 1:
-            raise InputError(f"must be a positive integer, got {self.mode!r}", item="mode")
-        if not self.law.stiffness[-1] > 0:
-            raise InputError("the all-contact stiffness k* must be > 0", item="law")
-
+        joints, names, d = _checked_mode_input(self.law, self.joints, self.delta_sl, self.mode)
         eps = np.array([jt.eps for jt in joints], dtype=float)
         eps_ref = np.array([jt.eps_ref for jt in joints], dtype=float)
-        finite = eps_ref[np.isfinite(eps_ref) & (eps_ref > 0)]
-        bps = self.law.breakpoints[self.law.breakpoints > 0]
-        if finite.size != bps.size or not np.allclose(np.sort(finite), bps, rtol=1e-12, atol=0):
-            raise InputError(
-                f"the force law's breakpoints ({bps.size} > 0) must be the joints' finite "
-                f"eps_ref > 0 ({finite.size})",
-                item="law",
-            )
-
-        sc_i, sc_c2 = [], []
-        cs_i: list[int] = []
-        solved_i, solved_fn = [], []
-        mpa = np.zeros(len(joints))
-        fpa = np.zeros(len(joints))
+        _check_breakpoints(self.law, eps_ref)
+        sc, cs, solved, mpa, fpa = _friction_groups(joints, eps_ref)
         grav = np.zeros(len(joints))
-        cref = np.zeros(len(joints))
-        shares = np.zeros(len(joints))
-        tables: list[tuple[int, ImpactDrop]] = []
         for j, jt in enumerate(joints):
-            fr = jt.friction
-            if isinstance(fr, SmallClearanceFriction):
-                sc_i.append(j)
-                sc_c2.append(_small_clearance_c2(fr))
-            elif isinstance(fr, ConstrictedFriction):
-                if fr.k_alpha is None and fr.reaction is None:
-                    cs_i.append(j)
-                else:
-                    # the single-joint closure (effective length solved per call) with
-                    # k = 8 returns E_FL / a^2
-                    solved_i.append(j)
-                    solved_fn.append(fr._xi_fn(8.0))
-            if fr is not None:
-                mpa[j] = fr.moment_per_amplitude
-                fpa[j] = fr.force_per_amplitude
             if jt.gravity is not None:
                 gr = jt.gravity
                 grav[j] = gr.mu * gr.m * gr.g * gr.d * gr.theta0
-            if jt.impact_drop is not None and np.isfinite(jt.eps_ref) and jt.eps_ref > 0:
-                if float(np.max(jt.impact_drop.drop)) > 0:
-                    tables.append((j, jt.impact_drop.scaled(jt.eps_ref)))
-            elif jt.impact is not None and np.isfinite(jt.eps_ref) and jt.impact_share > 0:
-                shares[j] = jt.impact_share
-                if jt.impact_psi is None:
-                    # psi = eps / eps_ref: Eq. (28) is linear in eps, so C/psi = C(eps_ref)
-                    cref[j] = jt.impact_share * jt.impact.gradient(jt.eps_ref)
-                else:
-                    cref[j] = float(
-                        impact_gradient_ref(
-                            jt.impact.gradient(jt.eps), jt.impact_share, jt.impact_psi
-                        )
-                    )
-
-        def by_eps(idx: list[int]) -> np.ndarray:
-            arr = np.array(idx, dtype=int)
-            return arr[np.argsort(eps_ref[arr], kind="stable")] if arr.size else arr
-
-        sc_idx = np.array(sc_i, dtype=int)
-        sc_c2_arr = np.array(sc_c2, dtype=float)
-        o = np.argsort(eps_ref[sc_idx], kind="stable") if sc_idx.size else sc_idx
-        sc = _SmallClearanceGroup(sc_idx[o], eps_ref[sc_idx[o]], sc_c2_arr[o])
-        ci = by_eps(cs_i)
-
-        def attr(name: str) -> np.ndarray:
-            return np.array([getattr(joints[j].friction, name) for j in ci], dtype=float)
-
-        cs = _ConstrictedGroup(
-            ci, eps_ref[ci], attr("mu"), attr("b"), attr("h"), attr("n"), attr("E"),
-            attr("I"), attr("l"), mpa[ci], fpa[ci],
-        )  # fmt: skip
+        cref, shares, tables = _impact_terms(joints)
 
         set_ = object.__setattr__
         set_(self, "joints", joints)
@@ -560,7 +482,7 @@ class ModeDecayInput:
         set_(self, "_tab", _DropTables.of(tables))
         set_(self, "_sc", sc)
         set_(self, "_cs", cs)
-        set_(self, "_solved", (np.array(solved_i, dtype=int), eps_ref[solved_i], solved_fn))
+        set_(self, "_solved", solved)
         set_(self, "_order", np.argsort(eps_ref, kind="stable"))
 
     @property
@@ -600,3 +522,112 @@ class ModeDecayInput:
     @property
     def f_floating_hz(self) -> float:
         return float(self.law.segment_frequency_hz[0])
+
+
+def _checked_mode_input(
+    law, joints, delta_sl, mode
+) -> tuple[tuple[JointDecayInput, ...], tuple[str, ...], float]:
+    """:class:`ModeDecayInput`'s arguments checked: the joints as a tuple, their names
+    (unique) and ``delta_sl`` in [0, 1) as a float."""
+    if not isinstance(law, ForceLaw):
+        raise InputError("must be a ForceLaw", item="law")
+    joints = tuple(joints)
+    for jt in joints:
+        if not isinstance(jt, JointDecayInput):
+            raise InputError(f"not a JointDecayInput: {jt!r}", item="joints")
+    names = tuple(jt.name for jt in joints)
+    if len(set(names)) != len(names):
+        dup = next(n for n in names if names.count(n) > 1)
+        raise InputError(f"duplicate joint name {dup!r}", item="joints")
+    d = _num(delta_sl, "delta_sl")
+    if d >= 1.0:
+        raise InputError(f"must lie in [0, 1), got {d!r}", item="delta_sl")
+    if isinstance(mode, bool) or not isinstance(mode, int) or mode < 1:
+        raise InputError(f"must be a positive integer, got {mode!r}", item="mode")
+    if not law.stiffness[-1] > 0:
+        raise InputError("the all-contact stiffness k* must be > 0", item="law")
+    return joints, names, d
+
+
+def _check_breakpoints(law: ForceLaw, eps_ref: np.ndarray) -> None:
+    """The force law's breakpoints > 0 must be the joints' finite ``eps_ref > 0`` (m)."""
+    finite = eps_ref[np.isfinite(eps_ref) & (eps_ref > 0)]
+    bps = law.breakpoints[law.breakpoints > 0]
+    if finite.size != bps.size or not np.allclose(np.sort(finite), bps, rtol=1e-12, atol=0):
+        raise InputError(
+            f"the force law's breakpoints ({bps.size} > 0) must be the joints' finite "
+            f"eps_ref > 0 ({finite.size})",
+            item="law",
+        )
+
+
+def _friction_groups(
+    joints: tuple[JointDecayInput, ...], eps_ref: np.ndarray
+) -> tuple[_SmallClearanceGroup, _ConstrictedGroup, tuple, np.ndarray, np.ndarray]:
+    """The joints' friction sorted for the stepper: the small-clearance group
+    (Eq. 25), the constricted group with a fixed effective length (Eq. 23), the
+    constricted joints whose length is solved per call ``(index, eps_ref, E_FL/a^2
+    closures)``, and ``M0, P`` per metre of overshoot (N m/m, N/m; 0 without friction)."""
+    sc_i, sc_c2 = [], []
+    cs_i: list[int] = []
+    solved_i, solved_fn = [], []
+    mpa = np.zeros(len(joints))
+    fpa = np.zeros(len(joints))
+    for j, jt in enumerate(joints):
+        fr = jt.friction
+        if isinstance(fr, SmallClearanceFriction):
+            sc_i.append(j)
+            sc_c2.append(_small_clearance_c2(fr))
+        elif isinstance(fr, ConstrictedFriction):
+            if fr.k_alpha is None and fr.reaction is None:
+                cs_i.append(j)
+            else:
+                # the single-joint closure (effective length solved per call) with
+                # k = 8 returns E_FL / a^2
+                solved_i.append(j)
+                solved_fn.append(fr._xi_fn(8.0))
+        if fr is not None:
+            mpa[j] = fr.moment_per_amplitude
+            fpa[j] = fr.force_per_amplitude
+
+    sc_idx = np.array(sc_i, dtype=int)
+    sc_c2_arr = np.array(sc_c2, dtype=float)
+    o = np.argsort(eps_ref[sc_idx], kind="stable") if sc_idx.size else sc_idx
+    sc = _SmallClearanceGroup(sc_idx[o], eps_ref[sc_idx[o]], sc_c2_arr[o])
+    ci = np.array(cs_i, dtype=int)
+    ci = ci[np.argsort(eps_ref[ci], kind="stable")] if ci.size else ci
+
+    def attr(name: str) -> np.ndarray:
+        return np.array([getattr(joints[j].friction, name) for j in ci], dtype=float)
+
+    cs = _ConstrictedGroup(
+        ci, eps_ref[ci], attr("mu"), attr("b"), attr("h"), attr("n"), attr("E"),
+        attr("I"), attr("l"), mpa[ci], fpa[ci],
+    )  # fmt: skip
+    solved = (np.array(solved_i, dtype=int), eps_ref[solved_i], solved_fn)
+    return sc, cs, solved, mpa, fpa
+
+
+def _impact_terms(
+    joints: tuple[JointDecayInput, ...],
+) -> tuple[np.ndarray, np.ndarray, list[tuple[int, ImpactDrop]]]:
+    """Each joint's impact: ``C_ref`` (m/s, Eq. 28 mapped by :func:`impact_gradient_ref`)
+    and its share ``s`` (0 without Eq. 28), and the measured tables ``(index, table
+    scaled to the joint's eps_ref)`` of the joints that lose by them."""
+    cref = np.zeros(len(joints))
+    shares = np.zeros(len(joints))
+    tables: list[tuple[int, ImpactDrop]] = []
+    for j, jt in enumerate(joints):
+        if jt.impact_drop is not None and np.isfinite(jt.eps_ref) and jt.eps_ref > 0:
+            if float(np.max(jt.impact_drop.drop)) > 0:
+                tables.append((j, jt.impact_drop.scaled(jt.eps_ref)))
+        elif jt.impact is not None and np.isfinite(jt.eps_ref) and jt.impact_share > 0:
+            shares[j] = jt.impact_share
+            if jt.impact_psi is None:
+                # psi = eps / eps_ref: Eq. (28) is linear in eps, so C/psi = C(eps_ref)
+                cref[j] = jt.impact_share * jt.impact.gradient(jt.eps_ref)
+            else:
+                cref[j] = float(
+                    impact_gradient_ref(jt.impact.gradient(jt.eps), jt.impact_share, jt.impact_psi)
+                )
+    return cref, shares, tables
