@@ -365,39 +365,17 @@ def step_decay(
     >>> round(float(d.switch_t_s[0]), 6)  # the pin stops making contact (s)
     0.38578
     """
-    if not isinstance(inp, ModeDecayInput):
-        raise InputError("must be a ModeDecayInput", item="inp")
-    w0 = _num(peak0, "peak0", strict=True)
-    if isinstance(cycles, bool) or not isinstance(cycles, int | np.integer) or cycles < 1:
-        raise InputError(f"must be a positive integer, got {cycles!r}", item="cycles")
-    max_cycles = min(int(cycles), _MAX_CYCLES)
-    t_stop = math.inf if t_end is None else _num(t_end, "t_end")
-    w_stop = -math.inf if peak_floor is None else _num(peak_floor, "peak_floor")
-
-    law = _Law(inp.law)
-    if not law.fv(w0)[1] > 0.0:
-        raise InputError(
-            f"the initial peak ({w0:g} m) stores no energy: it lies inside the clearances "
-            f"of a mechanism (V = 0 up to {law.w_dead:g} m); give a larger amplitude",
-            item="peak0",
-        )
+    w0, max_cycles, t_stop, w_stop, law = _start(inp, peak0, cycles, t_end, peak_floor)
     sc, cs = inp._sc, inp._cs
     sv_idx, sv_eps, sv_fn = inp._solved
     n_sv = sv_idx.size
     sorted_eps = inp.eps_ref[inp._order]
     grav_cum = np.concatenate(([0.0], np.cumsum(inp.gravity_loss_j[inp._order]))).tolist()
-    imp_sel = inp.impact_gradient_ref > 0
-    imp_sel[inp._tab.index] = True
-    imp_idx = np.flatnonzero(imp_sel)
-    imp_idx = imp_idx[np.argsort(inp.eps_ref[imp_idx], kind="stable")]
-    imp_eps = inp.eps_ref[imp_idx]
-    imp_c = inp.impact_gradient_ref[imp_idx]
+    imp_idx, imp_eps_l, imp_cum = _impact_order(inp)
     has_imp = imp_idx.size > 0
     has_tab = inp._tab.index.size > 0
-    imp_cum = np.concatenate(([0.0], np.cumsum(imp_c))).tolist()
     crossings: list[tuple[int, int, float]] = []
     sc_eps_l, cs_eps_l, sv_eps_l = sc.eps_ref.tolist(), cs.eps_ref.tolist(), sv_eps.tolist()
-    imp_eps_l = imp_eps.tolist()
     sorted_eps_l = sorted_eps.tolist()
     xi_sl = inp.xi_sl
     plaw = inp.law
@@ -456,31 +434,12 @@ def step_decay(
         if has_imp:
             n = bisect_left(imp_eps_l, w)
             if n:
-                # the impact drop of the cycle: the peak falls at the rate sum D_j per
-                # cycle (C_j / f, or the measured D_j(w)) of the joints still in contact;
-                # a joint stops adding when the peak reaches its eps_ref (tau_j < 1,
-                # recorded for the per-joint shares)
                 if has_tab:
                     dk = inp.impact_drop_at(np.array([w]), np.array([f]))[0, imp_idx[:n]]
                     cum = np.concatenate(([0.0], np.cumsum(dk))).tolist()
                 else:
                     cum = [c / f for c in imp_cum[: n + 1]]
-                w_cur, used, k = w, 0.0, n
-                while k:
-                    rate = cum[k]
-                    if rate <= 0.0:
-                        break  # the joints still in contact lose nothing at this peak
-                    e = imp_eps_l[k - 1]
-                    need = (w_cur - e) / rate
-                    if used + need >= 1.0:
-                        w_cur -= rate * (1.0 - used)
-                        break
-                    # the elapsed fraction itself, not 1 - remainder: it may be tiny
-                    used += need
-                    w_cur = stop_at = e
-                    k -= 1
-                    crossings.append((i, k, used))
-                dsum = w - w_cur
+                dsum, stop_at = _impact_drop(w, n, cum, imp_eps_l, i, crossings)
         w2, f_bar = _next_peak(law, w, v, f_w, x, dsum)
         # the inverse of V may return w itself plus an ulp when nothing is lost
         w2 = min(w2, w)
@@ -527,6 +486,74 @@ def step_decay(
         np.array(fbar_l), np.array(sv_rows).reshape(len(w_start), n_sv), tau, ended,
         stop_reason,
     )  # fmt: skip
+
+
+def _start(
+    inp: ModeDecayInput, peak0, cycles, t_end, peak_floor
+) -> tuple[float, int, float, float, _Law]:
+    """:func:`step_decay`'s arguments checked: the initial peak (m), the cycle limit,
+    the stopping time (s) and peak (m) (``inf`` and ``-inf`` when not given) and the
+    plain-float force law, which must store energy at the initial peak."""
+    if not isinstance(inp, ModeDecayInput):
+        raise InputError("must be a ModeDecayInput", item="inp")
+    w0 = _num(peak0, "peak0", strict=True)
+    if isinstance(cycles, bool) or not isinstance(cycles, int | np.integer) or cycles < 1:
+        raise InputError(f"must be a positive integer, got {cycles!r}", item="cycles")
+    max_cycles = min(int(cycles), _MAX_CYCLES)
+    t_stop = math.inf if t_end is None else _num(t_end, "t_end")
+    w_stop = -math.inf if peak_floor is None else _num(peak_floor, "peak_floor")
+    law = _Law(inp.law)
+    if not law.fv(w0)[1] > 0.0:
+        raise InputError(
+            f"the initial peak ({w0:g} m) stores no energy: it lies inside the clearances "
+            f"of a mechanism (V = 0 up to {law.w_dead:g} m); give a larger amplitude",
+            item="peak0",
+        )
+    return w0, max_cycles, t_stop, w_stop, law
+
+
+def _impact_order(inp: ModeDecayInput) -> tuple[np.ndarray, list[float], list[float]]:
+    """The joints that lose by impact (Eq. 28 or a measured table), by ascending
+    ``eps_ref``: their indices, their ``eps_ref`` (m) and the cumulative sums of their
+    ``C_ref`` (m/s) from 0 (the Eq. 28 rate with the first ``n`` in contact)."""
+    imp_sel = inp.impact_gradient_ref > 0
+    imp_sel[inp._tab.index] = True
+    imp_idx = np.flatnonzero(imp_sel)
+    imp_idx = imp_idx[np.argsort(inp.eps_ref[imp_idx], kind="stable")]
+    imp_cum = np.concatenate(([0.0], np.cumsum(inp.impact_gradient_ref[imp_idx]))).tolist()
+    return imp_idx, inp.eps_ref[imp_idx].tolist(), imp_cum
+
+
+def _impact_drop(
+    w: float, n: int, cum: list[float], imp_eps: list[float], i: int,
+    crossings: list[tuple[int, int, float]],
+) -> tuple[float, float]:
+    """The impact drop of cycle ``i`` from the peak ``w`` (m): ``(dsum, stop_at)``.
+
+    The peak falls at the rate ``cum[k]`` per cycle (m; ``sum D_j``, ``C_j / f`` or the
+    measured ``D_j(w)``, of the ``k`` joints still in contact, the first ``n`` of
+    ``imp_eps`` at the start); a joint stops adding when the peak reaches its
+    ``eps_ref`` after the fraction ``tau_j < 1`` of the cycle, appended to
+    ``crossings`` as ``(i, k, tau)`` for the per-joint shares. ``dsum`` is the drop (m),
+    ``stop_at`` the last contact point reached (m), -1 when none.
+    """
+    stop_at = -1.0
+    w_cur, used, k = w, 0.0, n
+    while k:
+        rate = cum[k]
+        if rate <= 0.0:
+            break  # the joints still in contact lose nothing at this peak
+        e = imp_eps[k - 1]
+        need = (w_cur - e) / rate
+        if used + need >= 1.0:
+            w_cur -= rate * (1.0 - used)
+            break
+        # the elapsed fraction itself, not 1 - remainder: it may be tiny
+        used += need
+        w_cur = stop_at = e
+        k -= 1
+        crossings.append((i, k, used))
+    return w - w_cur, stop_at
 
 
 def _readonly(arr: np.ndarray) -> np.ndarray:
