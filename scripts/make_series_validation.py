@@ -198,23 +198,11 @@ def pushover_breakpoints(model, jm, n_loads: int = 240) -> np.ndarray:
     return out
 
 
-def _law_from_states(jm, ns):
-    """The force law :func:`jointnet.decay.from_model.decay_input` builds from nested
-    states ``ns`` (the same four lines), here from states with other breakpoints."""
-    from jointnet.decay.force_law import force_law
-
-    m_c = float(jm.m_star_contact)
-    eps_desc = np.asarray(ns.eps_ref, dtype=float)
-    n_fin = int(np.count_nonzero(np.isfinite(eps_desc)))
-    freq = np.asarray(ns.freq_hz, dtype=float)
-    k_seg = m_c * (2.0 * np.pi * freq[eps_desc.size - np.arange(n_fin + 1)]) ** 2
-    return force_law(np.sort(eps_desc[np.isfinite(eps_desc)]), k_seg, m_c)
-
-
 def frequency_rows(case: str, model) -> list[dict] | None:
     """Frequency at the compared peaks: reference, the prediction, and the prediction with
     the pushover's breakpoints in its force law."""
     from jointnet.decay import structure as ds
+    from jointnet.decay.from_model import _force_law
     from jointnet.reduction import joint_modes, nested_states
 
     path = ROOT / "docs" / "validation" / case / "history.pkl"
@@ -233,7 +221,7 @@ def frequency_rows(case: str, model) -> list[dict] | None:
     pushed = dataclasses.replace(inp)  # a copy, checked as built
     # the pushover's force law with each joint's losses on its own eps_ref: set past the
     # input's check that the law's breakpoints are the joints' eps_ref (probe only)
-    object.__setattr__(pushed, "law", _law_from_states(jm, ns))
+    object.__setattr__(pushed, "law", _force_law(jm, ns))
     for label, one in (("own", inp), ("pushover", pushed)):
         d = ds.step_decay(one, amp, cycles=int(model.analysis.cycles),
                           peak_floor=model.analysis.amplitude_floor)  # fmt: skip

@@ -282,7 +282,7 @@ def test_configuration_1_floats_as_a_pendulum_with_eps_ref_theta0_l(tmp_path):
     path, _ = write_fe_model(spec, tmp_path, elements=20, name="c1")
     jm = joint_modes(jointnet.load(path))
     assert bool(jm.floating[0]) and jm.f_noncontact[0] == 0.0
-    # physics.md §2.3: eps_ref = theta0 L for a rigid rotation about the root; the
+    # docs/theory.md §R2.3: eps_ref = theta0 L for a rigid rotation about the root; the
     # reduced solve gives the rigid rotation to the eigensolver's accuracy (2e-9 measured)
     np.testing.assert_allclose(jm.eps_ref[0], spec.theta0 * spec.beam.length, rtol=1e-7)
 

@@ -71,7 +71,7 @@ def test_impact_xi_matches_eq32_at_mean_amplitude() -> None:
     ok = ~np.isinf(d.delta_a_exact)
     # the stepping is Eq. (33) with Eq. (32) at the mean of the cycle; only rounding
     np.testing.assert_allclose(d.xi_mechanism["impact"][ok], xi[ok], rtol=1e-12)
-    # impact loss factor 2 C / (f a) (1 + u)/2 grows as 1/a (physics.md §1)
+    # impact loss factor 2 C / (f a) (1 + u)/2 grows as 1/a (docs/theory.md §R1)
     assert np.all(np.diff(d.xi_mechanism["impact"][ok]) > 0)
 
 
@@ -105,7 +105,7 @@ def test_small_clearance_friction_only_has_constant_xi() -> None:
     )
     d = predict_single_joint(1e-3, 0.0, 10.0, K, a0=1e-2, mechanisms=[fr], n_cycles=30)
     xi = d.xi_mechanism["small_clearance_friction"]
-    # n = 0 and M0 ~ a: amplitude-independent loss factor (physics.md §1); rounding only
+    # n = 0 and M0 ~ a: amplitude-independent loss factor (docs/theory.md §R1); rounding only
     np.testing.assert_allclose(xi, xi[0], rtol=1e-14)
     ref = 4 * friction_loss_small_clearance_from_load(
         40.0 * 1e-2, 150.0 * 1e-2, 0.2, h, E, I_AREA, 0.01
@@ -155,7 +155,7 @@ def test_gravity_friction_grows_as_inverse_square() -> None:
     d = predict_single_joint(1e-2, 0.0, 10.0, K, a0=1e-2, mechanisms=[g], n_cycles=10_000)
     xi = d.xi_mechanism["gravity"]
     a0 = _starts(d)
-    # E_FLg constant: xi a^2 = 8 E_FLg / k (physics.md §1); rounding only
+    # E_FLg constant: xi a^2 = 8 E_FLg / k (docs/theory.md §R1); rounding only
     ok = ~np.isinf(d.delta_a_exact)
     np.testing.assert_allclose(
         (xi * a0**2)[ok], 8 * gravity_friction_loss(0.2, 0.5, 9.80665, 0.01, 0.01) / K, rtol=1e-12
@@ -369,7 +369,7 @@ def test_structural_at_mean_amplitude() -> None:
     np.testing.assert_allclose(d.xi_mechanism["structural"] + d.xi_mechanism["impact"], d.xi)
 
 
-# --- energy="bilinear": E_I as the potential of Eq. (1)'s spring (physics.md §2.5) ------
+# --- energy="bilinear": E_I as the potential of Eq. (1)'s spring (docs/theory.md §R2.5) ------
 
 
 def _bilinear_v(a, eps, k0, k1):

@@ -1,4 +1,4 @@
-"""Tests of jointnet.decay.structure: whole-structure cycle stepping (physics.md §2.4-2.6)."""
+"""Tests of jointnet.decay.structure: whole-structure cycle stepping (docs/theory.md §R2.4-2.6)."""
 
 from __future__ import annotations
 
@@ -437,7 +437,7 @@ def test_paper_configuration_1_fe_equals_the_single_joint_laws(tmp_path, root) -
             SmallClearanceFriction(sp.mu, sp.h, sp.joint_E, I_joint, sp.l, M0, P),
             GravityFriction(sp.mu, 4 * m_star, sp.gravity, sp.d, sp.theta0),
         ]
-        eps = sp.theta0 * sp.beam.length  # physics.md §2.3: eps_ref = theta0 L
+        eps = sp.theta0 * sp.beam.length  # docs/theory.md §R2.3: eps_ref = theta0 L
     else:
         mechs = [ConstrictedFriction(sp.mu, sp.b, sp.h, sp.n, sp.joint_E, I_joint, M0, P, l=sp.l)]
         eps = 0.0
@@ -465,7 +465,7 @@ def test_paper_configuration_2_fe_equals_the_single_joint_laws(tmp_path, delta_s
     from jointnet.reduction import joint_modes
 
     # with the paper's delta_sl = 0.01 the single-joint stepper takes E_I as the energy
-    # of Eq. (1)'s bilinear spring (energy="bilinear", physics.md §2.5): in the pin-node
+    # of Eq. (1)'s bilinear spring (energy="bilinear", docs/theory.md §R2.5): in the pin-node
     # coordinate f0 > 0, and the paper's k a^2/2 of the overshoot leaves out what the
     # floating half stores (checked below: it is off by several %)
     model = _paper_model(tmp_path, "paper-config2", delta_sl=delta_sl)

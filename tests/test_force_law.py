@@ -169,7 +169,7 @@ def test_one_joint_period_is_eq2():
     for gamma in GAMMAS:
         law = one_joint(f1 / gamma, f1, eps)
         ref = 1.0 / eq2_frequency(f1 / gamma, f1, eps, a)
-        # Eq. (2) is exact for Eq. (1) (physics.md §1); both sides are closed forms in
+        # Eq. (2) is exact for Eq. (1) (docs/theory.md §R1); both sides are closed forms in
         # double precision, so only rounding separates them
         np.testing.assert_allclose(period(law, peak), ref, rtol=1e-9, atol=0)
         scalar = [period_scalar(law, w) for w in peak]
@@ -230,7 +230,7 @@ def test_one_joint_energy_is_eq1_integral():
     a = np.maximum(w - eps, 0.0)
     expected_v = 0.5 * k0 * np.minimum(w, eps) ** 2 + k0 * eps * a + 0.5 * k1 * a * a
     np.testing.assert_allclose(potential_energy(law, w), expected_v, rtol=1e-14, atol=1e-20)
-    # with k0 = 0 the paper's E_I = k a^2 / 2 (physics.md §2.5): rounding only
+    # with k0 = 0 the paper's E_I = k a^2 / 2 (docs/theory.md §R2.5): rounding only
     law0 = force_law([eps], [0.0, k1], 1.0)
     np.testing.assert_allclose(potential_energy(law0, eps + a), 0.5 * k1 * a * a, rtol=1e-13)
 

@@ -151,7 +151,7 @@ def test_reduced_study_matches_full_re_solves_on_the_mast(mast_path):
     model = jointnet.load(mast_path)
     reduced = joint_modes(model)
     exact = joint_modes(model, exact=True)
-    # physics.md §2.2: the Ritz solve reproduced full re-solves to ~2e-5; here 3e-8 on f0
+    # docs/theory.md §R2.2: the Ritz solve reproduced full re-solves to ~2e-5; here 3e-8 on f0
     np.testing.assert_allclose(reduced.f_noncontact, exact.f_noncontact, rtol=1e-6)
     # eps_ref divides by a small relative displacement: 4e-6 measured
     np.testing.assert_allclose(reduced.eps_ref, exact.eps_ref, rtol=1e-4)

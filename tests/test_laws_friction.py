@@ -235,7 +235,7 @@ def test_gravity_friction_loss_eq37() -> None:
 def test_loss_scales_as_amplitude_squared_at_n_zero() -> None:
     a = np.array([1e-4, 1e-3, 1e-2])
     e_fl = friction_loss_small_clearance_from_load(50.0 * a, 200.0 * a, 0.2, h, E, I, 0.01)
-    # Q, R proportional to a -> E_FL proportional to a^2 (physics.md §1): exact up to rounding
+    # Q, R proportional to a -> E_FL proportional to a^2 (docs/theory.md §R1): exact up to rounding
     np.testing.assert_allclose(e_fl / a**2, e_fl[0] / a[0] ** 2, rtol=1e-12)
 
 

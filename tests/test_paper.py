@@ -76,7 +76,7 @@ def test_cantilever_mode_against_rayleigh_quotient() -> None:
 
 def test_config1_clearances_and_frequency() -> None:
     c = config1_case(Config1(root="small_clearance", theta0=0.01))
-    # eps = theta0 L exactly (physics.md §2 item 3)
+    # eps = theta0 L exactly (docs/theory.md §R2 item 3)
     np.testing.assert_allclose(c.clearance, 0.01 * 0.5, rtol=1e-15)
     beam = RectBeam(0.5, 0.02, 0.002)
     f1 = BETA1L**2 / (2 * math.pi) * math.sqrt(beam.EI / (beam.rho * beam.area * 0.5**4))
@@ -261,7 +261,7 @@ def test_config2_script_outputs(config2_run: Path) -> None:
         # the calibration and the simulation agree on C to ~8 % here (measured 8.4 %
         # and 7.1 %); 12 % flags a regression of either
         assert abs(inv["C_calibrated_m_s"] / inv["C_simulation_undamped_m_s"] - 1) < 0.12
-        # the paper's constants are about twice the simulation's C (physics.md §1)
+        # the paper's constants are about twice the simulation's C (docs/theory.md §R1)
         assert inv["C_paper_m_s"] > 1.5 * inv["C_simulation_undamped_m_s"]
 
 

@@ -41,7 +41,7 @@ CASES = [
 @pytest.mark.parametrize(("f0", "f1", "eps_over_a"), CASES)
 def test_period_matches_eq2(f0, f1, eps_over_a):
     f_sim, f_law = _sim_frequency(f0, f1, eps_over_a)
-    # Eq. (2)/(3) is exact for Eq. (1) with a = peak - eps (physics.md §1); the
+    # Eq. (2)/(3) is exact for Eq. (1) with a = peak - eps (docs/theory.md §R1); the
     # event-located zero crossings carry DOP853's rtol 1e-12, so 1e-6 is a wide margin.
     np.testing.assert_allclose(f_sim, f_law, rtol=1e-6)
 

@@ -2,7 +2,7 @@
 
 References that do not come from the code under test: the exact period of the
 bilinear oscillator (Eq. 2, jointnet.laws.transition_frequency, which was itself checked
-against a direct integration, physics.md §1), the exact contact duration of a harmonic
+against a direct integration, docs/theory.md §R1), the exact contact duration of a harmonic
 arc, static condensation (exact for Craig-Bampton), a clamped beam's sag under its own
 weight (q L^4 / 8 EI), the FE eigen-solver, and the amplitude ratio 1 - delta_SL that
 defines structural damping.
