@@ -35,7 +35,7 @@ def __getattr__(name: str):
 
         return blas_threads
     if name == "simulate":
-        from jointnet.sim.structure import simulate
+        from jointnet.sim.penalty import simulate
 
         return simulate
     raise AttributeError(f"module 'jointnet' has no attribute {name!r}")

@@ -92,7 +92,7 @@ def _times(t, a) -> tuple[float, float]:
 def run_case(model, exact: bool = True) -> dict:
     from jointnet.decay.structure import predict_decay
     from jointnet.sim.exact import simulate_exact
-    from jointnet.sim.structure import simulate
+    from jointnet.sim.penalty import simulate
 
     row: dict = {}
     for name, fn in (("exact", simulate_exact), ("penalty", simulate)):

@@ -7,7 +7,7 @@ Usage::
 
 For each case: write the example's files (``jointnet example``), predict its decay
 (:func:`jointnet.decay.from_model.predict_decay`) and simulate it
-(:func:`jointnet.sim.structure.simulate`) in the same process, and keep
+(:func:`jointnet.sim.penalty.simulate`) in the same process, and keep
 ``docs/validation/<case>/compare.json``, ``compare.png`` and ``history.pkl`` (the
 simulation without its samples). ``--reuse`` keeps the cases whose compare.json exists
 (to regenerate the page, or to add a case); ``--repredict`` redoes only the predictions
@@ -91,7 +91,7 @@ def run_case(case: str, example: str, options: dict, wall_time: float) -> dict:
     from jointnet.catalogue import write_structure_files
     from jointnet.io import load
     from jointnet.report.compare_plots import plot_compare
-    from jointnet.sim.structure import simulate
+    from jointnet.sim.penalty import simulate
     from jointnet.validation import compare_structure
 
     with tempfile.TemporaryDirectory() as tmp:

@@ -792,7 +792,7 @@ def test_looped_mast_decay_against_the_time_domain_reference(tmp_path) -> None:
     from jointnet.catalogue import write_structure_files
     from jointnet.decay.from_model import decay_input
     from jointnet.reduction import joint_modes
-    from jointnet.sim.structure import simulate
+    from jointnet.sim.penalty import simulate
 
     files = write_structure_files("mast", tmp_path / "m", options={"bays": 2})
     model = jointnet.load(files["model"])

@@ -77,7 +77,7 @@ def inputs():
     from jointnet.laws import PAPER_IMPACT
     from jointnet.laws.impact import ImpactAmplitudeTable
     from jointnet.paper import Config1, config1_case
-    from jointnet.sim.structure import simulate
+    from jointnet.sim.penalty import simulate
     from jointnet.sim.two_cantilever import TwoCantilever
     from jointnet.sweeps import sweep
     from jointnet.validation import run_case

@@ -182,7 +182,7 @@ def test_reference_energy_balance(tmp_path):
     # and the sliders dissipate it. Measured 3.5 % short (the element's stored energy and
     # the higher-mode ripple at the peaks are not in 1/2 k a^2); bound 6 %. The first
     # cycle is left out: the release also sheds the joint's stick-mode energy there.
-    from jointnet.sim.structure import simulate
+    from jointnet.sim.penalty import simulate
 
     model = _small_config1(tmp_path)
     h1 = simulate(model, cycles=1, n_modes=4)
@@ -200,7 +200,7 @@ def test_reference_energy_balance(tmp_path):
 
 
 def test_reference_rigid_option_is_lossless_without_damping(tmp_path):
-    from jointnet.sim.structure import simulate
+    from jointnet.sim.penalty import simulate
 
     model = _small_config1(tmp_path)
     h = simulate(model, cycles=3, n_modes=4, constricted="rigid")

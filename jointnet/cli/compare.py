@@ -1,7 +1,7 @@
 """``jointnet compare MODEL -o DIR``: the prediction against the time-domain reference.
 
 Runs :func:`jointnet.decay.from_model.predict_decay` and
-:func:`jointnet.sim.structure.simulate` on the same model, mode and initial peak, times
+:func:`jointnet.sim.penalty.simulate` on the same model, mode and initial peak, times
 both in the same process, and writes into DIR (atomically):
 
 - ``compare.json``: the error metrics (:func:`jointnet.validation.compare_metrics`), the targets and

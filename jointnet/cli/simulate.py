@@ -1,6 +1,6 @@
 """``jointnet simulate MODEL -o DIR``: the time-domain reference decay of one mode.
 
-Runs :func:`jointnet.sim.structure.simulate` (Craig-Bampton model on the joint DOFs,
+Runs :func:`jointnet.sim.penalty.simulate` (Craig-Bampton model on the joint DOFs,
 gap / contact / restitution / friction forces, adaptive integration; it knows nothing
 of the paper's laws) and writes into DIR, every file atomically:
 
@@ -115,10 +115,10 @@ def check_common(args: argparse.Namespace, prefix: str) -> Path:
 
 
 def run_simulation(model: Any, args: argparse.Namespace) -> Any:
-    """Call :func:`jointnet.sim.structure.simulate` with the command-line options."""
+    """Call :func:`jointnet.sim.penalty.simulate` with the command-line options."""
     from jointnet.cli._common import cli_length, progress_enabled
     from jointnet.modes import reference_moves
-    from jointnet.sim.structure import simulate
+    from jointnet.sim.penalty import simulate
 
     mode = args.mode if args.mode is not None else int(model.analysis.decay_modes[0])
     reference_moves(model, mode)  # refuses a mode whose reference DOF is round-off

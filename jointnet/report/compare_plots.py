@@ -5,7 +5,7 @@ Each figure is a ``matplotlib.figure.Figure`` (no pyplot, no backend change); th
 
 - :func:`history_figure` (:func:`plot_history`) -- the reference displacement with its
   peak envelope, the frequency per cycle, the log decrement against amplitude and each
-  joint's contact timeline, from a :class:`jointnet.sim.structure.TimeHistory`.
+  joint's contact timeline, from a :class:`jointnet.sim.penalty.TimeHistory`.
 - :func:`compare_figure` (:func:`plot_compare`) -- the same four panels with the
   prediction (:class:`jointnet.decay.cycle_stepper.Decay`) overlaid.
 """
@@ -67,7 +67,7 @@ def history_figure(history: Any, *, title: str = "") -> Figure:
     Parameters
     ----------
     history : TimeHistory
-        From :func:`jointnet.sim.structure.simulate`.
+        From :func:`jointnet.sim.penalty.simulate`.
     title : str
         Figure title; default "simulated free decay".
 

@@ -1,7 +1,7 @@
 """Constricted joints in the reference: their bending rotation released to a micro-slip element.
 
 A ``constricted`` joint is rigid in the FE model. The reference can model it instead
-(``constricted="microslip"``, :func:`jointnet.sim.structure.simulate`) with its bending
+(``constricted="microslip"``, :func:`jointnet.sim.penalty.simulate`) with its bending
 rotation about e3 released (:func:`_with_slip_dofs`) and carried by a micro-slip element
 of Jenkins sliders along the contact length (:func:`_slip_elements`,
 :mod:`jointnet.sim.microslip`); :func:`_slip_settings` reports what the elements were.
@@ -21,7 +21,7 @@ from jointnet.sim.reduced import ReducedModel
 
 __all__ = ["CONSTRICTED_MODELS"]
 
-#: Ways the reference models a ``constricted`` joint (:func:`jointnet.sim.structure.simulate`).
+#: Ways the reference models a ``constricted`` joint (:func:`jointnet.sim.penalty.simulate`).
 CONSTRICTED_MODELS = ("microslip", "rigid")
 #: Relative DOF of a constricted joint that slides: the bending rotation about the axis e3.
 _SLIP_DOF = 5

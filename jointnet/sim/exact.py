@@ -122,7 +122,7 @@ def simulate_exact(
     """Exact event-driven reference of a model whose joints are gaps with rigid contact.
 
     The same Craig-Bampton model, damping, initial shape and cycle extraction as
-    :func:`jointnet.sim.structure.simulate`, with the penalty contact replaced by rigid
+    :func:`jointnet.sim.penalty.simulate`, with the penalty contact replaced by rigid
     walls and Newton restitution (module notes). Friction is not modelled (a
     small-clearance joint's Coulomb friction, or a constricted joint's micro-slip, make
     the model refuse the method), nor round holes (box gaps, :func:`gap_system`).
@@ -131,7 +131,7 @@ def simulate_exact(
     ----------
     model : Model or path
     mode, amplitude, t_end, cycles, n_modes, wall_time, progress :
-        As :func:`jointnet.sim.structure.simulate`.
+        As :func:`jointnet.sim.penalty.simulate`.
     peak_floor : float, optional
         Stop below this peak about the centre (m); default ``analysis.amplitude_floor``,
         else ``DEFAULT_FLOOR`` of the start.

@@ -1,7 +1,7 @@
 """What a reference run returns: :class:`TimeHistory`, and how it is recorded and packed.
 
 - :class:`_Recorder` keeps, while the penalty integration runs
-  (:func:`jointnet.sim.structure.simulate`), the uniformly spaced samples (thinned by 2
+  (:func:`jointnet.sim.penalty.simulate`), the uniformly spaced samples (thinned by 2
   when more than ``max_samples``), the peak of each cycle and each joint's contact
   intervals, in bounded memory.
 - :func:`history_from` packs a run's samples, peaks and contact intervals into a
@@ -123,7 +123,7 @@ def history_from(
 ) -> TimeHistory:
     """A :class:`TimeHistory` from a run's samples, peaks and closed contact intervals.
 
-    Shared by the penalty integration (:func:`jointnet.sim.structure.simulate`) and the
+    Shared by the penalty integration (:func:`jointnet.sim.penalty.simulate`) and the
     exact event-driven one (:func:`jointnet.sim.exact.simulate_exact`): frequencies,
     decrements and the per-cycle contact table are derived here the same way for both.
     """

@@ -1,4 +1,4 @@
-"""Integrators of the penalty reference (:func:`jointnet.sim.structure.simulate`).
+"""Integrators of the penalty reference (:func:`jointnet.sim.penalty.simulate`).
 
 - :class:`_DormandPrince`: adaptive explicit Dormand-Prince 5(4) (the tableau of scipy's
   ``RK45``, with less overhead per step), stepped one step at a time, with its error
@@ -255,7 +255,7 @@ def _make_solver(
 
     ``y0`` is the initial state ``(z, dz/dt)``, ``t_bound`` the end time (s), ``amp`` the
     initial peak (m), ``rtol`` the explicit method's relative tolerance; the options as in
-    :func:`jointnet.sim.structure.simulate`.
+    :func:`jointnet.sim.penalty.simulate`.
     """
     cb, jf = st.cb, st.jf
     nz, nr = cb.nz, cb.n_r

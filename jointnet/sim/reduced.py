@@ -322,7 +322,7 @@ def structural_zeta(delta_sl: float) -> float:
 
 def modal_damping(cb: ReducedModel, delta_sl: float) -> np.ndarray:
     """Damping matrix of a Craig-Bampton model: ``diag(0, 2 zeta Omega)`` (module notes of
-    :mod:`jointnet.sim.structure`), shape ``(nz, nz)``, in the reduced DOFs' units."""
+    :mod:`jointnet.sim.penalty`), shape ``(nz, nz)``, in the reduced DOFs' units."""
     zeta = structural_zeta(delta_sl)
     C = np.zeros((cb.nz, cb.nz))
     m_idx = cb.n_r + np.arange(cb.n_modes)

@@ -1,6 +1,6 @@
 """Setup of a reference run: the reduced system, its joint forces, damping and initial state.
 
-One helper a job, used by the penalty (:func:`jointnet.sim.structure.simulate`) and the
+One helper a job, used by the penalty (:func:`jointnet.sim.penalty.simulate`) and the
 exact (:func:`jointnet.sim.exact.simulate_exact`) references alike:
 
 - :func:`_run_args`: the model (read if a path) and the checked mode, initial peak and
@@ -334,7 +334,7 @@ def initial_state(
     contact_tol : float
         See :func:`jointnet.sim.joint_forces.contact_stiffness`.
     constricted : {"microslip", "rigid"}
-        As in :func:`jointnet.sim.structure.simulate`.
+        As in :func:`jointnet.sim.penalty.simulate`.
 
     Returns
     -------

@@ -1,7 +1,7 @@
 """Validation metrics of a structure's decay prediction against its time simulation.
 
 :func:`compare_metrics` measures a :class:`jointnet.decay.cycle_stepper.Decay` against a
-:class:`jointnet.sim.structure.TimeHistory` of the same model, mode and initial peak;
+:class:`jointnet.sim.penalty.TimeHistory` of the same model, mode and initial peak;
 :func:`time_prediction` times the prediction as ``timeit`` does. ``jointnet compare``,
 ``scripts/make_validation.py`` and the tests call these; the single-joint curves are
 compared by :mod:`jointnet.validation.curves`.
@@ -213,7 +213,7 @@ def compare_structure(
         The decaying mode (1-based).
     simulate : callable
         ``simulate() -> TimeHistory``: the time simulation of the same model, mode and
-        initial peak (e.g. :func:`jointnet.sim.structure.simulate` with its options),
+        initial peak (e.g. :func:`jointnet.sim.penalty.simulate` with its options),
         called once after the prediction has been timed.
     amplitude : float, optional
         Initial peak of the reference DOF, m (default: the model's).

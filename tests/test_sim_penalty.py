@@ -1,4 +1,4 @@
-"""Tests of the whole-structure time-domain reference (jointnet.sim.structure & co).
+"""Tests of the whole-structure time-domain reference (jointnet.sim.penalty & co).
 
 References that do not come from the code under test: the exact period of the
 bilinear oscillator (Eq. 2, jointnet.laws.transition_frequency, which was itself checked
@@ -42,8 +42,8 @@ from jointnet.model import (
 from jointnet.modes import solve_modes
 from jointnet.sim.extract import fit_linear_envelope
 from jointnet.sim.joint_forces import contact_stiffness
+from jointnet.sim.penalty import initial_state, simulate
 from jointnet.sim.reduced import craig_bampton
-from jointnet.sim.structure import initial_state, simulate
 
 AL = Material("al", 70e9, 26.3e9, 2700.0)
 
@@ -372,7 +372,7 @@ def test_motion_settled_off_the_centre_stops_as_no_crossing(tmp_path) -> None:
     # time integrating a motion that has no more cycles (1,000 s in docs/validation.md)
     import jointnet
     from jointnet.catalogue import write_structure_files
-    from jointnet.sim import structure as S
+    from jointnet.sim import penalty as S
 
     files = write_structure_files(
         "paper-config1-small-clearance", tmp_path, options={"elements": 10}
@@ -399,15 +399,24 @@ def test_motion_settled_off_the_centre_stops_as_no_crossing(tmp_path) -> None:
 
 
 def test_public_names_stay_where_users_import_them():
-    # sim.structure and sim.exact were split along their stages; what users import from
+    # sim.penalty and sim.exact were split along their stages; what users import from
     # them is the stage modules' own object, not a copy
-    from jointnet.sim import events, exact, gaps, history, setup, structure
+    from jointnet.sim import events, exact, gaps, history, penalty, setup
 
-    assert structure.TimeHistory is history.TimeHistory
-    assert structure.history_from is history.history_from
-    assert structure.initial_state is setup.initial_state
-    assert structure.DEFAULT_FLOOR == setup.DEFAULT_FLOOR
+    assert penalty.TimeHistory is history.TimeHistory
+    assert penalty.history_from is history.history_from
+    assert penalty.initial_state is setup.initial_state
+    assert penalty.DEFAULT_FLOOR == setup.DEFAULT_FLOOR
     assert exact.GapSystem is gaps.GapSystem and exact.gap_system is gaps.gap_system
     assert exact.integrate_exact is events.integrate_exact and exact.ExactRun is events.ExactRun
-    for mod in (structure, exact):
+    for mod in (penalty, exact):
         assert all(hasattr(mod, name) for name in mod.__all__), mod.__name__
+    # the old module name (jointnet.sim.structure) gives the same objects, with a warning
+    from jointnet.errors import JointnetDeprecationWarning
+    from jointnet.sim import structure
+
+    for name in penalty.__all__:
+        with pytest.warns(JointnetDeprecationWarning, match=f"jointnet.sim.penalty.{name}"):
+            assert getattr(structure, name) is getattr(penalty, name)
+    with pytest.raises(AttributeError):
+        _ = structure.no_such_name
