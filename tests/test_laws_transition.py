@@ -12,7 +12,7 @@ from scipy.integrate import quad, solve_ivp
 
 from jointnet.errors import InputError
 from jointnet.laws import bilinear_period, transition_frequency
-from jointnet.laws.transition import _transition_frequency_scalar
+from jointnet.laws.transition import transition_frequency_scalar
 
 
 def _quarter_period_quad(f0: float, f1: float, eps: float, a: float) -> float:
@@ -144,7 +144,7 @@ def test_scalar_kernel_matches_vectorised() -> None:
     for args in [(0.0, 10.0, 1e-3, 2e-4), (3.0, 10.0, 1e-3, 2e-4), (10.0, 10.0, 1e-3, 1e-3)]:
         # the plain-float loop kernel must be the same formula
         np.testing.assert_allclose(
-            _transition_frequency_scalar(*args), transition_frequency(*args), rtol=1e-14
+            transition_frequency_scalar(*args), transition_frequency(*args), rtol=1e-14
         )
 
 

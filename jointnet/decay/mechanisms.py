@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 from jointnet._validate import number
 from jointnet.errors import InputError
-from jointnet.laws.friction import Reaction, _effective_length_scalar, printed_reaction
+from jointnet.laws.friction import Reaction, effective_length_scalar, printed_reaction
 from jointnet.laws.impact import (
     PAPER_IMPACT,
     ImpactAmplitudeLaw,
@@ -145,7 +145,7 @@ class ConstrictedFriction:
         def xi(a: float) -> float:
             M0, P = mpa * a, fpa * a
             if fixed_l is None:
-                l = _effective_length_scalar(M0, P, mu, b, h, n, E, I, l_max, law)  # type: ignore[arg-type]
+                l = effective_length_scalar(M0, P, mu, b, h, n, E, I, l_max, law)  # type: ignore[arg-type]
             else:
                 l = fixed_l
             den = l + mu * h / 2.0

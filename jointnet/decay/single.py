@@ -42,7 +42,7 @@ from jointnet.decay.mechanisms import (
     _num,
 )
 from jointnet.errors import InputError
-from jointnet.laws.transition import _transition_frequency_scalar
+from jointnet.laws.transition import transition_frequency_scalar
 from jointnet.model import frozen_array
 
 __all__ = [
@@ -358,7 +358,7 @@ def predict_single_joint(
     stop_reason = "max_cycles"
     grad_i = list(gradients)
     for i in range(max_cycles):
-        f = f_eq2 = _transition_frequency_scalar(f0_, f1_, eps, a)
+        f = f_eq2 = transition_frequency_scalar(f0_, f1_, eps, a)
         parts = [fn(a) for fn in loss_fns]
         if bilinear:
             # the laws' fractions of k a^2 / 2, re-expressed as fractions of V

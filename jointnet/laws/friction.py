@@ -28,6 +28,7 @@ __all__ = [
     "contact_forces_tip_load",
     "joint_deflection",
     "effective_length",
+    "effective_length_scalar",
     "friction_loss_constricted",
     "friction_loss_small_clearance",
     "friction_loss_constricted_from_load",
@@ -501,7 +502,7 @@ def _balance(
 _SCAN = tuple(10.0 ** (-9.0 + 9.0 * k / 72.0) for k in range(73))
 
 
-def _effective_length_scalar(
+def effective_length_scalar(
     M0: float,
     P: float,
     mu: float,
@@ -513,7 +514,13 @@ def _effective_length_scalar(
     l_max: float,
     reaction: Reaction,
 ) -> float:
-    """Smallest root of Eq. (21) in (0, l_max], or l_max when the root lies beyond it."""
+    """Smallest root of Eq. (21) in (0, l_max], or l_max when the root lies beyond it.
+
+    The plain-float form of :func:`effective_length` for one load (the single-joint
+    stepper solves it every cycle): ``M0, P`` (N m, N), the joint's ``mu, b, h, n, E, I``
+    (SI) and the cap ``l_max`` (m) as floats, ``reaction(w0, n) -> T`` (N). Raises
+    :class:`~jointnet.errors.NoRootError` as :func:`effective_length` does.
+    """
     from scipy.optimize import brentq
 
     args = (M0, P, mu, b, h, n, E, I, reaction)
@@ -651,7 +658,7 @@ def effective_length(
     for idx in np.ndindex(out.shape):
         v = {k: float(arr[idx]) for k, arr in zip(names, bcast, strict=True)}
         law = reaction if reaction is not None else printed_reaction(v["k_alpha"], v["k_beta"])
-        out[idx] = _effective_length_scalar(
+        out[idx] = effective_length_scalar(
             v["M0"], v["P"], v["mu"], v["b"], v["h"], v["n"], v["E"], v["I"], v["l_max"], law
         )
     return _out(out)

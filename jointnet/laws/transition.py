@@ -15,7 +15,7 @@ import numpy as np
 from jointnet._validate import nonneg, positive
 from jointnet.laws.energy import _out
 
-__all__ = ["transition_frequency", "bilinear_period"]
+__all__ = ["transition_frequency", "transition_frequency_scalar", "bilinear_period"]
 
 
 def transition_frequency(
@@ -118,8 +118,13 @@ def bilinear_period(
         return _out(1.0 / f)
 
 
-def _transition_frequency_scalar(f0: float, f1: float, eps: float, a: float) -> float:
-    """Plain-float kernel of :func:`transition_frequency` for the cycle loop (no checks)."""
+def transition_frequency_scalar(f0: float, f1: float, eps: float, a: float) -> float:
+    """Plain-float kernel of :func:`transition_frequency` (Eq. 2) for the cycle loop.
+
+    No checks: the caller passes finite floats that :func:`transition_frequency` would
+    accept (the single-joint stepper does, once before its loop); the same value to
+    rounding (tested).
+    """
     if a == 0.0:
         return f0
     if f0 == f1:
