@@ -29,6 +29,7 @@ from jointnet.decay.single import (
 )
 from jointnet.errors import InputError
 from jointnet.impact.measure import ImpactDrop
+from jointnet.laws.friction import full_slip_moment_unchecked
 from jointnet.model import frozen_array
 
 __all__ = [
@@ -280,7 +281,7 @@ def _constricted_terms(a, mu, b, h, n, E, I, l, mpa, fpa):  # noqa: E741
     e_fl = mu * r * slip0 + 2.0 * mu * b * n * (gg * h * l**3 / 12.0 - mu * n * l * l / (2.0 * E))
     # full slip needs the moment to do the faces' and the mouth's friction work
     # (jointnet.laws.friction.full_slip_moment): below it the joint sticks
-    slip0 = slip0 * (M0 >= c * l / 3.0 + mu * h * (r + abs(r)) / 4.0)  # (r + |r|)/2 = max(r, 0)
+    slip0 = slip0 * (M0 >= full_slip_moment_unchecked(mu, b, h, n, l, r))
     return e_fl, slip0
 
 

@@ -23,7 +23,12 @@ from dataclasses import dataclass
 
 from jointnet._validate import number
 from jointnet.errors import InputError
-from jointnet.laws.friction import Reaction, effective_length_scalar, printed_reaction
+from jointnet.laws.friction import (
+    Reaction,
+    effective_length_scalar,
+    full_slip_moment_unchecked,
+    printed_reaction,
+)
 from jointnet.laws.impact import (
     PAPER_IMPACT,
     ImpactAmplitudeLaw,
@@ -153,7 +158,7 @@ class ConstrictedFriction:
             r = (M0 + l * P - c * l) / den
             g = (q + c) / (E * I)
             slip0 = g * h * l * l / 4.0 - mu * n * l / E
-            if slip0 <= 0.0 or M0 < c * l / 3.0 + mu * h * max(r, 0.0) / 2.0:
+            if slip0 <= 0.0 or M0 < full_slip_moment_unchecked(mu, b, h, n, l, r):
                 # Eq. (22) gives no forward slip at the loaded end, or the moment cannot
                 # do the friction work of full slip (laws.friction.full_slip_moment):
                 # the joint sticks, and Eq. (23) (derived for full slip) would return a

@@ -34,6 +34,7 @@ __all__ = [
     "friction_loss_constricted_from_load",
     "friction_loss_small_clearance_from_load",
     "full_slip_moment",
+    "full_slip_moment_unchecked",
     "gravity_friction_loss",
     "printed_reaction",
 ]
@@ -404,8 +405,17 @@ def full_slip_moment(mu: object, b: object, h: object, n: object, l: object, R: 
     mu_, b_, h_, n_, l_ = (
         finite(v, k) for v, k in zip((mu, b, h, n, l), ("mu", "b", "h", "n", "l"), strict=True)
     )
-    r = np.maximum(finite(R, "R"), 0.0)
-    return _out(mu_ * n_ * b_ * h_ * l_ / 3.0 + mu_ * h_ * r / 2.0)
+    return _out(full_slip_moment_unchecked(mu_, b_, h_, n_, l_, finite(R, "R")))
+
+
+def full_slip_moment_unchecked(mu, b, h, n, l, R):  # noqa: E741
+    """:func:`full_slip_moment` in plain arithmetic, without checks: floats or broadcasting
+    arrays alike, for the decay's cycle loop (its callers pass checked joint data).
+
+    >>> round(full_slip_moment_unchecked(0.3, 0.02, 0.002, 1.25e6, 0.01, -1.0), 9)  # R < 0: 0
+    0.05
+    """
+    return mu * b * h * n * l / 3.0 + mu * h * (R + abs(R)) / 4.0  # (R + |R|) / 2 = max(R, 0)
 
 
 def gravity_friction_loss(
