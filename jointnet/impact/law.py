@@ -37,7 +37,7 @@ from jointnet.impact.measure import (
     gap_signature,
     measure_levels,
 )
-from jointnet.impact.sides import JointGap, joint_gap
+from jointnet.impact.sides import JointGap, joint_gap, opening_direction
 
 __all__ = [
     "structure_drops", "levels_for", "measure_workers", "blend_drops", "DropCache", "LEVEL_BASE",
@@ -140,18 +140,13 @@ def structure_drops(
     C = modal_damping(cb, float(model.analysis.delta_sl or 0.0))
     mi = _mode_index(cb, jm)
     period = 1.0 / float(jm.f_contact)
-    cs = jm.system.clearance
     delta_sl = float(model.analysis.delta_sl or 0.0)
     gravity = bool(np.any(np.asarray(cb.gravity)))
     # every joint's gap system and signature; the levels each signature still lacks
     rows: list[tuple[int, str, float]] = []
     jobs: dict[str, tuple[JointGap, float, set[float]]] = {}
     for p, e in zip(joints, restitution, strict=True):
-        ent = np.asarray(jm.entries[p], dtype=int)
-        rel = np.asarray(cs.rel_dof[ent], dtype=int)
-        d = np.asarray(jm.delta[p, rel], dtype=float)
-        if not (np.all(np.isfinite(d)) and np.linalg.norm(d) > 0):
-            d = np.ones(ent.size)
+        ent, d = opening_direction(jm, p)
         jg = joint_gap(cb, C, ent, d, mi, float(e))
         eps_ref = float(jm.eps_ref[p])
         sig = gap_signature(jg)

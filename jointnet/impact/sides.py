@@ -29,7 +29,7 @@ import numpy as np
 
 from jointnet.sim.exact import GapSystem
 
-__all__ = ["JointGap", "joint_gap"]
+__all__ = ["JointGap", "joint_gap", "opening_direction", "clearance_along"]
 
 
 @dataclass(frozen=True)
@@ -49,6 +49,46 @@ class JointGap:
     system: GapSystem
     mode_index: int
     eps: float
+
+
+def opening_direction(jm, p: int) -> tuple[np.ndarray, np.ndarray]:
+    """Joint ``p``'s clearance entries and its opening direction over them: its contact
+    mode's relative motion there (``jm.delta``), or all ones where that is zero or not
+    finite (not normalised).
+
+    Parameters
+    ----------
+    jm : JointModes
+    p : int
+        Position of the joint in ``jm``.
+
+    Returns
+    -------
+    (entries, d) : tuple of ndarray
+    """
+    ent = np.asarray(jm.entries[p], dtype=int)
+    rel = np.asarray(jm.system.clearance.rel_dof[ent], dtype=int)
+    d = np.asarray(jm.delta[p, rel], dtype=float)
+    if not (np.all(np.isfinite(d)) and np.linalg.norm(d) > 0):
+        d = np.ones(ent.size)
+    return ent, d
+
+
+def clearance_along(eps_entries: np.ndarray, d: np.ndarray) -> float:
+    """The gap ``eps_d`` along a unit direction ``d`` over a joint's entries (module notes):
+    a round pin (the same ``eps`` on every entry) crosses ``eps``, a box of different
+    clearances ``min_k eps_k / |d_k|``.
+
+    >>> clearance_along(np.array([1e-3, 1e-3]), np.array([0.6, 0.8]))
+    0.001
+    >>> round(clearance_along(np.array([1e-3, 2e-3]), np.array([0.6, 0.8])), 9)
+    0.001666667
+    """
+    eps_e = np.asarray(eps_entries, dtype=float)
+    if np.allclose(eps_e, eps_e[0], rtol=1e-12, atol=0.0):
+        return float(eps_e[0])
+    big = np.abs(d) > 1e-12
+    return float(np.min(eps_e[big] / np.abs(d[big])))
 
 
 def joint_gap(
@@ -89,12 +129,7 @@ def joint_gap(
     k0 = np.asarray(cs.k0, dtype=float)[np.asarray(entries, int)]
     K[0, 0] += float(d @ (k0 * d))
     C = T.T @ np.asarray(damping) @ T
-    eps_e = np.asarray(cs.eps, dtype=float)[np.asarray(entries, int)]
-    if np.allclose(eps_e, eps_e[0], rtol=1e-12, atol=0.0):
-        eps = float(eps_e[0])
-    else:
-        big = np.abs(d) > 1e-12
-        eps = float(np.min(eps_e[big] / np.abs(d[big])))
+    eps = clearance_along(np.asarray(cs.eps, dtype=float)[np.asarray(entries, int)], d)
     G = np.zeros((1, 1 + m))
     G[0, 0] = 1.0
     sys = GapSystem(
