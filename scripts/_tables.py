@@ -1,7 +1,8 @@
 """Formatting shared by the scripts that generate the validation pages (docs/validation-*.md).
 
-Imported by ``scripts/make_exact_validation.py`` and ``scripts/make_looped_exact.py``
-(run as ``python scripts/<name>.py``, which puts this folder on ``sys.path``).
+Imported by ``scripts/make_exact_validation.py``, ``scripts/make_looped_exact.py`` and
+``scripts/make_series_validation.py`` (run as ``python scripts/<name>.py``, which puts
+this folder on ``sys.path``).
 """
 
 from __future__ import annotations

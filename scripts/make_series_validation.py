@@ -77,7 +77,11 @@ PEAKS = {
 
 def _gap_coordinates(jm, cb):
     """Per impacting joint: its position in ``jm``, its column of ``T`` (the opening along
-    its direction) and its clearance along it; the rest of ``T`` is the modal block."""
+    its direction, as the measured law's gap system takes it,
+    :func:`jointnet.impact.sides.opening_direction`) and its clearance along it; the rest
+    of ``T`` is the modal block."""
+    from jointnet.impact.sides import clearance_along, opening_direction
+
     cs = jm.system.clearance
     er = np.asarray(jm.eps_ref, float)
     P = [p for p in range(len(jm.names)) if np.isfinite(er[p]) and er[p] > 0]
@@ -85,13 +89,10 @@ def _gap_coordinates(jm, cb):
     T = np.zeros((nz, len(P) + nz - nr))
     eps = np.zeros(len(P))
     for c, p in enumerate(P):
-        ent = np.asarray(jm.entries[p], int)
-        d = np.asarray(jm.delta[p, np.asarray(cs.rel_dof[ent], int)], float)
+        ent, d = opening_direction(jm, p)
         d = d / np.linalg.norm(d)
         T[ent, c] = d
-        e_e = np.asarray(cs.eps, float)[ent]
-        big = np.abs(d) > 1e-12
-        eps[c] = float(np.min(e_e[big] / np.abs(d[big])))
+        eps[c] = clearance_along(np.asarray(cs.eps, float)[ent], d)
     T[nr:, len(P):] = np.eye(nz - nr)
     return P, T, eps
 
@@ -235,10 +236,6 @@ def frequency_rows(case: str, model) -> list[dict] | None:
     return rows
 
 
-def _pct(x: float, r: float) -> str:
-    return "n/a" if not (math.isfinite(x) and math.isfinite(r)) else f"{100 * (x / r - 1):+.1f} %"
-
-
 def _f(x: float, digits: int = 3) -> str:
     return "n/a" if not math.isfinite(x) else f"{x:.{digits}g}"
 
@@ -267,6 +264,8 @@ def main() -> int:
         freq = {}
         for case, key in (("mast-2bays", _M2), ("mast", _M6)):
             freq[case] = frequency_rows(case, bases[key])
+    from _tables import pct, write_page  # scripts/_tables.py
+
     single = {(r["case"], r["keep"][0]): r["t50x"] for r in rows if len(r["keep"]) == 1}
     lines = [
         "# Joints that share a load path, against the exact reference",
@@ -295,8 +294,8 @@ def main() -> int:
         rel = "" if R is None else f"{R[0, 1]:.2f}, {R[1, 0]:.2f}"
         lines.append(
             f"| {r['case']} | {', '.join(r['keep'])} | {_f(r['t50x'])} / {_f(r['t10x'])} "
-            f"({r['stop']}, {r['run_s']:.3g}) | {_f(r['t50m'])} ({_pct(r['t50m'], r['t50x'])}) | "
-            f"{_f(r['t10m'])} ({_pct(r['t10m'], r['t10x'])}) | {rel} | "
+            f"({r['stop']}, {r['run_s']:.3g}) | {_f(r['t50m'])} ({pct(r['t50m'], r['t50x'])}) | "
+            f"{_f(r['t10m'])} ({pct(r['t10m'], r['t10x'])}) | {rel} | "
             f"{alone if len(r['keep']) > 1 else ''} |"
         )
     lines += [
@@ -340,8 +339,8 @@ def main() -> int:
         for r in fr:
             lines.append(
                 f"| {r['peak_mm']:.2f} | {r['ref']:.1f} | {r['own']:.1f} "
-                f"({_pct(r['own'], r['ref'])}) | {r['pushover']:.1f} "
-                f"({_pct(r['pushover'], r['ref'])}) |"
+                f"({pct(r['own'], r['ref'])}) | {r['pushover']:.1f} "
+                f"({pct(r['pushover'], r['ref'])}) |"
             )
         lines.append("")
     lines += [
@@ -354,9 +353,7 @@ def main() -> int:
         "right on both masts; the prediction keeps the joints' own `eps_ref`.",
         "",
     ]
-    from jointnet._atomic import write_text
-
-    write_text(PAGE, "\n".join(lines))
+    write_page(PAGE, lines)
     print(f"wrote {PAGE}")
     return 0
 
