@@ -142,6 +142,31 @@ def clearance_pin(
     }
 
 
+def tube_sections(
+    spec: Any, tags: Iterable[str], material: str,
+    orientation: Mapping[str, Iterable[float]] | None = None,
+) -> dict[str, dict[str, Any]]:
+    """The model file's ``[sections]`` tables of round tubes: one per member tag, its
+    ``outer_diameter`` and ``wall`` (m) from ``getattr(spec, tag)``, with the section's
+    ``orientation`` vector where ``orientation`` gives one for the tag.
+
+    Examples
+    --------
+    >>> from types import SimpleNamespace as NS
+    >>> tube_sections(NS(strut=NS(outer_diameter=0.02, wall=1e-3)), ["strut"], "al")
+    {'strut': {'material': 'al', 'shape': 'tube', 'outer_diameter': 0.02, 'wall': 0.001}}
+    """
+    out: dict[str, dict[str, Any]] = {}
+    for tag in tags:
+        tube = getattr(spec, tag)
+        table = {"material": material, "shape": "tube", "outer_diameter": tube.outer_diameter,
+                 "wall": tube.wall}  # fmt: skip
+        if orientation is not None and tag in orientation:
+            table["orientation"] = list(orientation[tag])
+        out[tag] = table
+    return out
+
+
 def subdivide(
     points: np.ndarray, members: np.ndarray, k: int
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

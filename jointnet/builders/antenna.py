@@ -50,6 +50,7 @@ from jointnet.builders._write import (
     spread,
     subdivide,
     toml_text,
+    tube_sections,
     write_structure,
 )
 from jointnet.builders.mast import Tube
@@ -310,15 +311,7 @@ def antenna(spec: AntennaSpec | None = None, name: str = "antenna") -> tuple[Any
         "title": f"hexagonal-module truss antenna, {n_mod} modules",
         "mesh": {"file": f"{name}.msh", "length_unit": "m"},
         "materials": {"cfrp": {"E": spec.E, "nu": spec.nu, "rho": spec.rho}},
-        "sections": {
-            t: {
-                "material": "cfrp",
-                "shape": "tube",
-                "outer_diameter": getattr(spec, t).outer_diameter,
-                "wall": getattr(spec, t).wall,
-            }
-            for t in MEMBER_TAGS
-        },
+        "sections": tube_sections(spec, MEMBER_TAGS, "cfrp"),
         "supports": {"mount": {"nodes": "mount", "fix": "all"}},
     }
     if spec.fitting_mass > 0:

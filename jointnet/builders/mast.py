@@ -64,6 +64,7 @@ from jointnet.builders._write import (
     spread,
     subdivide,
     toml_text,
+    tube_sections,
     write_structure,
 )
 from jointnet.errors import InputError
@@ -492,16 +493,7 @@ def mast(spec: MastSpec | None = None, name: str = "mast") -> tuple[Any, str]:
         "title": f"{kind}{shape} truss mast, {nb} bays",
         "mesh": {"file": f"{name}.msh", "length_unit": "m"},
         "materials": {"al": {"E": spec.E, "nu": spec.nu, "rho": spec.rho}},
-        "sections": {
-            tag: {
-                "material": "al",
-                "shape": "tube",
-                "outer_diameter": getattr(spec, tag).outer_diameter,
-                "wall": getattr(spec, tag).wall,
-                "orientation": list(_ORIENTATION[tag]),
-            }
-            for tag in MEMBER_TAGS
-        },
+        "sections": tube_sections(spec, MEMBER_TAGS, "al", _ORIENTATION),
         "supports": {"base": {"nodes": "base", "fix": "all"}},
     }
     masses: dict[str, Any] = {}
