@@ -345,8 +345,9 @@ def main() -> int:
         lines.append("")
     lines += [
         "On the 2-bay mast the pushover's breakpoints (up to 20 times the joints' own",
-        "`eps_ref`) put the frequency at equal peak on the reference's down to a tenth of",
-        "the start peak, where each joint's own `eps_ref` leaves it high. On the 6-bay mast",
+        "`eps_ref`) put the frequency at equal peak within 3.5 % of the reference's down to",
+        "an eighth of the start peak, where each joint's own `eps_ref` leaves it up to 12.5 %",
+        "high. On the 6-bay mast",
         "the same construction is too soft from the start: in the static solution many",
         "lightly loaded joints float at the peak and the nested states release them",
         "entirely, which the reference's motion does not show. Neither construction is",
