@@ -40,8 +40,8 @@ from jointnet.impact.measure import (
 from jointnet.impact.sides import JointGap, joint_gap, opening_direction
 
 __all__ = [
-    "structure_drops", "levels_for", "measure_workers", "blend_drops", "DropCache", "LEVEL_BASE",
-    "LEVEL_RATIO", "WORKERS_ENV",
+    "structure_drops", "levels_for", "measure_workers", "blend_drops", "mix_drops",
+    "DropCache", "LEVEL_BASE", "LEVEL_RATIO", "WORKERS_ENV",
 ]
 
 #: Lowest level ``W / eps_ref`` measured, and the ratio between levels.
@@ -250,13 +250,47 @@ def blend_drops(tables: list[ImpactDrop], grid: np.ndarray, value: float) -> Imp
     k = int(np.clip(np.searchsorted(g, x, side="right") - 1, 0, g.size - 2))
     w = (x - g[k]) / (g[k + 1] - g[k]) if g[k + 1] > g[k] else 0.0
     lo, hi = tables[k], tables[k + 1]
-    rho = np.union1d(lo.rho, hi.rho)
+    return mix_drops([lo, hi], [1.0 - w, w], lo.eps_ref)
 
-    def at(t: ImpactDrop) -> np.ndarray:
-        return np.interp(rho, t.rho, t.drop)
 
-    drop = (1.0 - w) * at(lo) + w * at(hi)
+def mix_drops(tables: list[ImpactDrop], weights, eps_ref: float) -> ImpactDrop:
+    """The weighted mean of a joint's dimensionless tables, scaled by ``eps_ref``.
+
+    Each table is read linearly in ``rho = W / eps_ref`` (held at its ends, as
+    :meth:`ImpactDrop.__call__`) on the union of their levels, so the result is, level
+    by level, the same weighted mean of the tables' drops ``D / eps_ref``. Used for a
+    parameter measured at a few values (:func:`blend_drops`; the geometry nodes of a
+    tolerance sweep, :mod:`jointnet.sweeps.blend`).
+
+    Parameters
+    ----------
+    tables : list of ImpactDrop
+    weights : sequence of float
+        One per table, >= 0, summing to 1.
+    eps_ref : float
+        The contact point (m) of the joint the result is for.
+
+    Returns
+    -------
+    ImpactDrop
+        ``n_impacts`` the tables' sum, ``balance_error`` their largest.
+
+    Examples
+    --------
+    >>> a = ImpactDrop(np.array([1.5, 10.0]), np.array([0.1, 0.3]), 1e-3)
+    >>> b = ImpactDrop(np.array([3.0]), np.array([0.5]), 2e-3)
+    >>> t = mix_drops([a, b], [0.5, 0.5], 1.5e-3)
+    >>> t.rho.tolist(), [round(float(x), 4) for x in t.drop]
+    ([1.5, 3.0, 10.0], [0.3, 0.3176, 0.4])
+    """
+    w = np.asarray(weights, dtype=float)
+    if len(tables) != w.size or w.size == 0:
+        raise ValueError("one weight per table")
+    rho = tables[0].rho
+    for t in tables[1:]:
+        rho = np.union1d(rho, t.rho)
+    drop = sum(wi * np.interp(rho, t.rho, t.drop) for wi, t in zip(w, tables, strict=True))
     return ImpactDrop(
-        rho, drop, lo.eps_ref, lo.n_impacts + hi.n_impacts,
-        max(lo.balance_error, hi.balance_error),
+        rho, np.maximum(drop, 0.0), float(eps_ref), sum(t.n_impacts for t in tables),
+        max(t.balance_error for t in tables),
     )  # fmt: skip
