@@ -13,10 +13,11 @@ Prints, per kind of sweep (docs/sweep.md, "What a sample costs"):
   to end (prepare included) and stepping alone;
 - clearances varied per joint: seconds per sample once the base is prepared, and with
   the prepare shared by the samples, as a fraction of a fresh run;
-- a section's wall thickness varied (uniform: every sample a new model): seconds per
-  sample, and 100 samples (prepare + 100 samples) against 100 fresh runs; and 100
-  samples of five wall gauges with every joint's restitution (five models rebuilt, the
-  prepare included) against 100 runs;
+- a section's wall thickness varied (uniform: every sample a new model): 100 samples end
+  to end (the prepare and the geometry nodes included, docs/sweep.md) against 100 fresh
+  runs; each sample's own path (``geometry="direct"``) in seconds per sample; and 100
+  samples of five wall gauges with every joint's restitution (the prepare included)
+  against 100 runs;
 - Dask: the lockstep sweep on a LocalCluster (processes, one thread each) of 1 and of 2
   workers, both alive, timed alternately (the load on a shared machine drifts), the base
   prepared once and scattered (its cost is in both): each pair's ratio and the median.
@@ -124,13 +125,27 @@ def clearance(a, model, runs):
 
 
 def geometry(a, model, path, runs):
+    """A section's wall: 100 samples end to end (prepare and the nodes included) against
+    100 fresh runs; each sample's own path timed on ``--geometry`` samples."""
+
+    def hundred():
+        base = prepare(model, geometry=True, path=path)
+        return sweep(model, GEOMETRY, 100, seed=1, base=base)
+
+    out: dict = {}
+    t, t_run = runs.around(lambda: out.setdefault("res", hundred()))
+    geo = out["res"].summary.get("geometry", {})
+    nodes = {k: len(v) for k, v in geo.get("nodes", {}).items()}
+    print(f"geometry (longeron wall, uniform), 100 samples end to end: {t:.1f} s against "
+          f"100 runs ~{100 * t_run:.0f} s: {100 * t_run / t:.1f}x ({geo.get('method')}, "
+          f"nodes {nodes}, error estimate {geo.get('error_estimate')})")
     t_prep, base = timed(lambda: prepare(model, geometry=True, path=path))
-    t, t_run = runs.around(lambda: sweep(model, GEOMETRY, a.geometry, seed=1, base=base))
+    t, t_run = runs.around(lambda: sweep(model, GEOMETRY, a.geometry, seed=1, base=base,
+                                         geometry="direct"))  # fmt: skip
     per = t / a.geometry
-    t100 = t_prep + 100 * per
-    print(f"geometry (longeron wall, uniform), {a.geometry} samples: {per:.3f} s/sample = "
-          f"{per / t_run:.3f} of a fresh run; 100 samples ~{t100:.0f} s against 100 runs "
-          f"~{100 * t_run:.0f} s: {100 * t_run / t100:.1f}x")
+    print(f"the same, each sample its own path ({a.geometry} samples): {per:.3f} s/sample = "
+          f"{per / t_run:.3f} of a fresh run; 100 samples ~{t_prep + 100 * per:.0f} s: "
+          f"{100 * t_run / (t_prep + 100 * per):.1f}x")
 
     def grid():
         return sweep(model, GEOMETRY_GRID, 100, seed=1,
@@ -139,7 +154,6 @@ def geometry(a, model, path, runs):
     t, t_run = runs.around(grid)
     print(f"geometry, 5 wall gauges x restitution per joint, 100 samples: {t:.1f} s (prepare "
           f"included) against 100 runs ~{100 * t_run:.0f} s: {100 * t_run / t:.0f}x")
-
 
 
 def _timed_chunk(base, arg, kind, grid):

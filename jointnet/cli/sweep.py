@@ -6,6 +6,8 @@ Writes into DIR (atomically): ``samples.parquet`` and ``joints.parquet`` (``.csv
 ``--csv``), ``summary.json`` and the plots ``histograms.png``, ``tornado.png``,
 ``envelope_band.png``, ``switch_first.png``. ``--workers N`` runs on a local Dask cluster,
 ``--scheduler ADDRESS`` on an existing one (``pip install 'jointnet[dask]'``).
+``--geometry direct`` gives every distinct section or material sample its own rebuilt
+model instead of blending it from prepared nodes (``jointnet.sweeps.geometry``).
 """
 
 from __future__ import annotations
@@ -35,6 +37,10 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--per-type", dest="draw", action="store_const", const="per-type",
                    help="one draw per joint type")  # fmt: skip
     parser.add_argument("--mode", type=int, default=None, help="1-based mode")
+    parser.add_argument("--geometry", choices=("auto", "direct"), default="auto",
+                        help="section/material samples: blended from prepared nodes "
+                        "(auto, docs/sweep.md) or each rebuilt, reduced and measured "
+                        "(direct)")  # fmt: skip
     h = parser.add_mutually_exclusive_group()
     h.add_argument("--workers", type=int, default=None, help="Dask LocalCluster with N workers")
     h.add_argument("--scheduler", default=None, help="Dask scheduler address (tcp://host:8786)")
@@ -97,7 +103,8 @@ def run(args: argparse.Namespace) -> int:
     client, cluster = _client(args)
     try:
         res = sweep(model, vs, n, seed, client, sampler=sampler, per=draw.split("-")[1],
-                    mode=args.mode, progress=bar.update if bar else None, where=where)  # fmt: skip
+                    mode=args.mode, progress=bar.update if bar else None, where=where,
+                    geometry=args.geometry)  # fmt: skip
     finally:
         if bar is not None:
             bar.close()
@@ -128,5 +135,15 @@ def run(args: argparse.Namespace) -> int:
             ),
             f"wrote {len(files)} files into {out}: " + ", ".join(p.name for p in files),
         ]  # fmt: skip
+        geo = res.summary.get("geometry")
+        if geo is not None and geo["method"] == "interpolated":
+            nodes = ", ".join(f"{k} {len(v)}" for k, v in geo["nodes"].items())
+            est = max((v for v in geo["error_estimate"].values() if v is not None), default=None)
+            lines.insert(-1, f"  geometry: blended from nodes ({nodes}); estimated error "
+                         + ("n/a" if est is None else f"{100 * est:.2g} %")
+                         + f"; {geo['samples_direct']} samples on their own path")
+        elif geo is not None:
+            lines.insert(-1, f"  geometry: each of {geo['distinct_geometries']} distinct "
+                         "geometries on its own path")
         sys.stdout.write("\n".join(lines) + "\n")
     return 0

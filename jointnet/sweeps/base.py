@@ -51,6 +51,7 @@ from jointnet.decay.structure import (
 )
 from jointnet.errors import InputError
 from jointnet.reduction.joint_modes import ReducedJointModes
+from jointnet.sweeps.geometry import interpolated_input, is_geometry_key
 from jointnet.sweeps.stepper import Batch, batch_from_inputs
 
 __all__ = [
@@ -59,6 +60,7 @@ __all__ = [
     "apply_sample",
     "apply_batch",
     "sample_amplitude",
+    "rebuilt_base",
     "E_GRID",
     "law_from_states",
 ]
@@ -103,6 +105,14 @@ class SweepBase:
         ``nested_states``' eigensolver for the samples' states (:func:`_sample_solver`).
     peak_max : float
         The largest initial peak the measured impact tables cover (m or rad).
+    kept : dict or None
+        The model's ``analysis`` and ``joint_types`` (geometry sweeps): a rebuilt model
+        takes its sections and materials from the edited file, and these from the model
+        the sweep was given (which may differ from its file).
+    geo : GeometryNodes or None
+        A geometry sweep's prepared nodes (:mod:`jointnet.sweeps.geometry`; set by
+        :func:`jointnet.sweeps.sweep` for the ranges its design draws); a sample between
+        them is blended from its cell's corners instead of taking its own path.
     e_grid, e_tables : ndarray and dict, or None
         Restitution sweeps of joints with a measured impact law: the grid of ``e``
         (:data:`E_GRID` values over the sampled range) and, per joint position, its
@@ -126,6 +136,8 @@ class SweepBase:
     e_grid: np.ndarray | None = None
     e_tables: dict[int, list[Any]] | None = None
     peak_max: float = np.inf
+    geo: Any = None
+    kept: dict | None = None
     _states: OrderedDict = field(default_factory=OrderedDict, repr=False)
     _models: OrderedDict = field(default_factory=OrderedDict, repr=False)
 
@@ -249,6 +261,7 @@ def prepare(
         raw = tomllib.loads(p.read_text(encoding="utf-8"))
         settings = parse_model(copy.deepcopy(raw), p)
         base.raw, base.path = raw, p
+        base.kept = {"analysis": model.analysis, "joint_types": model.joint_types}
         base.mesh = read_mesh(
             settings.mesh.file,
             length_scale=settings.mesh.length_scale,
@@ -450,38 +463,50 @@ def sample_amplitude(base: SweepBase, values: Mapping[str, float]) -> float:
 
 
 def _geometry_base(base: SweepBase, values: Mapping[str, float]) -> SweepBase:
-    """A base for the sample's sections and materials: rebuilt model, then the reduction."""
+    """A base for the sample's sections and materials (its own path), cached by them."""
+    geo = tuple(sorted((k, float(v)) for k, v in values.items() if is_geometry_key(k)))
+    sub = base._models.get(geo)
+    if sub is not None:
+        base._models.move_to_end(geo)
+        return sub
+    sub = rebuilt_base(base, dict(geo), clearance=any(k.endswith(".clearance") for k in values))
+    base._models[geo] = sub
+    if len(base._models) > GEOMETRY_CACHE:
+        base._models.popitem(last=False)
+    return sub
+
+
+def rebuilt_base(base: SweepBase, geo: Mapping[str, float], *, clearance: bool) -> SweepBase:
+    """The base of the model file with the section and material values ``geo`` (SI):
+    the FE model rebuilt from the file's tables (the mesh read once), then the reduction
+    and the measured tables of :func:`prepare`, with the base's solver, restitution
+    range and largest peak. The nominal values give ``base`` itself."""
     from jointnet.io.load import build_model
     from jointnet.io.model_file import parse_model
 
     # set together when the base was read from a model file (the only caller's test)
     assert base.raw is not None and base.path is not None
-    geo = tuple(sorted((k, float(v)) for k, v in values.items()
-                       if k.startswith(("sections.", "materials."))))  # fmt: skip
-    sub = base._models.get(geo)
-    if sub is not None:
-        base._models.move_to_end(geo)
-        return sub
     raw = copy.deepcopy(base.raw)
-    for key, v in geo:
+    nominal = True
+    for key, v in sorted(geo.items()):
         table, _, rest = key.partition(".")
         name, _, k = rest.rpartition(".")
-        raw[table][name][k] = v
+        nominal = nominal and raw[table][name].get(k) == v
+        raw[table][name][k] = float(v)
         if table == "materials" and k in ("E", "G", "nu"):
             # the file gives two of E, G, nu: keep the one not varied consistent
             t = raw[table][name]
             if "G" in t and "nu" in t:
                 t.pop("G" if k != "G" else "nu")
+    if nominal and (clearance is False or base.jm is not None):
+        return base
     model = build_model(parse_model(raw, base.path), base.mesh)
-    clearance = any(k.endswith(".clearance") for k in values)
+    if base.kept is not None:
+        model = dataclasses.replace(model, **base.kept)
     e_range = None if base.e_grid is None else (float(base.e_grid[0]), float(base.e_grid[-1]))
-    sub = prepare(model, base.mode, amplitude=base.amplitude, cycles=base.cycles,
-                  clearance=clearance, eigensolver=base.eigensolver,
-                  restitution=e_range, peak_max=base.peak_max)  # fmt: skip
-    base._models[geo] = sub
-    if len(base._models) > GEOMETRY_CACHE:
-        base._models.popitem(last=False)
-    return sub
+    return prepare(model, base.mode, amplitude=base.amplitude, cycles=base.cycles,
+                   clearance=clearance, eigensolver=base.eigensolver,
+                   restitution=e_range, peak_max=base.peak_max)  # fmt: skip
 
 
 def _states_for(base: SweepBase, eps_ref_p: np.ndarray):
@@ -521,7 +546,11 @@ def apply_sample(base: SweepBase, values: Mapping[str, float]) -> ModeDecayInput
         Shares the base's force law (the same object) unless a clearance, section or
         material varied.
     """
-    if base.raw is not None and any(k.startswith(("sections.", "materials.")) for k in values):
+    if base.raw is not None and any(is_geometry_key(k) for k in values):
+        if base.geo is not None:
+            blended = interpolated_input(base.geo, values, apply_sample)
+            if blended is not None:
+                return blended
         base = _geometry_base(base, values)
     inp = base.inp
     per_joint: dict[int, dict[str, float]] = {}

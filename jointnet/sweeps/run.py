@@ -254,6 +254,7 @@ def sweep(
     progress: Callable[[int], None] | None = None,
     where: str | None = None,
     base: SweepBase | None = None,
+    geometry: str = "auto",
 ) -> SweepResult:
     """Run a tolerance sweep of ``model`` (``docs/sweep.md``).
 
@@ -276,6 +277,11 @@ def sweep(
         The file the variations came from, for messages.
     base : SweepBase, optional
         Precomputed stages (else :func:`prepare`).
+    geometry : {"auto", "direct"}
+        Section and material samples: ``"auto"`` blends them from nodes of the drawn
+        ranges when that needs fewer prepared models than the design has distinct
+        geometries (:mod:`jointnet.sweeps.geometry`); ``"direct"``: every distinct
+        geometry its own path (its model rebuilt, reduced and its tables measured).
 
     Returns
     -------
@@ -298,6 +304,7 @@ def sweep(
         base = prepare(model, mode, clearance=kind != "fast", geometry=kind == "geometry",
                        restitution=e_range, peak_max=peak_max)  # fmt: skip
     _check_amplitudes(base, dsg)
+    geo_info = _geometry_nodes(base, dsg, geometry) if kind == "geometry" else None
     grid = _grid(base)
     size = CHUNK_FAST if kind == "fast" else CHUNK_SLOW
     chunks = [(s, min(s + size, n)) for s in range(0, n, size)]
@@ -327,7 +334,46 @@ def sweep(
 
     met = Metrics.concat([p for p in parts if p is not None])
     samples, joints, summ = tables(base, dsg, met, model)
+    if geo_info is not None:
+        summ["geometry"] = geo_info
     return SweepResult(samples, joints, summ, grid, met.envelope, dsg, met, base.names)
+
+
+def _geometry_nodes(base: SweepBase, dsg: Design, method: str) -> dict[str, Any]:
+    """Set ``base.geo`` for the design's geometry ranges (or clear it); the summary's
+    ``geometry`` entry: the method, the nodes, their error estimate, the direct samples."""
+    from jointnet.sweeps.base import rebuilt_base
+    from jointnet.sweeps.geometry import build_nodes, is_geometry_key
+
+    if method not in ("auto", "direct"):
+        raise InputError(f"must be 'auto' or 'direct', got {method!r}", item="geometry")
+    cols = [c for c, col in enumerate(dsg.columns) if is_geometry_key(col.keys[0])]
+    keys = [dsg.columns[c].keys[0] for c in cols]
+    vals = dsg.values[:, cols]
+    ranges = {k: (float(vals[:, q].min()), float(vals[:, q].max())) for q, k in enumerate(keys)}
+    distinct = int(np.unique(vals, axis=0).shape[0])
+    clearance = any(col.label.endswith(".clearance") for col in dsg.columns)
+    if method == "direct":
+        base.geo = None
+    elif base.geo is None or not base.geo.covers(ranges) or base.geo.clearance != clearance:
+        base.geo = build_nodes(base, ranges, distinct,
+                               lambda geo: rebuilt_base(base, geo, clearance=clearance),
+                               clearance=clearance)  # fmt: skip
+    nodes = base.geo
+    if nodes is None:
+        return {"method": "direct", "distinct_geometries": distinct}
+    n_direct = 0
+    for row in vals:
+        x = np.array([row[keys.index(k)] for k in nodes.keys])
+        cell, _ = nodes.corners(x)
+        n_direct += cell in nodes.direct
+    return {
+        "method": "interpolated",
+        "distinct_geometries": distinct,
+        "nodes": {k: g.tolist() for k, g in zip(nodes.keys, nodes.grid, strict=True)},
+        "error_estimate": {k: (None if not np.isfinite(v) else v) for k, v in nodes.error.items()},
+        "samples_direct": int(n_direct),
+    }
 
 
 def _check_amplitudes(base: SweepBase, dsg: Design) -> None:
