@@ -3,6 +3,8 @@
 - :mod:`~jointnet.validation.structure`: a structure's decay prediction against its FE
   time simulation (``jointnet compare``): times to 50 % and 10 %, frequency per cycle,
   each joint's last contact; :data:`TARGETS`.
+- :mod:`~jointnet.validation.frequency`: the predicted frequency against the
+  reference's at equal peak (:func:`freq_at_equal_peak`).
 - :mod:`~jointnet.validation.curves`: decays as curves (:class:`DecayCurves`) and their
   envelope and frequency errors (:func:`compare_curves`).
 - :mod:`~jointnet.validation.single`: a single-joint run (prediction, reference,
@@ -10,6 +12,7 @@
 """
 
 from jointnet.validation.curves import Comparison, DecayCurves, compare_curves, leading_run
+from jointnet.validation.frequency import WINDOW_CYCLES, EqualPeakFrequency, freq_at_equal_peak
 from jointnet.validation.single import (
     SingleJointRun,
     columns,
@@ -32,6 +35,9 @@ __all__ = [
     "DecayCurves",
     "compare_curves",
     "leading_run",
+    "WINDOW_CYCLES",
+    "EqualPeakFrequency",
+    "freq_at_equal_peak",
     "SingleJointRun",
     "columns",
     "csv_text",

@@ -13,8 +13,14 @@ Metrics
   prediction against the simulation.
 - frequency per cycle: the largest relative error of the prediction's cycle frequency
   against the simulation's, cycle by cycle (same index), over the cycles before the
-  simulation's peak falls to 10 %; and the same with the prediction's frequency taken
-  at the simulation's peak (``by_amplitude``: insensitive to a drift in time).
+  simulation's peak falls to 10 %.
+- frequency at equal peak (``*_by_amplitude``: insensitive to a drift in time): the
+  prediction's frequency law at each simulated cycle's mean peak against the
+  simulation, over windows of two cycles (:mod:`jointnet.validation.frequency`, which
+  gives the reasons and the checks); ``worst_rel_err_by_amplitude`` keeps the sign
+  (negative: the prediction is below the reference), ``max_rel_err_by_amplitude`` is
+  its magnitude, ``median_rel_err_by_amplitude`` the bias and
+  ``worst_rel_err_by_amplitude_per_cycle`` the worst of single cycles.
 - each joint's last contact time: prediction minus simulation, relative to the decay
   time (the simulation's ``t10``, else its last peak).
 - run-time ratio (measured by ``jointnet compare``): simulation time / prediction
@@ -38,6 +44,7 @@ from typing import Any
 import numpy as np
 
 from jointnet._json import finite_or_none
+from jointnet.validation.frequency import freq_at_equal_peak
 
 __all__ = [
     "TARGETS",
@@ -125,15 +132,18 @@ def compare_metrics(history: Any, decay: Any) -> dict[str, Any]:
         n_ok = int(np.searchsorted(t_sim, t10))  # cycles that end before t10
     n = min(n_ok, d.n_cycles)
     f_err = np.abs(d.freq_hz[:n] - h.freq_hz[:n]) / h.freq_hz[:n] if n else np.zeros(0)
-    # The prediction's frequency at the simulation's starting peak of each cycle.
-    order = np.argsort(d.peak_start)
-    f_at = np.interp(a_sim[:n_ok], d.peak_start[order], d.freq_hz[order]) if n_ok else []
-    f_err_a = np.abs(f_at - h.freq_hz[:n_ok]) / h.freq_hz[:n_ok] if n_ok else np.zeros(0)
+    # The prediction's frequency law at the simulation's peaks (jointnet.validation.frequency)
+    by_a = by_a1 = None
+    sampled = np.isfinite(d.freq_hz) & (d.freq_hz > 0)  # a cycle that ended the motion: none
+    if n_ok and np.any(sampled):
+        law = (d.peak_start[sampled], d.freq_hz[sampled])
+        by_a = freq_at_equal_peak(t_sim, a_sim, n_ok, *law)
+        by_a1 = freq_at_equal_peak(t_sim, a_sim, n_ok, *law, window=1)
     out["freq"] = {
         "cycles": int(n),
         "max_rel_err": _num(float(f_err.max())) if f_err.size else None,
         "rms_rel_err": _num(float(np.sqrt(np.mean(f_err**2)))) if f_err.size else None,
-        "max_rel_err_by_amplitude": _num(float(f_err_a.max())) if f_err_a.size else None,
+        **_by_amplitude(by_a, by_a1),
         "first_sim_hz": _num(float(h.freq_hz[0])) if h.n_cycles else None,
         "first_pred_hz": _num(float(d.freq_hz[0])) if d.n_cycles else None,
     }
@@ -175,6 +185,22 @@ def compare_metrics(history: Any, decay: Any) -> dict[str, Any]:
     out["targets"] = dict(TARGETS)
     out["met"] = met
     return out
+
+
+def _by_amplitude(by_a: Any, by_a1: Any) -> dict[str, Any]:
+    """The ``freq`` entries of the frequency at equal peak (module notes)."""
+    if by_a is None or not by_a.rel_err.size:
+        return {"max_rel_err_by_amplitude": None, "worst_rel_err_by_amplitude": None}
+    return {
+        "max_rel_err_by_amplitude": _num(abs(by_a.worst)),
+        "worst_rel_err_by_amplitude": _num(by_a.worst),
+        "median_rel_err_by_amplitude": _num(by_a.median),
+        "rms_rel_err_by_amplitude": _num(by_a.rms),
+        "by_amplitude_window_cycles": by_a.window,
+        "by_amplitude_windows": int(by_a.rel_err.size),
+        "by_amplitude_windows_outside": by_a.n_outside,
+        "worst_rel_err_by_amplitude_per_cycle": _num(by_a1.worst),
+    }
 
 
 def _met(err: float | None, target: float) -> bool | None:
