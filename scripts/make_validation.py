@@ -231,6 +231,11 @@ def _mark(ok) -> str:
     return {True: "met", False: "missed", None: "n/a"}[ok]
 
 
+def _equal_peak(fr: dict):
+    """The signed worst frequency error at equal peak (its magnitude in older records)."""
+    return fr.get("worst_rel_err_by_amplitude", fr.get("max_rel_err_by_amplitude"))
+
+
 def diagnosis(info: dict) -> list[str]:
     """Which assumption a miss points to, from the numbers (no judgement by hand)."""
     m, p, s = info["metrics"], info["prediction"], info["simulation"]
@@ -273,8 +278,10 @@ def diagnosis(info: dict) -> list[str]:
         text = (
             f"Frequency: first cycle {fr['first_pred_hz']:.4g} Hz predicted, "
             f"{fr['first_sim_hz']:.4g} Hz simulated; the largest cycle error "
-            f"{_pct(fr['max_rel_err'])} ({_pct(by_a)} at equal peak, rms "
-            f"{_pct(fr['rms_rel_err'])}). "
+            f"{_pct(fr['max_rel_err'])} (rms {_pct(fr['rms_rel_err'])}); at equal peak "
+            f"the worst {_pct(_equal_peak(fr))}, median "
+            f"{_pct(fr.get('median_rel_err_by_amplitude'))}, worst single cycle "
+            f"{_pct(fr.get('worst_rel_err_by_amplitude_per_cycle'))}. "
         )
         if by_a is not None and by_a <= 0.02:
             text += (
@@ -355,7 +362,7 @@ def page(results: list[tuple[str, str, dict, str, dict]], wall_time: float) -> s
             f"{_s(m['t50']['sim_s'])} / {_s(m['t50']['pred_s'])} ({_pct(m['t50']['rel_err'])}) | "
             f"{_s(m['t10']['sim_s'])} / {_s(m['t10']['pred_s'])} ({_pct(m['t10']['rel_err'])}) | "
             f"{_paper(info)} | "
-            f"{_pct(m['freq']['max_rel_err'])} ({_pct(m['freq']['max_rel_err_by_amplitude'])}) | "
+            f"{_pct(m['freq']['max_rel_err'])} ({_pct(_equal_peak(m['freq']))}) | "
             f"{_pct(m['last_contact']['max_abs_err_rel_decay_time'])} | "
             f"{_ratio(t['ratio_sim_over_pred'])} |"
         )
@@ -384,7 +391,14 @@ def page(results: list[tuple[str, str, dict, str, dict]], wall_time: float) -> s
         "1,000 x faster than the simulation. Issue 11: t50 within 15 % and t10 within",
         "20 % on the paper's configurations against the exact reference (docs/validation-",
         "exact.md), t50 within 20 % on the masts and the antenna, the prediction at",
-        "least 100 x faster than the reference.",
+        "least 100 x faster than the reference; the frequency at equal peak within 5 %.",
+        "",
+        "Frequency: the column's first number is the largest error of a cycle against the",
+        "reference's cycle of the same index; the second, in brackets, the worst at equal",
+        "peak with its sign (negative: the prediction below the reference): the",
+        "prediction's frequency law at each reference cycle's mean peak, over windows of",
+        "two reference cycles, whose peak-to-peak times carry the higher modes' ripple",
+        "(jointnet.validation.frequency gives the reasons and the checks).",
         "",
         "Impact law: the default `auto` (docs/theory.md §4b): every impacting joint's drop",
         "per cycle is measured on its own sides, the bridge pin of configuration 2 and the",
