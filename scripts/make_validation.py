@@ -289,11 +289,14 @@ def diagnosis(info: dict) -> list[str]:
                 "from the envelope drifting."
             )
         else:
+            med = fr.get("median_rel_err_by_amplitude")
+            side = "" if med is None else (" high" if med > 0 else " low")
             text += (
-                "Even at equal peak the prediction's frequency misses: its force law "
-                "(one mode, joints switching at their eps_ref) does not follow the "
-                "reference, whose cycles also scatter from higher modes excited at each "
-                "contact."
+                f"Even at equal peak the prediction's frequency is{side or ' off'}: its "
+                "force law (one mode, joints switching at their eps_ref, the contact "
+                "mode's modal mass in every state) does not follow the reference; "
+                "docs/force-law.md (*The one-mass reading against the structure*) "
+                "measures why on the single-joint cases."
             )
         lines.append(text)
     lc = m["last_contact"]
