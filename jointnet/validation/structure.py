@@ -255,7 +255,7 @@ def compare_structure(
         (s and the ratio simulation / prediction, module notes), ``simulation`` and
         ``prediction`` (what ran and why it stopped).
     """
-    from jointnet.sim import structure as _sim  # noqa: F401  (imported before timing)
+    from jointnet.sim import penalty as _sim  # noqa: F401  (imported before timing)
 
     decay, first_s, pred_s = time_prediction(model, mode, amplitude=amplitude, cycles=cycles)
     t0 = time.perf_counter()
