@@ -74,7 +74,8 @@ def run(args: argparse.Namespace) -> int:
         m = info["metrics"]
         print(
             f"t50 error {_fmt(m['t50']['rel_err'])}, t10 error {_fmt(m['t10']['rel_err'])}, "
-            f"frequency max error {_fmt(m['freq']['max_rel_err'])}, last contact max error "
+            f"frequency max error {_fmt(m['freq']['max_rel_err'])} (at equal peak "
+            f"{_fmt(m['freq'].get('worst_rel_err_by_amplitude'))}), last contact max error "
             f"{_fmt(m['last_contact']['max_abs_err_rel_decay_time'])} of the decay time; "
             f"simulation / prediction time {info['timing']['ratio_sim_over_pred']:.3g}; "
             f"wrote {out}"
