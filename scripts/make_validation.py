@@ -3,7 +3,8 @@ and write docs/validation.md from the numbers.
 
 Usage::
 
-    python scripts/make_validation.py [--wall-time S] [--only NAME ...] [--reuse | --repredict]
+    python scripts/make_validation.py [--wall-time S] [--only NAME ...] [--reuse | --repredict
+        [--keep-timing]]
 
 For each case: write the example's files (``jointnet example``), predict its decay
 (:func:`jointnet.decay.from_model.predict_decay`) and simulate it
@@ -11,7 +12,8 @@ For each case: write the example's files (``jointnet example``), predict its dec
 ``docs/validation/<case>/compare.json``, ``compare.png`` and ``history.pkl`` (the
 simulation without its samples). ``--reuse`` keeps the cases whose compare.json exists
 (to regenerate the page, or to add a case); ``--repredict`` redoes only the predictions
-and the metrics against the saved simulations (after a change to the prediction). The page
+and the metrics against the saved simulations (after a change to the prediction), and
+with ``--keep-timing`` keeps their saved timings (after a change to the metrics only). The page
 reports every measured number, whether the issue's targets are met, and for a miss,
 by how much and which of the prediction's loss mechanisms dominates it (from the
 prediction's own breakdown of the loss factor), i.e. which assumption to blame.
@@ -137,8 +139,11 @@ def save_history(path: Path, history) -> None:
         pickle.dump(slim, fh)
 
 
-def repredict(case: str, example: str, options: dict) -> dict | None:
-    """Redo the prediction and the metrics of a saved case against its saved simulation."""
+def repredict(case: str, example: str, options: dict, keep_timing: bool = False) -> dict | None:
+    """Redo the prediction and the metrics of a saved case against its saved simulation.
+
+    ``keep_timing``: keep the saved prediction timings (when only the metrics changed,
+    the prediction's run time is the one measured next to the simulation's)."""
     import pickle
 
     from jointnet._atomic import write_json
@@ -159,13 +164,14 @@ def repredict(case: str, example: str, options: dict) -> dict | None:
         info["metrics_paper"] = _metrics_paper(model, history, info)
     info["metrics"] = compare_metrics(history, decay)
     # The simulation was timed in an earlier run: the ratio is marked as not of one run.
-    info["timing"].update(
-        prediction_s=pred_s,
-        prediction_first_call_s=first_s,
-        ratio_sim_over_pred=info["timing"]["simulation_s"] / pred_s,
-        ratio_first_call=info["timing"]["simulation_s"] / first_s,
-        repredicted=True,
-    )
+    if not keep_timing:
+        info["timing"].update(
+            prediction_s=pred_s,
+            prediction_first_call_s=first_s,
+            ratio_sim_over_pred=info["timing"]["simulation_s"] / pred_s,
+            ratio_first_call=info["timing"]["simulation_s"] / first_s,
+            repredicted=True,
+        )
     info["prediction"].update(
         n_cycles=decay.n_cycles,
         stop_reason=decay.stop_reason,
@@ -490,6 +496,11 @@ def main(argv=None) -> int:
         action="store_true",
         help="redo only the predictions and metrics against the saved simulations",
     )
+    ap.add_argument(
+        "--keep-timing",
+        action="store_true",
+        help="with --repredict: keep the saved prediction timings (the prediction unchanged)",
+    )
     args = ap.parse_args(argv)
     from jointnet._atomic import write_text
 
@@ -497,7 +508,7 @@ def main(argv=None) -> int:
     for case, ex, opt, note in CASES:
         path = OUT / case / "compare.json"
         if args.repredict and (args.only is None or case in args.only):
-            info = repredict(case, ex, opt)
+            info = repredict(case, ex, opt, keep_timing=args.keep_timing)
             if info is not None:
                 results.append((case, ex, opt, note, info))
             continue
