@@ -30,6 +30,7 @@ __all__ = [
     "structure_files",
     "write_structure_files",
     "paper_configuration",
+    "builder_table",
 ]
 
 
@@ -48,6 +49,10 @@ class Structure:
         ``build(name, **options) -> (meshio.Mesh, toml_text)``.
     options : dict of str to object
         The options the structure accepts and their defaults (``bays``, ``rings``, ...).
+    geometry : tuple of str
+        The options that move the nodes and keep the joints, members and node numbering
+        (a member length, a width, a scale): a tolerance sweep varies them as
+        ``builder.OPTION`` (docs/sweep.md).
     paper : str or None
         For the paper's configurations: the name in :data:`jointnet.paper.CONFIGURATION_NAMES`
         (``decay-single --example`` takes only these).
@@ -58,6 +63,7 @@ class Structure:
     build: Callable[..., tuple[Any, str]]
     options: dict[str, Any] = field(default_factory=dict)
     paper: str | None = None
+    geometry: tuple[str, ...] = ()
 
 
 def _mast(name: str, **opts: Any) -> tuple[Any, str]:
@@ -81,6 +87,8 @@ def _paper(name: str, elements: int | None = None, **opts: Any) -> tuple[Any, st
 
 _MAST_OPTS = {
     "bays": 6,
+    "bay_length": 0.5,
+    "width": 0.4,
     "sides": 4,
     "elements_per_member": 2,
     "tip_mass": 0.0,
@@ -98,12 +106,14 @@ STRUCTURES: dict[str, Structure] = {
             "with 12-60 um pin play",
             _mast,
             dict(_MAST_OPTS),
+            geometry=("bay_length", "width"),
         ),
         Structure(
             "mast-triangular",
             "deployable triangular truss mast, knee and batten-end clearance hinges",
             _mast,
             {**_MAST_OPTS, "sides": 3},
+            geometry=("bay_length", "width"),
         ),
         Structure(
             "antenna",
@@ -111,12 +121,14 @@ STRUCTURES: dict[str, Structure] = {
             "and rib hinges with clearance",
             _antenna,
             dict(_ANTENNA_OPTS),
+            geometry=("scale",),
         ),
         Structure(
             "antenna-half-scale",
             "the same antenna at half scale (2.4 m modules), as the flight experiment",
             _antenna,
             {**_ANTENNA_OPTS, "scale": 0.5},
+            geometry=("scale",),
         ),
         Structure(
             "paper-config1-small-clearance",
@@ -219,7 +231,43 @@ def build_structure(name: str, **options: Any) -> tuple[Any, str]:
         takes = ", ".join("--" + k.replace("_", "-") for k in ex.options) or "none"
         raise InputError(f"does not apply to structure {name!r} (it takes: {takes})", item=flags)
     merged = {k: v for k, v in {**ex.options, **given}.items() if v is not None}
-    return ex.build(ex.name, **merged)
+    mesh, toml = ex.build(ex.name, **merged)
+    return mesh, toml + builder_table(ex.name, merged)
+
+
+def builder_table(name: str, options: Mapping[str, Any]) -> str:
+    """The model file's ``[builder]`` table: the structure and the options it was built
+    with, so that a sweep can rebuild it with a geometry option changed.
+
+    Examples
+    --------
+    >>> print(builder_table("mast", {"bays": 2, "bay_length": 0.5}))
+    <BLANKLINE>
+    # How this file was built (jointnet example): a sweep's builder.OPTION rebuilds it.
+    [builder]
+    structure = "mast"
+    <BLANKLINE>
+    [builder.options]
+    bays = 2
+    bay_length = 0.5
+    <BLANKLINE>
+    """
+    lines = [
+        "",
+        "# How this file was built (jointnet example): a sweep's builder.OPTION rebuilds it.",
+        "[builder]",
+        f'structure = "{name}"',
+        "",
+        "[builder.options]",
+    ]
+    for k, v in options.items():
+        if isinstance(v, bool):
+            lines.append(f"{k} = {'true' if v else 'false'}")
+        elif isinstance(v, int | float):
+            lines.append(f"{k} = {v!r}")
+        elif isinstance(v, str):
+            lines.append(f'{k} = "{v}"')
+    return "\n".join(lines) + "\n"
 
 
 def structure_files(name: str, directory: str | os.PathLike[str]) -> dict[str, Path]:

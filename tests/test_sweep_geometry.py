@@ -12,6 +12,7 @@ from jointnet.catalogue import write_structure_files
 from jointnet.decay.force_law import force_law, frequency_hz
 from jointnet.decay.single import SmallClearanceFriction
 from jointnet.decay.structure import JointDecayInput, ModeDecayInput, step_decay
+from jointnet.errors import InputError
 from jointnet.impact.measure import ImpactDrop
 from jointnet.sweeps import apply_sample, prepare
 from jointnet.sweeps import geometry as geo
@@ -222,3 +223,69 @@ def test_sweep_geometry_example(tmp_path):
     # (the deterministic inputs; t50 and t10 also carry the measured tables' scatter)
     est = geo_info["error_estimate"]["sections.longeron.wall"]
     assert got["differences"]["f_first_hz"] <= max(2.0 * est, 2e-3)
+
+
+@pytest.fixture(scope="module")
+def mast2(tmp_path_factory):
+    d = tmp_path_factory.mktemp("mast2")
+    path = write_structure_files("mast", d, options={"bays": 2})["model"]
+    return path, jointnet.load(path)
+
+
+def test_builder_option_rebuilds_through_the_builder(mast2, tmp_path):
+    path, model = mast2
+    text = Path(path).read_text()
+    assert "[builder]" in text and "bay_length = 0.5" in text
+    # the user's own edit of the file (a batten hinge's clearance) must survive a rebuild
+    i = text.index("[joints.batten_l1_c0_a]")
+    j = text.index("clearance = ", i)
+    k = text.index("\n", j)
+    edited = Path(path).with_name("edited.toml")
+    edited.write_text(text[:j] + "clearance = 3e-05" + text[k:])
+    m = jointnet.load(edited)
+    base = prepare(m, geometry=True)
+    inp = apply_sample(base, {"builder.bay_length": 0.55})
+    # the independent path: the builder writes the 0.55 m mast, the edit made by hand
+    f2 = write_structure_files("mast", tmp_path / "b", options={"bays": 2, "bay_length": 0.55})
+    t2 = Path(f2["model"]).read_text()
+    i2 = t2.index("[joints.batten_l1_c0_a]")
+    j2 = t2.index("clearance = ", i2)
+    k2 = t2.index("\n", j2)
+    Path(f2["model"]).write_text(t2[:j2] + "clearance = 3e-05" + t2[k2:])
+    own = prepare(jointnet.load(f2["model"])).inp
+    # the same files through the same reduction: to the eigensolver's rounding
+    np.testing.assert_allclose(inp.law.stiffness, own.law.stiffness, rtol=1e-9)
+    np.testing.assert_allclose(inp.eps_ref, own.eps_ref, rtol=1e-9)
+    jt = inp.joints[inp.names.index(next(n for n in inp.names if n.startswith("batten_l1_c0_a")))]
+    assert jt.eps == pytest.approx(3e-5, rel=1e-15)  # the edit carried over
+    # and 10 % longer bays soften the mast (the contact slope falls by 17 %)
+    assert float(inp.law.stiffness[-1]) < 0.9 * float(base.inp.law.stiffness[-1])
+
+
+@pytest.mark.parametrize(
+    "spec, words",
+    [
+        ("builder.bays=[2, 3]", "not a geometry option of the 'mast' builder"),
+        ("builder.bay_lenght=uniform(0.4, 0.6)", "did you mean 'builder.bay_length'"),
+        ("builder.bay_length=uniform(-0.1, 0.6)", "outside the range"),
+        ("builder=uniform(0.4, 0.6)", "expected builder.OPTION"),
+    ],
+)
+def test_bad_builder_options_one_line(mast2, spec, words):
+    from jointnet.sweeps.run import design
+
+    _, model = mast2
+    with pytest.raises(InputError) as exc:
+        design(model, [spec], 4)
+    assert words in str(exc.value) and "\n" not in str(exc.value)
+
+
+def test_builder_option_needs_a_builder_table(mast2, tmp_path):
+    from jointnet.sweeps.run import design
+
+    path, _ = mast2
+    text = Path(path).read_text()
+    plain = Path(path).with_name("plain.toml")
+    plain.write_text(text[: text.index("# How this file was built")])
+    with pytest.raises(InputError, match=r"no \[builder\] table"):
+        design(jointnet.load(plain), ["builder.bay_length=uniform(0.4, 0.6)"], 4)

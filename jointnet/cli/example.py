@@ -30,6 +30,8 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     g = parser.add_argument_group("structure options (where the structure takes them)")
     g.add_argument("--bays", type=int, default=None, help="mast: number of bays")
     g.add_argument("--sides", type=int, default=None, help="mast: 3 or 4 corners")
+    g.add_argument("--bay-length", type=float, default=None, help="mast: bay length, m")
+    g.add_argument("--width", type=float, default=None, help="mast: width, m")
     g.add_argument("--tip-mass", type=float, default=None, help="mast: tip mass, kg")
     g.add_argument(
         "--instrument-mass", type=float, default=None, help="mast: mass at tip corner 0, kg"
@@ -53,6 +55,8 @@ def _options(args: argparse.Namespace) -> dict[str, Any]:
         k: getattr(args, k)
         for k in (
             "bays",
+            "bay_length",
+            "width",
             "sides",
             "tip_mass",
             "instrument_mass",

@@ -85,7 +85,9 @@ LENGTH_KEYS: dict[tuple[str, str], int] = {
 
 _TOP_KEYS = (
     "title", "mesh", "materials", "sections", "supports", "masses", "joints", "analysis", "sweep",
+    "builder",
 )  # fmt: skip
+_BUILDER_KEYS = ("structure", "options")
 _SWEEP_KEYS = ("n", "seed", "sampler", "draw", "vary")
 _MESH_KEYS = ("file", "length_unit", "tag_field", "tags")
 _SUPPORT_KEYS = ("nodes", "fix", "joint_nodes")
@@ -303,6 +305,8 @@ def parse_model(data: dict[str, Any], path: str | Path) -> ModelSettings:
     joint_types, split = parse_joints(ctx, ctx.table(data.get("joints", {}), "joints"), scale)
     analysis = _parse_analysis(ctx, analysis_table, path, scale)
     sweep = _parse_sweep(ctx, ctx.table(data["sweep"], "sweep")) if "sweep" in data else None
+    if "builder" in data:
+        _check_builder(ctx, ctx.table(data["builder"], "builder"))
     return ModelSettings(
         path=path,
         title=title,
@@ -316,6 +320,19 @@ def parse_model(data: dict[str, Any], path: str | Path) -> ModelSettings:
         analysis=analysis,
         sweep=sweep,
     )
+
+
+def _check_builder(ctx: _Ctx, t: dict[str, Any]) -> None:
+    """``[builder]``: the structure and options a bundled builder wrote the file with
+    (read by a sweep's ``builder.OPTION``, :mod:`jointnet.sweeps.base`); checked here."""
+    ctx.check_keys(t, _BUILDER_KEYS, "builder")
+    if "structure" not in t:
+        raise ctx.error("builder.structure", "missing (the bundled structure's name)")
+    ctx.string(t, "structure", "builder", default="")
+    opts = ctx.table(t.get("options", {}), "builder.options")
+    for k, v in opts.items():
+        if isinstance(v, dict | list):
+            raise ctx.error(f"builder.options.{k}", "must be a number, a string or a boolean")
 
 
 def _parse_sweep(ctx: _Ctx, t: dict[str, Any]) -> SweepSpec:

@@ -109,6 +109,8 @@ class SweepBase:
         The model's ``analysis`` and ``joint_types`` (geometry sweeps): a rebuilt model
         takes its sections and materials from the edited file, and these from the model
         the sweep was given (which may differ from its file).
+    kept_joints : tuple of str or None
+        The model's joint names (geometry sweeps): a rebuilt model must have the same.
     geo : GeometryNodes or None
         A geometry sweep's prepared nodes (:mod:`jointnet.sweeps.geometry`; set by
         :func:`jointnet.sweeps.sweep` for the ranges its design draws); a sample between
@@ -138,6 +140,7 @@ class SweepBase:
     peak_max: float = np.inf
     geo: Any = None
     kept: dict | None = None
+    kept_joints: tuple[str, ...] | None = None
     _states: OrderedDict = field(default_factory=OrderedDict, repr=False)
     _models: OrderedDict = field(default_factory=OrderedDict, repr=False)
 
@@ -262,6 +265,7 @@ def prepare(
         settings = parse_model(copy.deepcopy(raw), p)
         base.raw, base.path = raw, p
         base.kept = {"analysis": model.analysis, "joint_types": model.joint_types}
+        base.kept_joints = tuple(j.name for j in model.joints)
         base.mesh = read_mesh(
             settings.mesh.file,
             length_scale=settings.mesh.length_scale,
@@ -477,32 +481,71 @@ def _geometry_base(base: SweepBase, values: Mapping[str, float]) -> SweepBase:
 
 
 def rebuilt_base(base: SweepBase, geo: Mapping[str, float], *, clearance: bool) -> SweepBase:
-    """The base of the model file with the section and material values ``geo`` (SI):
-    the FE model rebuilt from the file's tables (the mesh read once), then the reduction
+    """The base of the model file with the section, material and builder values ``geo``
+    (SI): the FE model rebuilt from the file's tables (the mesh read once; through the
+    builder for ``builder.OPTION``, :mod:`jointnet.sweeps.builder`), then the reduction
     and the measured tables of :func:`prepare`, with the base's solver, restitution
     range and largest peak. The nominal values give ``base`` itself."""
     from jointnet.io.load import build_model
+    from jointnet.io.mesh import read_mesh
     from jointnet.io.model_file import parse_model
+    from jointnet.sweeps.builder import builder_of, rebuilt_raw, temporary_folder
 
     # set together when the base was read from a model file (the only caller's test)
     assert base.raw is not None and base.path is not None
     raw = copy.deepcopy(base.raw)
     nominal = True
+    opts = (builder_of(raw) or ("", {}))[1]
+    changes = {}
     for key, v in sorted(geo.items()):
-        table, _, rest = key.partition(".")
-        name, _, k = rest.rpartition(".")
-        nominal = nominal and raw[table][name].get(k) == v
-        raw[table][name][k] = float(v)
-        if table == "materials" and k in ("E", "G", "nu"):
-            # the file gives two of E, G, nu: keep the one not varied consistent
-            t = raw[table][name]
-            if "G" in t and "nu" in t:
-                t.pop("G" if k != "G" else "nu")
-    if nominal and (clearance is False or base.jm is not None):
-        return base
-    model = build_model(parse_model(raw, base.path), base.mesh)
+        if key.startswith("builder."):
+            k = key.split(".", 1)[1]
+            nominal = nominal and opts.get(k) == v
+            changes[k] = float(v)
+    if nominal and not any(k.startswith(("sections.", "materials.")) for k in geo):
+        if clearance is False or base.jm is not None:
+            return base
+    with temporary_folder() as tmp:
+        path, mesh = base.path, base.mesh
+        if changes and not nominal:
+            raw, path = rebuilt_raw(raw, changes, Path(tmp))
+        for key, v in sorted(geo.items()):
+            if key.startswith("builder."):
+                continue
+            table, _, rest = key.partition(".")
+            name, _, k = rest.rpartition(".")
+            nominal = nominal and raw[table][name].get(k) == v
+            raw[table][name][k] = float(v)
+            if table == "materials" and k in ("E", "G", "nu"):
+                # the file gives two of E, G, nu: keep the one not varied consistent
+                t = raw[table][name]
+                if "G" in t and "nu" in t:
+                    t.pop("G" if k != "G" else "nu")
+        if nominal and (clearance is False or base.jm is not None):
+            return base
+        settings = parse_model(raw, path)
+        if path is not base.path:
+            mesh = read_mesh(settings.mesh.file, length_scale=settings.mesh.length_scale,
+                             tag_field=settings.mesh.tag_field, tag_names=settings.mesh.tags,
+                             model_file=str(path))  # fmt: skip
+        model = build_model(settings, mesh)
     if base.kept is not None:
-        model = dataclasses.replace(model, **base.kept)
+        kept = dict(base.kept)
+        if changes:
+            # the builder moved the nodes: each joint type's axis is the rebuilt one
+            kept["joint_types"] = {
+                k: dataclasses.replace(v, axis=model.joint_types[k].axis)
+                if k in model.joint_types else v
+                for k, v in kept["joint_types"].items()
+            }
+        model = dataclasses.replace(model, **kept)
+    names = tuple(j.name for j in model.joints)
+    if sorted(names) != sorted(base.kept_joints or names):
+        raise InputError(
+            "changes the structure's joints (a builder option that keeps them: a length, "
+            "a width, a scale)",
+            item=", ".join(f"{k}={v:g}" for k, v in sorted(geo.items())),
+        )
     e_range = None if base.e_grid is None else (float(base.e_grid[0]), float(base.e_grid[-1]))
     return prepare(model, base.mode, amplitude=base.amplitude, cycles=base.cycles,
                    clearance=clearance, eigensolver=base.eigensolver,

@@ -75,8 +75,9 @@ NODES_MAX = 9
 
 
 def is_geometry_key(key: str) -> bool:
-    """A per-sample key that rebuilds the FE model (``sections.*`` or ``materials.*``)."""
-    return key.startswith(("sections.", "materials."))
+    """A per-sample key that rebuilds the FE model (``sections.*``, ``materials.*``,
+    ``builder.*``)."""
+    return key.startswith(("sections.", "materials.", "builder."))
 
 
 @dataclass
@@ -300,6 +301,8 @@ def _nominal(base, key: str) -> float | None:
     raw = base.raw
     table, _, rest = key.partition(".")
     name, _, k = rest.rpartition(".")
+    if table == "builder":
+        name, k = "options", rest
     try:
         v = raw[table][name][k]
     except (KeyError, TypeError):

@@ -23,7 +23,13 @@ from jointnet.sweeps.base import (
     prepare,
     sample_amplitude,
 )
-from jointnet.sweeps.spec import RANGES, Variation, match_names, parse_variation
+from jointnet.sweeps.spec import (
+    BUILDER_RANGE,
+    RANGES,
+    Variation,
+    match_names,
+    parse_variation,
+)
 from jointnet.sweeps.stepper import (
     Metrics,
     lockstep_ok,
@@ -61,7 +67,9 @@ class Design:
     @property
     def kind(self) -> str:
         keys = [k for c in self.columns for k in c.keys]
-        if any(k.startswith(("sections.", "materials.")) for k in keys):
+        from jointnet.sweeps.geometry import is_geometry_key
+
+        if any(is_geometry_key(k) for k in keys):
             return "geometry"
         if any(k.endswith(".clearance") for k in keys):
             return "clearance"
@@ -80,6 +88,16 @@ class Design:
             for k in col.keys:
                 out[k] = self.values[rows, c]
         return out
+
+
+def _model_file(model, where: str | None) -> dict:
+    """The model file's tables (for its ``[builder]`` table)."""
+    import tomllib
+
+    if model.source is None:
+        raise InputError("the model has no model file: builder options need one", file=where,
+                         item="builder")  # fmt: skip
+    return tomllib.loads(model.source.read_text(encoding="utf-8"))
 
 
 def _columns(variations: Sequence[Variation], model, per: str, where: str | None):
@@ -108,6 +126,11 @@ def _columns(variations: Sequence[Variation], model, per: str, where: str | None
                 groups = [(n, [n]) for _, ns in groups for n in ns]
             groups = [(f"joints.{g}.{v.key}", [f"joints.{n}.{v.key}" for n in ns])
                       for g, ns in groups if ns]  # fmt: skip
+        elif v.table == "builder":
+            from jointnet.sweeps.builder import check_option
+
+            check_option(_model_file(model, where), v.key, where, item)
+            groups = [(f"builder.{v.key}", [f"builder.{v.key}"])]
         else:
             known = [s.name for s in model.sections] if v.table == "sections" else list(
                 model.materials
@@ -173,7 +196,8 @@ def design(
         u = np.random.default_rng(seed).random((n, d))
     vals = np.empty((n, d))
     for c, col in enumerate(cols):
-        lo, hi = RANGES[col.variation.key][:2]
+        lo, hi = (BUILDER_RANGE if col.variation.table == "builder"
+                  else RANGES[col.variation.key])[:2]  # fmt: skip
         vals[:, c] = col.variation.dist.ppf(u[:, c], lo, hi)
     return Design(cols, vals, sampler, int(seed), per)
 

@@ -9,7 +9,10 @@ A variation is ``PATH=DISTRIBUTION``, for example
   plain name that is neither matches the types named ``NAME_*`` (a family: ``knee``
   matches ``knee_b0_c0``, ...). ``analysis.amplitude`` and ``analysis.delta_sl`` vary the
   analysis; ``sections.NAME.KEY`` and ``materials.NAME.KEY`` vary the geometry and the
-  material (the FE model is rebuilt per sample).
+  material (the FE model is rebuilt per sample); ``builder.OPTION`` varies a geometry
+  option of the bundled builder that wrote the model file (its ``[builder]`` table: a
+  mast's ``bay_length`` or ``width``, an antenna's ``scale``), which rebuilds the mesh
+  with the same joints and members.
 - ``DISTRIBUTION`` is ``uniform(lo, hi)``, ``normal(mean, sd)`` (truncated to the
   parameter's range, see below), ``truncnormal(mean, sd, lo, hi)``, ``loguniform(lo, hi)``,
   a list ``[a, b, c]`` (one of the values, equally likely) or ``grid(lo, hi, k)`` (one of
@@ -40,6 +43,7 @@ __all__ = [
     "Variation",
     "JOINT_KEYS",
     "RANGES",
+    "BUILDER_RANGE",
     "NORMAL_TAIL_MAX",
     "parse_distribution",
     "parse_variation",
@@ -54,6 +58,8 @@ SECTION_KEYS: tuple[str, ...] = (
 )  # fmt: skip
 MATERIAL_KEYS: tuple[str, ...] = ("E", "G", "nu", "rho")
 ANALYSIS_KEYS: tuple[str, ...] = ("amplitude", "delta_sl")
+#: Range of a builder's geometry option (lengths and scales, > 0).
+BUILDER_RANGE: tuple[float, float, bool, bool] = (0.0, math.inf, False, False)
 
 #: (low, high, low inclusive, high inclusive) of each parameter key, SI.
 RANGES: dict[str, tuple[float, float, bool, bool]] = {
@@ -131,7 +137,7 @@ class Variation:
     path : str
         As written.
     table : str
-        ``joints``, ``analysis``, ``sections`` or ``materials``.
+        ``joints``, ``analysis``, ``sections``, ``materials`` or ``builder``.
     pattern : str
         The name or shell pattern (``""`` for ``analysis``).
     key : str
@@ -147,7 +153,7 @@ class Variation:
     @property
     def geometry(self) -> bool:
         """The FE model must be rebuilt for this parameter."""
-        return self.table in ("sections", "materials")
+        return self.table in ("sections", "materials", "builder")
 
 
 _NUM = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
@@ -222,8 +228,9 @@ def parse_distribution(text: str, *, item: str = "", where: str | None = None) -
     return Distribution(kind, args, s)
 
 
-def _check_range(dist: Distribution, key: str, item: str, where: str | None) -> None:
-    lo, hi, lo_in, hi_in = RANGES[key]
+def _check_range(dist: Distribution, key: str, item: str, where: str | None,
+                 rng_: tuple[float, float, bool, bool] | None = None) -> None:  # fmt: skip
+    lo, hi, lo_in, hi_in = RANGES[key] if rng_ is None else rng_
     a, b = dist.support()
     rng = f"{'[' if lo_in else '('}{lo:g}, {hi:g}{']' if hi_in else ')'}"
     if dist.kind == "normal":
@@ -266,7 +273,7 @@ def variation(path: str, dist_text: str, *, where: str | None = None, item: str 
     """A :class:`Variation` from its path and distribution text (see :func:`parse_variation`)."""
     it = path if not item else f"{item} {path}"
     parts = path.split(".")
-    tables = ("joints", "analysis", "sections", "materials")
+    tables = ("joints", "analysis", "sections", "materials", "builder")
     if parts[0] not in tables:
         close = difflib.get_close_matches(parts[0], tables, n=1)
         hint = f"; did you mean {close[0]!r}?" if close else ""
@@ -287,6 +294,13 @@ def variation(path: str, dist_text: str, *, where: str | None = None, item: str 
                 item=it,
             )
         table, pattern, key = "analysis", "", parts[1]
+    elif parts[0] == "builder":
+        if len(parts) != 2 or not parts[1]:
+            raise InputError(f"expected builder.OPTION, got {path!r}", file=where, item=it)
+        table, pattern, key = "builder", "", parts[1]  # the option is checked on the model
+        dist = parse_distribution(dist_text, item=it, where=where)
+        _check_range(dist, key, it, where, BUILDER_RANGE)
+        return Variation(path, table, pattern, key, dist)
     else:
         if len(parts) < 3:
             raise InputError(
