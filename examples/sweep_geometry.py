@@ -1,6 +1,6 @@
 """A geometry tolerance study: the longeron wall of a hinged mast, blended from nodes.
 
-Run: python examples/sweep_geometry.py [OUT_DIR] [N] [--bays B] [--check K]
+Run: python examples/sweep_geometry.py [OUT_DIR] [N] [--bays B] [--check K] [--img DIR]
 
 The mast's longeron wall thickness is drawn uniform in [0.8, 1.2] mm (nominal 1 mm), N
 samples (default 64), every joint's restitution uniform in [0.1, 0.4] with it. Each
@@ -14,12 +14,14 @@ measured tables scatter from one wall to the next (a chaotic contact sequence), 
 and t10 differ by that scatter; the frequencies by the blend's own error.
 
 Writes the tables (CSV), summary.json and the plots into OUT_DIR (default: a temporary
-folder). ``--bays`` (default 2) sets the mast's bays; 6 is the bundled mast of the page.
+folder). ``--bays`` (default 2) sets the mast's bays; 6 is the bundled mast of the page
+(``python examples/sweep_geometry.py OUT 100 --bays 6 --check 8 --img docs/img``).
 """
 
 from __future__ import annotations
 
 import argparse
+import shutil
 import sys
 import tempfile
 import time
@@ -42,6 +44,8 @@ def main(argv: list[str] | None = None) -> dict:
     ap.add_argument("n", nargs="?", type=int, default=64)
     ap.add_argument("--bays", type=int, default=2)
     ap.add_argument("--check", type=int, default=3)
+    ap.add_argument("--img", type=Path, default=None,
+                    help="copy the plots to DIR/sweep-geometry-<plot>.png")  # fmt: skip
     a = ap.parse_args(argv)
     out = a.out if a.out is not None else Path(tempfile.mkdtemp(prefix="sweep-geometry-"))
     files = write_structure_files("mast", out / "model", options={"bays": a.bays}, force=True)
@@ -52,7 +56,11 @@ def main(argv: list[str] | None = None) -> dict:
     res = jointnet.sweep(model, VARY, a.n, seed=1, base=base)
     t_blend = time.perf_counter() - t
     write_tables(out, res, csv=True)
-    write_plots(out, res)
+    plots = write_plots(out, res)
+    if a.img is not None:
+        a.img.mkdir(parents=True, exist_ok=True)
+        for p in plots:
+            shutil.copyfile(p, a.img / f"sweep-geometry-{p.name}")
     geo = res.summary["geometry"]
     print(f"{a.n} samples in {t_blend:.1f} s (prepare and nodes included): {geo['method']}, "
           f"nodes {geo.get('nodes')}, estimated error {geo.get('error_estimate')}")  # fmt: skip
