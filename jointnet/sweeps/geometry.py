@@ -28,7 +28,8 @@ The check is measured, not extrapolated from the nodes' curvature, because the i
 are not all smooth: where two nearly equal modes veer the followed mode's shape turns,
 and a joint whose opening it changes has a kink in its ``eps_ref`` (on the 6-bay mast,
 over a longeron wall of 0.8-1.2 mm, one batten's falls from 0.30 to 0.20 mm and rises
-to 0.77 mm). There three nodes err by 1.1 % (the check's estimate for five, 0.54 %).
+to 0.77 mm). There the three-node grid errs by 0.86 % at the two new nodes (the
+estimate for five nodes, 0.43 %).
 The measured impact tables are not part of the estimate: they are a sample of a chaotic
 contact sequence and scatter from node to node by about 10 % in t50 (docs/sweep.md), so
 the blend smooths that scatter, it does not resolve it.
