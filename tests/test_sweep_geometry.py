@@ -207,6 +207,17 @@ def test_blended_samples_against_their_own_path(mast, monkeypatch):
         # and the wall matters more than that: 7 % thinner or thicker moves the contact
         # frequency by 1.9 %
         assert abs(own.f_contact_hz / base.inp.f_contact_hz - 1.0) > 1e-2
+    # on Dask workers: the nodes prepared on the driver, scattered with the base, the
+    # blends computed on the workers; identical by construction (no tolerance: it would
+    # hide a chunking or ordering bug)
+    distributed = pytest.importorskip("dask.distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
+                                  dashboard_address=None) as cl, distributed.Client(cl) as c:
+        par = sweep(model, ["sections.longeron.wall=uniform(0.8e-3, 1.2e-3)"], 12, seed=2,
+                    base=base, client=c)  # fmt: skip
+    assert par.summary["geometry"] == info
+    for k in ("t50_s", "t10_s", "f_first_hz", "f_last_hz", "energy_J"):
+        np.testing.assert_array_equal(par.samples[k], res.samples[k], err_msg=k)
 
 
 def test_sweep_geometry_example(tmp_path):
