@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from sweep_models import paper_law_mast
 
 import jointnet
 from jointnet.catalogue import write_structure_files
@@ -26,12 +27,7 @@ ROOT = Path(__file__).resolve().parents[1]
 def mast(tmp_path_factory):
     # the bundled mast with Eq. (28) (impact_law "paper"): the lockstep path of every kind
     # of sample; the measured law's sweeps are tested on the 2-bay mast below
-    d = tmp_path_factory.mktemp("mast")
-    path = write_structure_files("mast", d)["model"]
-    model = jointnet.load(path)
-    model = dataclasses.replace(
-        model, analysis=dataclasses.replace(model.analysis, impact_law="paper")
-    )
+    path, model = paper_law_mast(tmp_path_factory.mktemp("mast"))
     return path, model, prepare(model, clearance=True)
 
 

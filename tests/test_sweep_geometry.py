@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from sweep_models import paper_law_mast
 
 import jointnet
 from jointnet.catalogue import write_structure_files
@@ -167,13 +168,7 @@ def test_error_estimate_refines_where_the_inputs_curve():
 def mast(tmp_path_factory):
     # the bundled 6-bay mast with Eq. (28) (impact_law "paper"): no tables to measure, so
     # the prepare per node is short; the blend of measured tables is tested above
-    d = tmp_path_factory.mktemp("mast")
-    path = write_structure_files("mast", d)["model"]
-    model = jointnet.load(path)
-    model = dataclasses.replace(
-        model, analysis=dataclasses.replace(model.analysis, impact_law="paper")
-    )
-    return path, model
+    return paper_law_mast(tmp_path_factory.mktemp("mast"))
 
 
 def test_blended_samples_against_their_own_path(mast, monkeypatch):
