@@ -81,7 +81,7 @@ def is_geometry_key(key: str) -> bool:
     return key.startswith(("sections.", "materials.", "builder."))
 
 
-@dataclass
+@dataclass(frozen=True)
 class GeometryNodes:
     """The prepared nodes of a geometry sweep (picklable; a Dask worker gets them once).
 
@@ -294,8 +294,7 @@ def build_nodes(
             if error[keys[a]] <= rtol:
                 todo.remove(a)
     nodes = GeometryNodes(keys, tuple(grid), bases, error, clearance=clearance)
-    nodes.direct = frozenset(_direct_cells(nodes))
-    return nodes
+    return dataclasses.replace(nodes, direct=frozenset(_direct_cells(nodes)))
 
 
 def _nominal(base, key: str) -> float | None:
