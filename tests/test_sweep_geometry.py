@@ -295,3 +295,27 @@ def test_builder_option_needs_a_builder_table(mast2, tmp_path):
     plain.write_text(text[: text.index("# How this file was built")])
     with pytest.raises(InputError, match=r"no \[builder\] table"):
         design(jointnet.load(plain), ["builder.bay_length=uniform(0.4, 0.6)"], 4)
+
+
+def test_sweep_table_geometry_setting(mast2, tmp_path):
+    from jointnet.cli import main
+    from jointnet.io.model_file import read_model_file
+
+    path, _ = mast2
+    text = Path(path).read_text().replace("[analysis]\n", '[analysis]\nimpact_law = "paper"\n')
+    swept = tmp_path / "swept.toml"
+    swept.write_text(text.replace("[builder]", '[sweep]\nn = 6\ngeometry = "direct"\n[sweep.vary]\n'
+                                  '"sections.longeron.wall" = "uniform(0.9e-3, 1.1e-3)"\n\n'
+                                  "[builder]"))  # fmt: skip
+    (tmp_path / "mast.msh").write_bytes(Path(path).with_name("mast.msh").read_bytes())
+    out = tmp_path / "o"
+    assert main(["sweep", str(swept), "-o", str(out), "--no-plot", "--no-progress"]) == 0
+    import json
+
+    summ = json.loads((out / "summary.json").read_text())
+    # six distinct walls: "auto" would blend them (five nodes); the file asks for each own path
+    assert summ["geometry"] == {"method": "direct", "distinct_geometries": 6}
+    bad = tmp_path / "bad.toml"
+    bad.write_text(text.replace("[builder]", '[sweep]\ngeometry = "blend"\n\n[builder]'))
+    with pytest.raises(InputError, match="sweep.geometry: must be auto or direct"):
+        read_model_file(bad)

@@ -37,10 +37,10 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--per-type", dest="draw", action="store_const", const="per-type",
                    help="one draw per joint type")  # fmt: skip
     parser.add_argument("--mode", type=int, default=None, help="1-based mode")
-    parser.add_argument("--geometry", choices=("auto", "direct"), default="auto",
+    parser.add_argument("--geometry", choices=("auto", "direct"), default=None,
                         help="section/material samples: blended from prepared nodes "
                         "(auto, docs/sweep.md) or each rebuilt, reduced and measured "
-                        "(direct)")  # fmt: skip
+                        "(direct); default [sweep] geometry or auto")  # fmt: skip
     h = parser.add_mutually_exclusive_group()
     h.add_argument("--workers", type=int, default=None, help="Dask LocalCluster with N workers")
     h.add_argument("--scheduler", default=None, help="Dask scheduler address (tcp://host:8786)")
@@ -87,6 +87,7 @@ def run(args: argparse.Namespace) -> int:
     seed = args.seed if args.seed is not None else (spec.seed if spec and spec.seed else 0)
     sampler = args.sampler or (spec.sampler if spec and spec.sampler else "sobol")
     draw = args.draw or (spec.draw if spec and spec.draw else "per-joint")
+    geometry = args.geometry or (spec.geometry if spec and spec.geometry else "auto")
     out = args.out if args.out is not None else Path(f"sweep-{Path(args.model).stem}")
     if out.exists() and not out.is_dir():
         raise InputError("exists and is not a folder", item=f"-o {out}")
@@ -104,7 +105,7 @@ def run(args: argparse.Namespace) -> int:
     try:
         res = sweep(model, vs, n, seed, client, sampler=sampler, per=draw.split("-")[1],
                     mode=args.mode, progress=bar.update if bar else None, where=where,
-                    geometry=args.geometry)  # fmt: skip
+                    geometry=geometry)  # fmt: skip
     finally:
         if bar is not None:
             bar.close()

@@ -88,7 +88,7 @@ _TOP_KEYS = (
     "builder",
 )  # fmt: skip
 _BUILDER_KEYS = ("structure", "options")
-_SWEEP_KEYS = ("n", "seed", "sampler", "draw", "vary")
+_SWEEP_KEYS = ("n", "seed", "sampler", "draw", "geometry", "vary")
 _MESH_KEYS = ("file", "length_unit", "tag_field", "tags")
 _SUPPORT_KEYS = ("nodes", "fix", "joint_nodes")
 #: What a support does with joint nodes among its nodes (docs/model-file.md).
@@ -231,6 +231,9 @@ class SweepSpec:
     sampler : str or None
     draw : str or None
         ``"per-joint"`` or ``"per-type"``.
+    geometry : str or None
+        ``"auto"`` or ``"direct"``: how section, material and builder samples are made
+        (``jointnet.sweeps.geometry``).
     vary : tuple of (str, str)
         ``(path, distribution)`` pairs, in file order.
     """
@@ -240,6 +243,7 @@ class SweepSpec:
     sampler: str | None = None
     draw: str | None = None
     vary: tuple[tuple[str, str], ...] = ()
+    geometry: str | None = None
 
 
 def read_model_file(path: str | Path) -> ModelSettings:
@@ -345,6 +349,9 @@ def _parse_sweep(ctx: _Ctx, t: dict[str, Any]) -> SweepSpec:
     draw = ctx.string(t, "draw", "sweep", default=None) if "draw" in t else None
     if draw is not None and draw not in ("per-joint", "per-type"):
         raise ctx.error("sweep.draw", f"must be per-joint or per-type, got {draw!r}")
+    geometry = ctx.string(t, "geometry", "sweep", default=None) if "geometry" in t else None
+    if geometry is not None and geometry not in ("auto", "direct"):
+        raise ctx.error("sweep.geometry", f"must be auto or direct, got {geometry!r}")
     vary = ctx.table(t.get("vary", {}), "sweep.vary")
     pairs = []
     for key, val in vary.items():
@@ -354,7 +361,8 @@ def _parse_sweep(ctx: _Ctx, t: dict[str, Any]) -> SweepSpec:
             raise ctx.error(f"sweep.vary.{key}", f"must be a distribution string or a list, "
                             f"got {_typename(val)}")  # fmt: skip
         pairs.append((str(key), val))
-    return SweepSpec(n=n, seed=seed, sampler=sampler, draw=draw, vary=tuple(pairs))
+    return SweepSpec(n=n, seed=seed, sampler=sampler, draw=draw, vary=tuple(pairs),
+                     geometry=geometry)  # fmt: skip
 
 
 def _parse_mesh(ctx: _Ctx, t: dict[str, Any], path: Path) -> MeshSettings:
