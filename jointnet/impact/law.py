@@ -273,7 +273,8 @@ def mix_drops(tables: list[ImpactDrop], weights, eps_ref: float) -> ImpactDrop:
     Returns
     -------
     ImpactDrop
-        ``n_impacts`` the tables' sum, ``balance_error`` their largest.
+        ``n_impacts`` the tables' sum, ``balance_error`` their largest; ``period`` the
+        same weighted mean of the tables' periods when every table has them, else None.
 
     Examples
     --------
@@ -290,7 +291,11 @@ def mix_drops(tables: list[ImpactDrop], weights, eps_ref: float) -> ImpactDrop:
     for t in tables[1:]:
         rho = np.union1d(rho, t.rho)
     drop = sum(wi * np.interp(rho, t.rho, t.drop) for wi, t in zip(w, tables, strict=True))
+    per = None
+    if all(t.period is not None for t in tables):
+        # the periods (over the contact period) the same way, where every table has them
+        per = sum(wi * np.interp(rho, t.rho, t.period) for wi, t in zip(w, tables, strict=True))
     return ImpactDrop(
         rho, np.maximum(drop, 0.0), float(eps_ref), sum(t.n_impacts for t in tables),
-        max(t.balance_error for t in tables),
+        max(t.balance_error for t in tables), per,
     )  # fmt: skip

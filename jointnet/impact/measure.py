@@ -19,6 +19,15 @@ per cycle) is taken out, since the decay stepper adds ``xi_SL`` itself. The firs
 after release is left out (it carries the release transient). ``D`` per cycle is the
 paper's ``C / f`` in the reference coordinate (Eq. 29).
 
+The same cycles give the **period** at no extra cost: the mean time from peak to peak
+over the measured cycles, ``P = (t_n - t_1) / (n - 1)``, stored over the followed mode's
+contact period ``T_c`` (``P / T_c``), at the same level (the cycles' mean starting peak).
+Like ``D / eps_ref`` it depends on ``rho`` alone (rigid walls scale lengths, not times),
+and dividing by ``T_c`` keeps it valid for joints whose matrices differ by a factor
+(the signature compares normalised matrices). Where the joint is the only clearance of
+the mode, its gap system is the whole structure and the stepper uses this period
+instead of the force law's (:mod:`jointnet.decay.inputs`, docs/theory.md §4b).
+
 Scale invariance: with rigid walls, no gravity and linear damping, the motion from
 ``W`` with clearance ``eps`` is ``eps`` times the motion from ``W/eps`` with a unit
 clearance, so ``D / eps_ref`` is a function of ``rho = W / eps_ref`` alone. The table
@@ -88,6 +97,9 @@ class ImpactDrop:
         Impacts simulated for the table.
     balance_error : float
         Largest relative energy-balance error of the runs (-).
+    period : ndarray, shape (p,), or None
+        The mean period of the measured cycles over the followed mode's contact period
+        at each level (-), > 0; None where it was not recorded.
 
     Examples
     --------
@@ -101,6 +113,7 @@ class ImpactDrop:
     eps_ref: float
     n_impacts: int = 0
     balance_error: float = 0.0
+    period: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         rho = np.asarray(self.rho, dtype=float).reshape(-1)
@@ -115,10 +128,19 @@ class ImpactDrop:
             raise InputError(f"must be finite and > 0, got {self.eps_ref!r}", item="eps_ref")
         object.__setattr__(self, "rho", frozen_array(rho))
         object.__setattr__(self, "drop", frozen_array(drop))
+        if self.period is not None:
+            per = np.asarray(self.period, dtype=float).reshape(-1)
+            if per.size != rho.size or not (np.all(np.isfinite(per)) and np.all(per > 0)):
+                raise InputError(
+                    "needs one finite period > 0 per level (or none)", item="impact_drop.period"
+                )
+            object.__setattr__(self, "period", frozen_array(per))
 
     def scaled(self, eps_ref: float) -> ImpactDrop:
         """The same dimensionless table for a joint whose contact point is ``eps_ref``."""
-        return ImpactDrop(self.rho, self.drop, float(eps_ref), self.n_impacts, self.balance_error)
+        return ImpactDrop(
+            self.rho, self.drop, float(eps_ref), self.n_impacts, self.balance_error, self.period
+        )
 
     def __call__(self, w: float | np.ndarray) -> float | np.ndarray:
         """Drop per cycle (m) at peak(s) ``w`` (m): linear in ``rho`` between levels,
@@ -200,13 +222,15 @@ class LevelDrop(NamedTuple):
     ``rho`` is the mean ``W / eps_ref`` of the measured cycles and ``drop`` the impact
     drop per cycle over ``eps_ref``, both NaN where the level says nothing (no
     consistent start, fewer than two measured cycles, or peaks that did not fall);
-    ``n_impacts`` and ``balance_error`` are the run's.
+    ``n_impacts`` and ``balance_error`` are the run's; ``period`` the mean period of
+    the measured cycles over the contact period (-), NaN where ``drop`` is.
     """
 
     rho: float
     drop: float
     n_impacts: int
     balance_error: float
+    period: float = math.nan
 
     @property
     def measured(self) -> bool:
@@ -270,9 +294,11 @@ def measure_levels(
                 s, z0, cycles=cycles, period_hint=period_s,
                 max_events=_EVENTS_PER_CYCLE * cycles, samples_per_period=0,
             )  # fmt: skip
-            peak_w, ni, err = run.peak_w, run.n_impacts, run.balance_error
+            peak_t, peak_w = run.peak_t, run.peak_w
+            ni, err = run.n_impacts, run.balance_error
         a = np.asarray(peak_w, dtype=float)[1:]
-        rho_m = d = math.nan
+        tp = np.asarray(peak_t, dtype=float)[1:]
+        rho_m = d = per = math.nan
         if a.size >= 2:
             mean_a = float(np.mean(a[:-1]))
             drop = (a[0] - a[-1]) / (a.size - 1) - delta_sl * mean_a
@@ -280,21 +306,26 @@ def measure_levels(
                 # a level whose peaks did not fall (energy lent to the higher modes over
                 # the cycles measured) says nothing: the neighbours' values are used there
                 rho_m, d = mean_a / eps_ref, drop / eps_ref
-        out.append(LevelDrop(rho_m, d, int(ni), float(err)))
+                # the same cycles' mean period (peak to peak), over the contact period
+                per = (tp[-1] - tp[0]) / (tp.size - 1) / period_s
+        out.append(LevelDrop(rho_m, d, int(ni), float(err), per))
     return out
 
 
 def drop_table(points: list[LevelDrop], eps_ref: float) -> ImpactDrop:
     """The :class:`ImpactDrop` of a joint's measured levels (unmeasured ones left out)."""
-    got = sorted((p.rho, p.drop) for p in points if p.measured)
+    got = sorted((p.rho, p.drop, p.period) for p in points if p.measured)
     n_imp = sum(p.n_impacts for p in points)
     bal = max((p.balance_error for p in points), default=0.0)
     if not got:
         return ImpactDrop(np.array([1.0]), np.array([0.0]), eps_ref, n_imp, bal)
     rho = np.array([g[0] for g in got])
     drop = np.array([g[1] for g in got])
+    per = np.array([g[2] for g in got])
     keep = np.concatenate(([True], np.diff(rho) > 0))
-    return ImpactDrop(rho[keep], drop[keep], eps_ref, n_imp, bal)
+    # levels measured before periods were recorded (an older cache) have none
+    per_k = per[keep] if np.all(np.isfinite(per[keep]) & (per[keep] > 0)) else None
+    return ImpactDrop(rho[keep], drop[keep], eps_ref, n_imp, bal, per_k)
 
 
 def measure_drop(
