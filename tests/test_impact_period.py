@@ -1,4 +1,5 @@
-"""The period measured in a joint's exact gap system (jointnet.impact.measure)."""
+"""The period measured in a joint's exact gap system (jointnet.impact.measure), and its use
+by the stepper where the joint is the mode's only clearance (jointnet.decay.inputs)."""
 
 from __future__ import annotations
 
@@ -8,7 +9,9 @@ import math
 import numpy as np
 import pytest
 
+from jointnet.decay.cycle_stepper import step_decay
 from jointnet.decay.force_law import force_law, period
+from jointnet.decay.inputs import JointDecayInput, ModeDecayInput
 from jointnet.errors import InputError
 from jointnet.impact.law import mix_drops
 from jointnet.impact.measure import ImpactDrop, drop_table, measure_levels
@@ -49,6 +52,53 @@ def test_measured_period_is_the_bilinear_oscillators():
         assert p.period * t_c == pytest.approx(exact, rel=5e-5)
     tab = drop_table(pts, EPS)
     assert tab.period is not None and tab.period.size == tab.rho.size
+    # the factor on the law that the stepper applies: 1 here, the gap system being the law's
+    inp = ModeDecayInput(law, [JointDecayInput("stop", EPS, EPS, impact_drop=tab)])
+    assert inp.period_source == "measured"
+    np.testing.assert_allclose(inp._period.ratio, 1.0, rtol=5e-5)
+
+
+def test_stepper_uses_the_measured_period_of_a_single_clearance():
+    law = force_law([1e-3], [2000.0, 4000.0], 1.0)
+    t_c = 1.0 / float(law.segment_frequency_hz[-1])
+    rho = np.array([1.5, 4.5, 13.5])
+    # a table whose periods are 5 % longer than the law's at each level
+    per = 1.05 * np.asarray(period(law, rho * 1e-3)) / t_c
+    tab = ImpactDrop(rho, np.array([0.05, 0.1, 0.2]), 1e-3, period=per)
+    pin = JointDecayInput("pin", 1e-3, 1e-3, impact_drop=tab)
+    rigid = JointDecayInput("rigid", 0.0, 0.0)  # no clearance: does not count
+    meas = ModeDecayInput(law, [pin, rigid])
+    plain = dataclasses.replace(meas, measured_period=False)
+    assert meas.period_source == "measured" and plain.period_source == "law"
+    a = step_decay(meas, 12e-3, cycles=200)
+    b = step_decay(plain, 12e-3, cycles=200)
+    # the period does not enter the measured drop per cycle: the same peaks, cycle by cycle
+    np.testing.assert_array_equal(a.peak_m, b.peak_m)
+    # each cycle's period 1.05x the law's while the peak is above the contact point
+    # (1e-12: the factor is 1.05 at every level, so interpolation adds rounding only),
+    # the law's below it
+    above = a.peak_start > 1e-3
+    np.testing.assert_allclose(a.freq_hz[above] * 1.05, b.freq_hz[above], rtol=1e-12)
+    np.testing.assert_allclose(a.freq_hz[~above], b.freq_hz[~above], rtol=1e-12)
+    assert above.any() and (~above).any()
+
+
+def test_the_law_is_kept_where_the_mode_has_several_clearances():
+    law = force_law([1e-3, 2e-3], [1000.0, 2000.0, 4000.0], 1.0)
+    rho = np.array([1.5, 4.5])
+    tab = ImpactDrop(rho, np.array([0.05, 0.1]), 1e-3, period=np.array([1.2, 1.1]))
+    a = JointDecayInput("a", 1e-3, 1e-3, impact_drop=tab)
+    b = JointDecayInput("b", 1e-3, 2e-3, impact_drop=tab.scaled(2e-3))
+    assert ModeDecayInput(law, [a, b]).period_source == "law"
+    # a clearance joint that this mode never closes still makes the gap system partial
+    law1 = force_law([1e-3], [1000.0, 4000.0], 1.0)
+    c = JointDecayInput("c", 1e-3, math.inf)
+    assert ModeDecayInput(law1, [a, c]).period_source == "law"
+    # a single clearance without a measured period: the law
+    bare = dataclasses.replace(tab, period=None)
+    assert ModeDecayInput(law1, [dataclasses.replace(a, impact_drop=bare)]).period_source == "law"
+    with pytest.raises(InputError, match="measured_period"):
+        ModeDecayInput(law1, [a], measured_period=1)
 
 
 def test_period_tables_are_checked_and_carried():

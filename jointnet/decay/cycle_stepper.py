@@ -6,6 +6,9 @@ reference DOF, m). Cycle ``i`` starts at the peak ``W = W^{i-1}`` (``W^0 = peak0
 
 1. **Frequency.** ``f^i = 1 / T(W)``, the exact period of the mode's piecewise-linear
    force law (:mod:`jointnet.decay.force_law`; Eq. 2 for one joint); ``t^i = t^{i-1} + 1/f^i``.
+   Where the mode's only clearance joint has its impact measured on its sides, ``T(W)``
+   is the law's times the factor measured in that joint's exact gap system
+   (:class:`~jointnet.decay.inputs._MeasuredPeriod`, docs/theory.md §4b).
 2. **Energy.** ``E_I = V(W)``, the potential energy of the force law at the peak (the
    paper's ``k a^2 / 2`` for one joint with ``k0 = 0``).
 3. **Losses of each joint ``j`` in contact** (``W > eps_ref_j``), with its overshoot in
@@ -76,7 +79,7 @@ from types import MappingProxyType
 
 import numpy as np
 
-from jointnet.decay.force_law import ForceLaw, period, period_scalar
+from jointnet.decay.force_law import ForceLaw, period_scalar
 from jointnet.decay.inputs import (
     _SCALAR_MAX,
     ModeDecayInput,
@@ -130,7 +133,8 @@ class Decay:
         peak (m): the distance into the force law's current segment; the paper's ``a``
         for one joint; 0 when no joint is in contact.
     freq_hz : ndarray, shape (n_cycles,)
-        Frequency of each cycle (Hz), exact for the force law at its starting peak.
+        Frequency of each cycle (Hz), exact for the force law at its starting peak (times
+        the measured factor of a single-clearance mode, ``ModeDecayInput.period_source``).
     xi : ndarray, shape (n_cycles,)
         Loss factor of each cycle (-): ``V(end) = (1 - xi) V(start)``; >= 1 only on a
         last cycle that ended the motion.
@@ -400,10 +404,11 @@ def step_decay(
     # otherwise all periods are computed after the loop in one vectorised call
     freq_inside = has_imp or t_end is not None
     f = math.nan
+    mp = inp._period
     for i in range(max_cycles):
         f_w, v, _ = law.fv(w)
         if freq_inside:
-            f = 1.0 / period_scalar(plaw, w)
+            f = 1.0 / (period_scalar(plaw, w) * (1.0 if mp is None else mp.at(w)))
             t += 1.0 / f
         e_fr = 0.0
         n = bisect_left(sc_eps_l, w)
@@ -475,7 +480,7 @@ def step_decay(
             break
 
     ws = np.array(w_start)
-    f_arr = np.array(f_l) if freq_inside else 1.0 / np.asarray(period(plaw, ws), dtype=float)
+    f_arr = np.array(f_l) if freq_inside else 1.0 / inp.period_s(ws)
     tau = (
         np.array([c[0] for c in crossings], dtype=int),
         imp_idx[[c[1] for c in crossings]],

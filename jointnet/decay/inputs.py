@@ -7,7 +7,9 @@ mode's force law and all its joints, and groups them for the stepper
 (:func:`jointnet.decay.cycle_stepper.step_decay`): the small-clearance joints
 (``E_FL = c2 a^2``), the constricted joints with a fixed effective length (Eq. 23
 vectorised, :func:`_constricted_loss`), those whose length is solved per cycle, and the
-measured impact tables padded for one vectorised lookup (:class:`_DropTables`).
+measured impact tables padded for one vectorised lookup (:class:`_DropTables`), and,
+where the mode has a single clearance joint whose sides were measured, the period
+measured there (:class:`_MeasuredPeriod`, used instead of the force law's).
 :func:`impact_share` and :func:`impact_gradient_ref` map Eq. (28) of a joint's pair to
 the reference coordinate (the readings: :mod:`jointnet.decay.cycle_stepper`).
 """
@@ -15,11 +17,12 @@ the reference coordinate (the readings: :mod:`jointnet.decay.cycle_stepper`).
 # ruff: noqa: E741  (l and I are the paper's symbols for the joint length and area moment)
 from __future__ import annotations
 
+from bisect import bisect_right
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from jointnet.decay.force_law import ForceLaw
+from jointnet.decay.force_law import ForceLaw, period
 from jointnet.decay.single import (
     ConstrictedFriction,
     GravityFriction,
@@ -381,6 +384,82 @@ class _DropTables:
         return (drop[cols, k] + (xc - rho[cols, k]) * self.slope[cols, k]) * self.eps_ref[None, :]
 
 
+@dataclass(frozen=True)
+class _MeasuredPeriod:
+    r"""The period measured in a single-clearance mode's exact gap system, as a factor
+    on the force law's period (docs/theory.md §4b).
+
+    .. math::
+
+        T(W) = T_{law}(W)\, r(W / \varepsilon_{ref}), \qquad
+        r_k = \frac{P_k\, T_c}{T_{law}(\rho_k \varepsilon_{ref})}
+
+    with ``P_k`` the measured period over the contact period ``T_c`` at the level
+    ``rho_k`` (:class:`~jointnet.impact.measure.ImpactDrop`). ``r`` is linear in ``rho``
+    between levels and held outside them, like the drop, and 1 at or below the contact
+    point, where the joint does not impact and the law's floating segment holds. The
+    factor rather than the measured period itself is interpolated: the levels are a
+    factor 3 apart, and the law carries the period's shape between them.
+
+    Examples
+    --------
+    >>> mp = _MeasuredPeriod(1e-3, (1.5, 4.5), (1.04, 1.02))
+    >>> round(mp.at(3e-3), 12), mp.at(9e-3), mp.at(0.8e-3)  # between, above, below the levels
+    (1.03, 1.02, 1.0)
+    >>> mp.at_array(np.array([3e-3, 0.8e-3])).round(12).tolist()
+    [1.03, 1.0]
+    """
+
+    eps_ref: float  # m
+    rho: tuple[float, ...]  # levels W / eps_ref (-), ascending
+    ratio: tuple[float, ...]  # r_k (-)
+
+    def at(self, w: float) -> float:
+        """``r`` at the peak ``w`` (m), in plain floats (the cycle loop)."""
+        x = w / self.eps_ref
+        if not x > 1.0:
+            return 1.0
+        rho, r = self.rho, self.ratio
+        k = bisect_right(rho, x)
+        if k == 0:
+            return r[0]
+        if k == len(rho):
+            return r[-1]
+        return r[k - 1] + (x - rho[k - 1]) * (r[k] - r[k - 1]) / (rho[k] - rho[k - 1])
+
+    def at_array(self, w: np.ndarray) -> np.ndarray:
+        """``r`` at peaks ``w`` (m), any shape."""
+        x = np.asarray(w, dtype=float) / self.eps_ref
+        return np.where(x > 1.0, np.interp(x, self.rho, self.ratio), 1.0)
+
+
+def _measured_period(law: ForceLaw, joints: tuple[JointDecayInput, ...]) -> _MeasuredPeriod | None:
+    """The measured period of a single-clearance mode, or None (the force law's period).
+
+    The rule, a property of the inputs: exactly one joint has a clearance (``eps > 0``;
+    joints without one are rigid in the gap system as in the structure), and its
+    impact drop was measured with its period. Its gap system then locks no other joint:
+    it is the whole mode's structure, the motion the force law reads with one modal
+    mass. With several clearance joints each gap system holds the others in contact
+    while the mode releases them one after another, so a joint's measured period is
+    not the mode's (docs/theory.md §4b, the sharing problem) and the law is kept.
+    """
+    clear = [jt for jt in joints if jt.eps > 0.0]
+    if len(clear) != 1:
+        return None
+    jt = clear[0]
+    drop = jt.impact_drop
+    er = jt.eps_ref
+    if drop is None or drop.period is None or not (np.isfinite(er) and er > 0.0):
+        return None
+    t_c = 1.0 / float(law.segment_frequency_hz[-1])
+    t_law = np.asarray(period(law, drop.rho * er), dtype=float)
+    ratio = drop.period * t_c / t_law
+    if not np.all(np.isfinite(ratio) & (ratio > 0)):
+        return None
+    return _MeasuredPeriod(er, tuple(drop.rho.tolist()), tuple(ratio.tolist()))
+
+
 @dataclass(frozen=True, eq=False)
 class ModeDecayInput:
     r"""Everything the stepper needs for one mode, as plain data.
@@ -398,6 +477,10 @@ class ModeDecayInput:
         Structural logarithmic decrement (-), in [0, 1).
     mode : int
         1-based mode number, for reports.
+    measured_period : bool
+        Use the period measured in the joint's exact gap system where the mode has a
+        single clearance joint with a measured impact table (:func:`_measured_period`;
+        default True); False: the force law's period everywhere.
 
     Attributes
     ----------
@@ -424,6 +507,8 @@ class ModeDecayInput:
         ``s_j`` (:func:`impact_share`), 0 without impact.
     xi_sl : float
         ``1 - (1 - delta_sl)^2`` (-).
+    period_source : str
+        ``"measured"`` where the measured period is used, else ``"law"``.
 
     Examples
     --------
@@ -438,6 +523,7 @@ class ModeDecayInput:
     joints: tuple[JointDecayInput, ...]
     delta_sl: float = 0.0
     mode: int = 1
+    measured_period: bool = True
     names: tuple[str, ...] = field(init=False, repr=False)
     eps: np.ndarray = field(init=False, repr=False)
     eps_ref: np.ndarray = field(init=False, repr=False)
@@ -453,6 +539,7 @@ class ModeDecayInput:
     _cs: _ConstrictedGroup = field(init=False, repr=False)
     _solved: tuple = field(init=False, repr=False)  # (index, eps_ref, E_FL(a) closure)
     _order: np.ndarray = field(init=False, repr=False)
+    _period: _MeasuredPeriod | None = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         joints, names, d = _checked_mode_input(self.law, self.joints, self.delta_sl, self.mode)
@@ -485,10 +572,25 @@ class ModeDecayInput:
         set_(self, "_cs", cs)
         set_(self, "_solved", solved)
         set_(self, "_order", np.argsort(eps_ref, kind="stable"))
+        if not isinstance(self.measured_period, bool):
+            raise InputError(
+                f"must be True or False, got {self.measured_period!r}", item="measured_period"
+            )
+        set_(self, "_period", _measured_period(self.law, joints) if self.measured_period else None)
 
     @property
     def n_joints(self) -> int:
         return len(self.joints)
+
+    @property
+    def period_source(self) -> str:
+        return "law" if self._period is None else "measured"
+
+    def period_s(self, w) -> np.ndarray:
+        """Period (s) at peaks ``w`` (m): the force law's, times the measured factor
+        where the mode has one (:class:`_MeasuredPeriod`); ``inf`` for a mechanism peak."""
+        t = np.asarray(period(self.law, w), dtype=float)
+        return t if self._period is None else t * self._period.at_array(w)
 
     @property
     def has_impact(self) -> bool:
