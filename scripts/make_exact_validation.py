@@ -121,9 +121,12 @@ def main() -> int:
         "event-driven solution of the same Craig-Bampton model (rigid walls, Newton",
         "restitution with the mass matrix, sticking contact; docs/simulate.md). Prediction:",
         "`predict_decay` with the default impact law (`auto`: the pin is a graph bridge, so",
-        "its drop per cycle is measured on its own sides, docs/theory.md §4b) and with the",
-        "paper's Eq. (28) (`paper`). Errors are prediction minus reference over reference.",
-        "Targets (issue 11): t50 within 15 %, t10 within 20 %.",
+        "its drop per cycle is measured on its own sides, docs/theory.md §4b; the pin being",
+        "the mode's only clearance, the period measured there replaces the force law's) and",
+        "with the paper's Eq. (28) (`paper`). Errors are prediction minus reference over",
+        "reference. Targets (issue 11): t50 within 15 %, t10 within 20 %. Run with one BLAS",
+        "thread: the measured tables sample a chaotic impact sequence, and the BLAS kernel's",
+        "rounding moves them (docs/theory.md §4b, *Run-to-run sensitivity*).",
         "",
         "| eps mm | e | delta_sl | t50 exact s | t50 auto (err) | t50 paper (err) | "
         "t10 exact s | t10 auto (err) | t10 paper (err) | f1 exact / auto Hz | impacts | "

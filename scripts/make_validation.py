@@ -294,6 +294,11 @@ def diagnosis(info: dict) -> list[str]:
                 "At equal peak the frequency law holds: the error at equal cycle comes "
                 "from the envelope drifting."
             )
+        elif by_a is not None and by_a <= 0.05:
+            text += (
+                "At equal peak the frequency is within issue 11's 5 % (not issue 6's 2 %): "
+                "most of the error at equal cycle comes from the envelope drifting."
+            )
         else:
             med = fr.get("median_rel_err_by_amplitude")
             side = "" if med is None else (" high" if med > 0 else " low")
