@@ -157,6 +157,11 @@ def test_the_example_script_runs(tmp_path):
     # 30 cycles: Eq. (28) reaches 50 % within them, the measured law does not
     assert np.isfinite(res["paper"]["t50_s"])
     assert not np.isfinite(res["auto"]["t50_s"]) or res["auto"]["t50_s"] > res["paper"]["t50_s"]
+    # the measured law also steps with the pin's measured period (the paper's law with the
+    # force law's): a different first frequency, within the few percent the two differ by
+    # on configuration 2 (0.5 % at the 20 mm start, docs/theory.md §4b)
+    f_a, f_p = res["auto"]["f1_hz"], res["paper"]["f1_hz"]
+    assert f_a != f_p and abs(f_a / f_p - 1) < 0.05
 
 
 @pytest.fixture(scope="module")
