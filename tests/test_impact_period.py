@@ -113,3 +113,40 @@ def test_period_tables_are_checked_and_carried():
     # on the union of the levels, each table read linearly and held at its ends
     np.testing.assert_allclose(m.period, [1.1, 1.075, 1.05], rtol=1e-12)
     assert mix_drops([a, dataclasses.replace(b, period=None)], [0.5, 0.5], 1e-3).period is None
+
+
+@pytest.mark.parametrize("pos", [0.45, 0.75])
+def test_measured_period_on_pin_positions_it_was_not_developed_on(tmp_path, pos):
+    # configuration 2 with the pin at 0.45 and 0.75 of the beam, no structural damping,
+    # against the exact reference (scripts/make_exact_validation.py): the frequency at
+    # equal peak with the measured period against the force law's (measured: median
+    # +0.1 / +0.1 %, rms 1.2 / 4.1 %; the law -0.9 / -2.4 %, rms 3.8 / 5.8 %)
+    import importlib.util
+    from pathlib import Path
+
+    import jointnet
+    from jointnet.decay.from_model import decay_input
+    from jointnet.paper import Config2, write_fe_model
+    from jointnet.reduction import joint_modes
+    from jointnet.validation.frequency import freq_at_equal_peak
+
+    path = Path(__file__).resolve().parents[1] / "scripts" / "make_exact_validation.py"
+    spec = importlib.util.spec_from_file_location("mev", path)
+    mev = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mev)
+    model = jointnet.load(write_fe_model(Config2(pin_position=pos), tmp_path)[0])
+    model = dataclasses.replace(model, analysis=dataclasses.replace(model.analysis, delta_sl=0.0))
+    amp = float(model.analysis.amplitude)
+    floor = float(model.analysis.amplitude_floor)
+    tx, ax, _, _, bal = mev.exact_reference(model, amp, floor)
+    assert bal < 1e-9 and ax.size > 50
+    inp = decay_input(model, joint_modes(model, 1))
+    assert inp.period_source == "measured"
+    res = {}
+    for key, i in (("measured", inp), ("law", dataclasses.replace(inp, measured_period=False))):
+        d = step_decay(i, amp, cycles=100_000, peak_floor=floor)
+        res[key] = freq_at_equal_peak(tx, ax, ax.size - 1, d.peak_start, d.freq_hz)
+    # 1 %: the median two-cycle window of the measured period (0.1 % measured), where the
+    # law is 0.9 and 2.4 % low; the rms over the decay falls with it
+    assert abs(res["measured"].median) < 0.01
+    assert res["measured"].rms < res["law"].rms
