@@ -294,6 +294,11 @@ def diagnosis(info: dict) -> list[str]:
                 "At equal peak the frequency law holds: the error at equal cycle comes "
                 "from the envelope drifting."
             )
+        elif by_a is not None and by_a <= 0.05:
+            text += (
+                "At equal peak the frequency is within issue 11's 5 % (not issue 6's 2 %): "
+                "most of the error at equal cycle comes from the envelope drifting."
+            )
         else:
             med = fr.get("median_rel_err_by_amplitude")
             side = "" if med is None else (" high" if med > 0 else " low")
@@ -411,7 +416,9 @@ def page(results: list[tuple[str, str, dict, str, dict]], wall_time: float) -> s
         "",
         "Impact law: the default `auto` (docs/theory.md §4b): every impacting joint's drop",
         "per cycle is measured on its own sides, the bridge pin of configuration 2 and the",
-        "trusses' joints in loops alike. The column `t50 Eq. 28` is the same prediction",
+        "trusses' joints in loops alike; configuration 2, whose pin is the mode's only",
+        "clearance, also steps with the period measured there (the trusses and",
+        "configuration 1 with the force law's). The column `t50 Eq. 28` is the same prediction",
         "with `impact_law = \"paper\"` (Eq. 28 with the share mapping) against the same",
         "reference. The configuration 1 cases have no impact loss (a supported side;",
         "Sec. III). The constricted case's reference slides (micro-slip, docs/simulate.md).",
