@@ -291,10 +291,13 @@ def mix_drops(tables: list[ImpactDrop], weights, eps_ref: float) -> ImpactDrop:
     for t in tables[1:]:
         rho = np.union1d(rho, t.rho)
     drop = sum(wi * np.interp(rho, t.rho, t.drop) for wi, t in zip(w, tables, strict=True))
-    per = None
-    if all(t.period is not None for t in tables):
+    per: np.ndarray | None = None
+    periods = [t.period for t in tables]
+    if all(p is not None for p in periods):
         # the periods (over the contact period) the same way, where every table has them
-        per = sum(wi * np.interp(rho, t.rho, t.period) for wi, t in zip(w, tables, strict=True))
+        per = np.zeros(rho.size)
+        for wi, t, p in zip(w, tables, periods, strict=True):
+            per = per + wi * np.interp(rho, t.rho, np.asarray(p, dtype=float))
     return ImpactDrop(
         rho, np.maximum(drop, 0.0), float(eps_ref), sum(t.n_impacts for t in tables),
         max(t.balance_error for t in tables), per,
