@@ -150,3 +150,17 @@ def test_measured_period_on_pin_positions_it_was_not_developed_on(tmp_path, pos)
     # law is 0.9 and 2.4 % low; the rms over the decay falls with it
     assert abs(res["measured"].median) < 0.01
     assert res["measured"].rms < res["law"].rms
+
+
+def test_a_sweep_steps_a_measured_period_one_by_one():
+    # a tolerance sweep's lockstep stepper has the force law's period only: a mode that
+    # steps with its measured period goes through step_decay, as jointnet run does
+    from jointnet.sweeps.stepper import lockstep_ok
+
+    law = force_law([1e-3], [2000.0, 4000.0], 1.0)
+    tab = ImpactDrop(np.array([1.5, 4.5]), np.array([0.05, 0.1]), 1e-3,
+                     period=np.array([1.2, 1.1]))  # fmt: skip
+    meas = ModeDecayInput(law, [JointDecayInput("pin", 1e-3, 1e-3, impact_drop=tab)])
+    assert meas.period_source == "measured" and not lockstep_ok([meas])
+    plain = dataclasses.replace(meas, measured_period=False)
+    assert lockstep_ok([plain])

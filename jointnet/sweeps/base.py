@@ -646,4 +646,5 @@ def apply_sample(base: SweepBase, values: Mapping[str, float]) -> ModeDecayInput
         ns = _states_for(base, eps_ref_p)
         law = law_from_states(ns, float(base.jm.m_star_contact))
     delta_sl = float(values.get("analysis.delta_sl", inp.delta_sl))
-    return ModeDecayInput(law, tuple(joints), delta_sl=delta_sl, mode=inp.mode)
+    return ModeDecayInput(law, tuple(joints), delta_sl=delta_sl, mode=inp.mode,
+                          measured_period=inp.measured_period)  # fmt: skip

@@ -93,13 +93,16 @@ def blend_inputs(
     for inp in ins[1:]:
         if inp.names != first.names:
             raise NotBlendable("the inputs have different joints")
-        if inp.mode != first.mode or inp.delta_sl != first.delta_sl:
-            raise NotBlendable("the inputs are of different modes or structural decrements")
+        if (inp.mode, inp.delta_sl, inp.measured_period) != (
+            first.mode, first.delta_sl, first.measured_period
+        ):
+            raise NotBlendable("the inputs differ in mode, structural decrement or period rule")
     joints = tuple(
         _blend_joint([inp.joints[j] for inp in ins], w) for j in range(len(first.joints))
     )
     law = _blend_law([inp.law for inp in ins], [inp.eps_ref for inp in ins], joints, w)
-    return ModeDecayInput(law, joints, delta_sl=first.delta_sl, mode=first.mode)
+    return ModeDecayInput(law, joints, delta_sl=first.delta_sl, mode=first.mode,
+                          measured_period=first.measured_period)  # fmt: skip
 
 
 def _blend_joint(joints: list[JointDecayInput], w: np.ndarray) -> JointDecayInput:

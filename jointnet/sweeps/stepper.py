@@ -105,12 +105,15 @@ class Metrics:
 
 
 def lockstep_ok(inps: list[ModeDecayInput]) -> bool:
-    """The inputs can be stepped together: one law object, no Eq. (21) closures, and the
+    """The inputs can be stepped together: one law object, no Eq. (21) closures, the
     same measured impact tables (or none; inputs whose tables differ, a restitution
-    sample of a measured joint, go through :func:`step_decay`)."""
+    sample of a measured joint, go through :func:`step_decay`), and the force law's
+    period (a single-clearance mode that steps with its measured period,
+    ``ModeDecayInput.period_source``, goes through :func:`step_decay` too)."""
     first = inps[0]
     return all(
         i.law is first.law
+        and i._period is None
         and i._solved[0].size == 0
         and np.array_equal(i.eps_ref, first.eps_ref)
         and _same_tables(i, first)
