@@ -164,3 +164,41 @@ def test_a_sweep_steps_a_measured_period_one_by_one():
     assert meas.period_source == "measured" and not lockstep_ok([meas])
     plain = dataclasses.replace(meas, measured_period=False)
     assert lockstep_ok([plain])
+
+
+def test_a_side_stiffer_than_the_band_still_impacts(tmp_path):
+    # configuration 2 with the pin at 0.65 of the beam: the short side's own fundamental
+    # (20.3 Hz) lies above the side band (18.7 Hz), where the side rule used to find no
+    # mode and gave the side an infinite mass, so the pin got no impact loss (t50 +185 %
+    # against the exact reference). The side's mode is now its dominant one over all the
+    # modes kept (jointnet.reduction.sides.side_choice)
+    import importlib.util
+    from pathlib import Path
+
+    import jointnet
+    from jointnet.decay.from_model import decay_input
+    from jointnet.paper import Config2, write_fe_model
+    from jointnet.reduction import joint_modes
+    from jointnet.report.decay_writers import time_to_fraction
+
+    path = Path(__file__).resolve().parents[1] / "scripts" / "make_exact_validation.py"
+    spec = importlib.util.spec_from_file_location("mev", path)
+    mev = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mev)
+    model = jointnet.load(write_fe_model(Config2(pin_position=0.65), tmp_path)[0])
+    jm = joint_modes(model, 1)
+    # the two halves' apparent masses in their own first modes scale with their lengths,
+    # 0.35 and 0.65 m of one uniform beam: the short side's share 0.35 (measured 0.350;
+    # 10 %: the halves' mode shapes differ a little with the pin's mass)
+    m = np.array([jm.m_a[0], jm.m_b[0]], dtype=float)
+    assert np.all(np.isfinite(m)) and m.min() / m.sum() == pytest.approx(0.35, rel=0.1)
+    amp, floor = float(model.analysis.amplitude), float(model.analysis.amplitude_floor)
+    tx, ax, _, _, bal = mev.exact_reference(model, amp, floor)
+    d = step_decay(decay_input(model, jm), amp, cycles=100_000, peak_floor=floor)
+
+    def t_ref(frac):
+        return float(tx[np.flatnonzero(ax <= frac * ax[0])[0]])
+
+    # issue 11's targets, 15 % and 20 % (measured +3.3 % and -4.4 %)
+    assert time_to_fraction(d, 0.5) == pytest.approx(t_ref(0.5), rel=0.15)
+    assert time_to_fraction(d, 0.1) == pytest.approx(t_ref(0.1), rel=0.20)

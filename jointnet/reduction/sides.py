@@ -41,13 +41,20 @@ def side_choice(theta, X, part_row, mech_rtol, lam_c, lam_band) -> tuple[float, 
     contact modes kept in the basis) keeps out
     the stiff local modes of the members at the joint, which carry most of a rotation's
     flexibility (and the most participation per unit mass) but are not what impacts.
+    When no mode of the band moves the node (participation below 1e-12 of the largest,
+    the same round-off level as the zero-frequency test below), the side is stiffer than
+    the band and its dominant mode over all the modes kept is its own.
     """
     p = (part_row @ X) ** 2
     zero = theta <= mech_rtol * lam_c
     inband = theta <= lam_band
-    p = np.where(inband, p, 0.0)
     if not p.size or p.max() <= 0:
         return np.inf, np.nan
+    if np.any(inband & (p > 1e-12 * p.max())):
+        p = np.where(inband, p, 0.0)
+    # else no mode of the band moves the node (a side stiffer than the band: a short
+    # member, whose own fundamental lies above it): the side's mode is its dominant one
+    # over all the modes kept (configuration 2 with the pin at 0.65 or 0.75 of the beam)
     moving = p > 1e-12 * p.max()
     if np.any(zero & moving):
         i = int(np.flatnonzero(zero & moving)[np.argmax(p[zero & moving])])
