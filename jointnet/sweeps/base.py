@@ -51,7 +51,7 @@ from jointnet.decay.structure import (
 )
 from jointnet.errors import InputError
 from jointnet.reduction.joint_modes import ReducedJointModes
-from jointnet.sweeps.geometry import interpolated_input, is_geometry_key
+from jointnet.sweeps.geometry import interpolated_input, is_geometry_key, split_key
 from jointnet.sweeps.stepper import Batch, batch_from_inputs
 
 __all__ = [
@@ -486,43 +486,39 @@ def rebuilt_base(base: SweepBase, geo: Mapping[str, float], *, clearance: bool) 
     builder for ``builder.OPTION``, :mod:`jointnet.sweeps.builder`), then the reduction
     and the measured tables of :func:`prepare`, with the base's solver, restitution
     range and largest peak. The nominal values give ``base`` itself."""
+    import tempfile
+
     from jointnet.io.load import build_model
     from jointnet.io.mesh import read_mesh
     from jointnet.io.model_file import parse_model
-    from jointnet.sweeps.builder import builder_of, rebuilt_raw, temporary_folder
+    from jointnet.sweeps.builder import rebuilt_raw
 
     # set together when the base was read from a model file (the only caller's test)
     assert base.raw is not None and base.path is not None
     raw = copy.deepcopy(base.raw)
-    nominal = True
-    opts = (builder_of(raw) or ("", {}))[1]
-    changes = {}
-    for key, v in sorted(geo.items()):
-        if key.startswith("builder."):
-            k = key.split(".", 1)[1]
-            nominal = nominal and opts.get(k) == v
-            changes[k] = float(v)
-    if nominal and not any(k.startswith(("sections.", "materials.")) for k in geo):
-        if clearance is False or base.jm is not None:
-            return base
-    with temporary_folder() as tmp:
+    parts = {key: split_key(key) for key in sorted(geo)}
+
+    def at_nominal(key: str) -> bool:
+        table, name, k = parts[key]
+        return raw.get(table, {}).get(name, {}).get(k) == geo[key]
+
+    builder = [key for key, (table, _, _) in parts.items() if table == "builder"]
+    if all(at_nominal(key) for key in parts) and (clearance is False or base.jm is not None):
+        return base
+    changes = {parts[key][2]: float(geo[key]) for key in builder}
+    with tempfile.TemporaryDirectory(prefix="jointnet-builder-") as tmp:
         path, mesh = base.path, base.mesh
-        if changes and not nominal:
+        if not all(at_nominal(key) for key in builder):
             raw, path = rebuilt_raw(raw, changes, Path(tmp))
-        for key, v in sorted(geo.items()):
-            if key.startswith("builder."):
+        for key, (table, name, k) in parts.items():
+            if table == "builder":
                 continue
-            table, _, rest = key.partition(".")
-            name, _, k = rest.rpartition(".")
-            nominal = nominal and raw[table][name].get(k) == v
-            raw[table][name][k] = float(v)
+            raw[table][name][k] = float(geo[key])
             if table == "materials" and k in ("E", "G", "nu"):
                 # the file gives two of E, G, nu: keep the one not varied consistent
                 t = raw[table][name]
                 if "G" in t and "nu" in t:
                     t.pop("G" if k != "G" else "nu")
-        if nominal and (clearance is False or base.jm is not None):
-            return base
         settings = parse_model(raw, path)
         if path is not base.path:
             mesh = read_mesh(settings.mesh.file, length_scale=settings.mesh.length_scale,

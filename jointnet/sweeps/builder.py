@@ -16,7 +16,6 @@ builder derives from them: joint axes, the reference node's position).
 from __future__ import annotations
 
 import difflib
-import tempfile
 import tomllib
 from collections.abc import Mapping
 from pathlib import Path
@@ -132,7 +131,3 @@ def rebuilt_raw(raw: Mapping[str, Any], changes: Mapping[str, float], directory:
     new.setdefault("mesh", {})["file"] = mesh_path.name
     return new, model_path
 
-
-def temporary_folder() -> tempfile.TemporaryDirectory:
-    """A folder for a rebuilt mesh (removed when the sample's model is built)."""
-    return tempfile.TemporaryDirectory(prefix="jointnet-builder-")

@@ -58,6 +58,7 @@ __all__ = [
     "GEOMETRY_RTOL",
     "NODES_MAX",
     "is_geometry_key",
+    "split_key",
     "build_nodes",
     "interpolated_input",
     "output_difference",
@@ -75,6 +76,21 @@ GEOMETRY_RTOL = 1e-2
 NODES_MAX = 9
 
 
+def split_key(key: str) -> tuple[str, str, str]:
+    """``(table, name, key)`` of a geometry key in the model file's tables:
+    ``sections.NAME.KEY`` and ``materials.NAME.KEY``; ``builder.OPTION`` is
+    ``("builder", "options", OPTION)`` (the ``[builder.options]`` table).
+
+    >>> split_key("sections.longeron.wall"), split_key("builder.bay_length")
+    (('sections', 'longeron', 'wall'), ('builder', 'options', 'bay_length'))
+    """
+    table, _, rest = key.partition(".")
+    if table == "builder":
+        return table, "options", rest
+    name, _, k = rest.rpartition(".")
+    return table, name, k
+
+
 def is_geometry_key(key: str) -> bool:
     """A per-sample key that rebuilds the FE model (``sections.*``, ``materials.*``,
     ``builder.*``)."""
@@ -88,15 +104,16 @@ class GeometryNodes:
     Attributes
     ----------
     keys : tuple of str
-        The geometry parameters (``sections.NAME.KEY``, ``materials.NAME.KEY``).
+        The geometry parameters (``sections.NAME.KEY``, ``materials.NAME.KEY``,
+        ``builder.OPTION``).
     grid : tuple of ndarray
         Per parameter, its node values, ascending (SI).
     bases : dict
         Node index tuple (one index per parameter) to the node's
         :class:`~jointnet.sweeps.base.SweepBase`.
     error : dict of str to float
-        Per parameter, the estimated relative interpolation error of the deterministic
-        inputs (module notes); nan with fewer than three nodes.
+        Per parameter, the estimated relative error of the sweep's outputs from the blend
+        (module notes); nan where no check was made (a parameter drawn at one value).
     direct : frozenset of tuple
         Cells (the lower corner's index tuple) whose samples take their own path.
     clearance : bool
@@ -109,10 +126,6 @@ class GeometryNodes:
     error: dict[str, float]
     direct: frozenset = frozenset()
     clearance: bool = False
-
-    @property
-    def n_nodes(self) -> int:
-        return int(np.prod([g.size for g in self.grid]))
 
     def covers(self, ranges: Mapping[str, tuple[float, float]]) -> bool:
         """True if these nodes span ``ranges`` (the same parameters)."""
@@ -251,7 +264,6 @@ def build_nodes(
             grid.append(np.array([lo, nom, hi]))
         else:
             grid.append(np.array([lo, 0.5 * (lo + hi), hi]))
-    bases: dict[tuple[int, ...], Any] = {}
     by_value: dict[tuple[float, ...], Any] = {}
 
     def node(vals: tuple[float, ...]):
@@ -261,17 +273,18 @@ def build_nodes(
             by_value[vals] = b
         return b
 
+    def all_nodes(grid):
+        return {
+            idx: node(tuple(float(g[i]) for g, i in zip(grid, idx, strict=True)))
+            for idx in itertools.product(*(range(g.size) for g in grid))
+        }
+
     error = {k: float("nan") for k in keys}
     todo = [a for a, g in enumerate(grid) if g.size > 1]
     if int(np.prod([g.size for g in grid])) >= distinct:
         return None
-    while True:
-        bases = {
-            idx: node(tuple(float(g[i]) for g, i in zip(grid, idx, strict=True)))
-            for idx in itertools.product(*(range(g.size) for g in grid))
-        }
-        if not todo:
-            break
+    bases = all_nodes(grid)
+    while todo:
         # halve the intervals of the parameters still above rtol, if the grid may grow
         new = [np.sort(np.concatenate([g, 0.5 * (g[:-1] + g[1:])])) if a in todo else g
                for a, g in enumerate(grid)]  # fmt: skip
@@ -283,10 +296,7 @@ def build_nodes(
             break
         coarse = GeometryNodes(keys, tuple(grid), bases, error)
         grid = new
-        bases = {
-            idx: node(tuple(float(g[i]) for g, i in zip(grid, idx, strict=True)))
-            for idx in itertools.product(*(range(g.size) for g in grid))
-        }
+        bases = all_nodes(grid)
         for a in list(todo):
             # the coarse grid's actual error at the new nodes of this parameter; halving
             # the intervals at least halves it (a quadratic's quarters it)
@@ -298,13 +308,9 @@ def build_nodes(
 
 
 def _nominal(base, key: str) -> float | None:
-    raw = base.raw
-    table, _, rest = key.partition(".")
-    name, _, k = rest.rpartition(".")
-    if table == "builder":
-        name, k = "options", rest
+    table, name, k = split_key(key)
     try:
-        v = raw[table][name][k]
+        v = base.raw[table][name][k]
     except (KeyError, TypeError):
         return None
     return float(v) if isinstance(v, int | float) else None

@@ -21,8 +21,10 @@ from jointnet.sweeps.base import (
     apply_batch,
     apply_sample,
     prepare,
+    rebuilt_base,
     sample_amplitude,
 )
+from jointnet.sweeps.geometry import build_nodes, is_geometry_key
 from jointnet.sweeps.spec import (
     BUILDER_RANGE,
     RANGES,
@@ -67,8 +69,6 @@ class Design:
     @property
     def kind(self) -> str:
         keys = [k for c in self.columns for k in c.keys]
-        from jointnet.sweeps.geometry import is_geometry_key
-
         if any(is_geometry_key(k) for k in keys):
             return "geometry"
         if any(k.endswith(".clearance") for k in keys):
@@ -366,9 +366,6 @@ def sweep(
 def _geometry_nodes(base: SweepBase, dsg: Design, method: str) -> dict[str, Any]:
     """Set ``base.geo`` for the design's geometry ranges (or clear it); the summary's
     ``geometry`` entry: the method, the nodes, their error estimate, the direct samples."""
-    from jointnet.sweeps.base import rebuilt_base
-    from jointnet.sweeps.geometry import build_nodes, is_geometry_key
-
     if method not in ("auto", "direct"):
         raise InputError(f"must be 'auto' or 'direct', got {method!r}", item="geometry")
     cols = [c for c, col in enumerate(dsg.columns) if is_geometry_key(col.keys[0])]
