@@ -65,11 +65,42 @@ def test_drop_table_refuses_bad_levels():
 def test_levels_cover_the_start_on_a_shared_grid():
     assert levels_for(1.2) == [1.5]
     lv = levels_for(20.0)
-    assert lv[:3] == [1.5, 4.5, 13.5] and lv[-1] >= 20.0
+    # a factor sqrt(3) apart up to LEVEL_DENSE_TO, the coarse levels exactly 1.5 * 3^k
+    # (no arithmetic drift: the coarse grid's measurements are shared with old caches)
+    assert lv[0::2][:3] == [1.5, 4.5, 13.5] and lv[-1] >= 20.0
+    np.testing.assert_allclose(np.diff(np.log(lv[:5])), 0.5 * np.log(3.0), rtol=1e-12)
+    hi = levels_for(1e4)
+    assert hi[hi.index(40.5) + 1 :][:3] == [121.5, 364.5, 1093.5]
     # joints of one signature with nearby starts share the top level (1.25 grid)
     assert levels_for(19.0)[-1] == levels_for(20.0)[-1]
     # capped: above RHO_MAX the table is held (exact: a constant, no arithmetic)
     assert levels_for(1e6)[-1] == RHO_MAX
+
+
+def test_runs_per_level_and_their_release_peaks():
+    from jointnet.impact.law import runs_per_level
+    from jointnet.impact.measure import release_levels
+
+    assert [runs_per_level(n) for n in (1, 2, 3, 100)] == [2, 1, 1, 1]
+    # symmetric about the level, so the runs' mean peak is the level (rounding only)
+    r = release_levels(13.5, 2)
+    assert r.size == 2 and r.mean() == pytest.approx(13.5, rel=1e-15)
+    np.testing.assert_allclose(r, [13.23, 13.77], rtol=1e-14)
+
+
+def test_two_runs_average_the_single_runs(pin_gap, config2):
+    # a level measured by two releases is the mean of the two releases measured alone
+    from jointnet.impact.measure import measure_levels, release_levels
+
+    lv = np.array([13.5])
+    dsl = config2.analysis.delta_sl
+    (two,) = measure_levels(pin_gap, 1e-3, lv, dsl, 1 / 10.2, runs=2)
+    ones = measure_levels(pin_gap, 1e-3, release_levels(13.5, 2), dsl, 1 / 10.2)
+    assert all(p.measured for p in ones) and two.measured
+    # the same runs averaged: equal to rounding (a few ulps of the peaks)
+    assert two.drop == pytest.approx(np.mean([p.drop for p in ones]), rel=1e-12)
+    assert two.rho == pytest.approx(np.mean([p.rho for p in ones]), rel=1e-12)
+    assert two.n_impacts == sum(p.n_impacts for p in ones)
 
 
 def test_signature_ignores_the_sign_of_the_gap_coordinate(pin_gap):
@@ -222,3 +253,62 @@ def test_blend_drops_between_grid_tables():
     w = np.array([5e-4, 9e-4, 2e-3, 2.6e-3])
     np.testing.assert_allclose(m(w), 0.5 * (a(w) + b(w)), rtol=1e-12)
     assert blend_drops([a], np.array([0.2]), 0.9) is a
+
+
+def test_energy_drop_reads_the_dissipation_as_the_modes_energy():
+    from jointnet.impact.measure import energy_drop
+
+    # 19 % of the mean energy per cycle is 10 % of the peak (E ~ W^2): exact to rounding
+    assert energy_drop(2.0, 0.19 * 3, 3, 1.2, 0.8) == pytest.approx(0.2, rel=1e-12)
+    assert energy_drop(1.0, 0.0, 5, 1.0, 1.0) == 0.0
+    assert energy_drop(1.0, 5.0, 1, 1.0, 1.0) == 1.0  # all of it: the whole peak
+    assert math.isnan(energy_drop(1.0, 0.1, 0, 1.0, 1.0))
+    assert math.isnan(energy_drop(1.0, 0.1, 3, -1.0, 0.5))
+
+
+def _fake_runs(monkeypatch, peaks, impact_loss):
+    """measure._release_run returning fixed peaks (m) and energies (J)."""
+    import jointnet.impact.measure as meas
+
+    def fake(jg, z0, cycles, period_s, v_stick, p_tol, f_tol, arrays):
+        w = np.asarray(peaks, dtype=float)
+        return meas._Run(np.arange(w.size) * period_s, w, 7, 0.0, impact_loss, 1.0, 0.9)
+
+    monkeypatch.setattr(meas, "_release_run", fake)
+
+
+def test_a_level_whose_peaks_beat_reads_the_impacts_energy(monkeypatch, pin_gap):
+    # the antenna's hinges: the release also rings a close mode, the peaks beat and their
+    # secant is negative though the impacts dissipate energy (jointnet.impact.measure)
+    from jointnet.impact.measure import energy_drop, measure_levels
+
+    beat = [4.5, 3.24, 2.97, 4.51, 2.96, 3.10, 4.35, 2.45, 3.09, 3.94, 2.36, 2.79, 3.91]
+    peaks = np.array(beat) * 1e-3
+    _fake_runs(monkeypatch, peaks, 0.06)
+    (lv,) = measure_levels(pin_gap, 1e-3, np.array([4.5]), 0.0, 0.1)
+    mean_a = float(np.mean(peaks[1:-1]))
+    assert lv.by_energy and lv.measured
+    assert lv.drop * 1e-3 == pytest.approx(energy_drop(mean_a, 0.06, 12, 1.0, 0.9), rel=1e-12)
+    assert lv.rho == pytest.approx(mean_a / 1e-3, rel=1e-12)
+    # falling peaks keep the peaks' reading (the secant), whatever the energy says
+    fall = np.linspace(4.5, 3.3, 13) * 1e-3
+    _fake_runs(monkeypatch, fall, 0.06)
+    (lv,) = measure_levels(pin_gap, 1e-3, np.array([4.5]), 0.0, 0.1)
+    assert not lv.by_energy
+    assert lv.drop * 1e-3 == pytest.approx(0.1e-3, rel=1e-9)  # 1.2 mm over 12 cycles
+    # no dissipation and no fall: the level says nothing, as before
+    _fake_runs(monkeypatch, peaks, 0.0)
+    (lv,) = measure_levels(pin_gap, 1e-3, np.array([4.5]), 0.0, 0.1)
+    assert not lv.measured
+
+
+def test_no_energy_reading_under_a_constant_load(monkeypatch, pin_gap):
+    # with gravity the energy is not about the unloaded state: a beating level says nothing
+    from jointnet.impact.measure import measure_levels
+
+    beat = np.array([4.5, 3.24, 2.97, 4.51, 2.96, 3.10, 4.35, 2.45, 3.09, 3.94]) * 1e-3
+    _fake_runs(monkeypatch, beat, 0.06)
+    s = pin_gap.system
+    loaded = dataclasses.replace(pin_gap, system=dataclasses.replace(s, f=np.full(s.n, 1e-3)))
+    (lv,) = measure_levels(loaded, 1e-3, np.array([4.5]), 0.0, 0.1)
+    assert not lv.measured and not lv.by_energy

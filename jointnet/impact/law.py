@@ -8,9 +8,25 @@ damping), then for each clearance joint that closes in the mode its gap system
 signature and filled level by level, so the symmetric joints of a truss, and later
 calls with a cache passed in (a tolerance study), simulate nothing twice.
 
-Levels: ``rho = 1.5 * 3^k`` below the start ``rho_0 = W_0 / eps_ref`` (capped at
-``RHO_MAX``), and ``rho_0`` itself when it is more than 1.5 times the last of them: the
-stepper interpolates linearly in ``rho`` between them and holds the end values outside.
+Levels: ``rho = 1.5 * sqrt(3)^k`` up to ``LEVEL_DENSE_TO`` (50) and ``1.5 * 3^k`` above
+it, below the start ``rho_0 = W_0 / eps_ref`` (capped at ``RHO_MAX``), and ``rho_0``
+itself when it is more than 1.5 times the last of them: the stepper interpolates
+linearly in ``rho`` between them and holds the end values outside. Below about 50 a
+joint's drop curve bends (configuration 2's peaks near ``rho = 10`` and falls by a
+factor 3 to ``rho = 40``; the masts' knees rise from the contact point to ``rho`` of
+tens), and a factor 3 between levels put the interpolation's error into the decay
+(configuration 2's 0.5 mm pin without structural damping: t50 -23 % against the exact
+reference, -13 % with the levels a factor ``sqrt(3)`` apart); above it the curves are
+close to power laws (``D / eps_ref ~ rho^-0.3`` on the masts) and the denser grid moved
+no truss's t50 by more than 0.8 points (docs/theory.md §4b).
+
+Runs per level: ``runs_per_level(n)`` releases, ``n`` the joints measured in the mode.
+Each level's drop is a sample of a chaotic impact sequence (about 20 % of t50 on
+configuration 2 between BLAS kernels); where the mode's loss is the sum of many joints'
+tables their sampling errors average out, but a mode with one or two impacting joints
+takes the error of its one table. Such a level is measured by ``RUNS_TOTAL // n``
+releases (at least one) a few per cent apart
+(:func:`jointnet.impact.measure.release_levels`) and averaged.
 
 Threads: the distinct signatures are measured in a thread pool (the compiled kernel
 releases the GIL), one thread per CPU the process may use unless ``workers`` or
@@ -41,12 +57,18 @@ from jointnet.impact.sides import JointGap, joint_gap, opening_direction
 
 __all__ = [
     "structure_drops", "levels_for", "measure_workers", "blend_drops", "mix_drops",
-    "DropCache", "LEVEL_BASE", "LEVEL_RATIO", "WORKERS_ENV",
+    "DropCache", "LEVEL_BASE", "LEVEL_RATIO", "LEVEL_RATIO_DENSE", "LEVEL_DENSE_TO",
+    "RUNS_TOTAL", "runs_per_level", "WORKERS_ENV",
 ]
 
-#: Lowest level ``W / eps_ref`` measured, and the ratio between levels.
+#: Lowest level ``W / eps_ref`` measured, and the ratio between levels (module notes):
+#: ``LEVEL_RATIO_DENSE`` up to ``LEVEL_DENSE_TO``, ``LEVEL_RATIO`` above.
 LEVEL_BASE = 1.5
 LEVEL_RATIO = 3.0
+LEVEL_RATIO_DENSE = math.sqrt(LEVEL_RATIO)
+LEVEL_DENSE_TO = 50.0
+#: Releases per level summed over the mode's measured joints (``runs_per_level``).
+RUNS_TOTAL = 2
 #: Environment variable with the number of threads the measurements run on.
 WORKERS_ENV = "JOINTNET_IMPACT_WORKERS"
 #: Grid the top level is rounded up to.
@@ -69,24 +91,40 @@ class DropCache:
 def levels_for(rho0: float) -> list[float]:
     """Levels ``rho`` to measure for a decay that starts at ``rho0`` (module notes).
 
-    ``1.5 * 3^k`` below ``rho0`` (capped at ``RHO_MAX``), then ``rho0`` rounded up to the
-    grid ``1.5 * 1.25^k`` (so that joints of the same signature share it) when that is
-    more than 1.5 times the last level.
+    ``1.5 * sqrt(3)^k`` up to ``LEVEL_DENSE_TO``, ``1.5 * 3^k`` above, below ``rho0``
+    (capped at ``RHO_MAX``), then ``rho0`` rounded up to the grid ``1.5 * 1.25^k`` (so
+    that joints of the same signature share it) when that is more than 1.5 times the last
+    level. The coarse levels are those of the dense grid, so both share measurements.
 
     >>> [round(x, 2) for x in levels_for(20.0)]
-    [1.5, 4.5, 13.5, 21.83]
+    [1.5, 2.6, 4.5, 7.79, 13.5, 21.83]
+    >>> [round(x, 1) for x in levels_for(500.0)][-4:]
+    [40.5, 121.5, 364.5, 620.4]
     """
     hi = max(min(float(rho0), RHO_MAX), LEVEL_BASE)
     out = []
+    k = 0
     lv = LEVEL_BASE
     while lv < hi * (1 - 1e-12):
         out.append(lv)
-        lv *= LEVEL_RATIO
+        # the level's index on the dense grid, so that every coarse level is one of it
+        k += 1 if lv * LEVEL_RATIO_DENSE <= LEVEL_DENSE_TO * (1 + 1e-9) else 2
+        lv = LEVEL_BASE * LEVEL_RATIO ** (k // 2) * (LEVEL_RATIO_DENSE if k % 2 else 1.0)
     top = LEVEL_BASE * _FINE ** math.ceil(math.log(hi / LEVEL_BASE) / math.log(_FINE) - 1e-9)
     top = min(top, RHO_MAX)
     if not out or top > 1.5 * out[-1]:
         out.append(top)
     return out
+
+
+def runs_per_level(n_joints: int) -> int:
+    """Releases averaged per level when ``n_joints`` joints of the mode are measured
+    (module notes): ``RUNS_TOTAL // n_joints``, at least 1.
+
+    >>> runs_per_level(1), runs_per_level(2), runs_per_level(72)
+    (2, 1, 1)
+    """
+    return max(1, RUNS_TOTAL // max(1, int(n_joints)))
 
 
 def _mode_index(cb, jm) -> int:
@@ -142,6 +180,7 @@ def structure_drops(
     period = 1.0 / float(jm.f_contact)
     delta_sl = float(model.analysis.delta_sl or 0.0)
     gravity = bool(np.any(np.asarray(cb.gravity)))
+    runs = runs_per_level(len(joints))
     # every joint's gap system and signature; the levels each signature still lacks
     rows: list[tuple[int, str, float]] = []
     jobs: dict[str, tuple[JointGap, float, set[float]]] = {}
@@ -152,6 +191,8 @@ def structure_drops(
         sig = gap_signature(jg)
         if gravity:
             sig += f":{eps_ref!r}"
+        if runs > 1:
+            sig += f":runs{runs}"
         rows.append((p, sig, eps_ref))
         have = cache.levels.setdefault(sig, {})
         rho0 = math.inf if peak0 is None else abs(float(peak0)) / eps_ref
@@ -163,7 +204,7 @@ def structure_drops(
     def run(sig: str) -> tuple[str, list[float], list[LevelDrop]]:
         jg, eps_ref, want = jobs[sig]
         lv = sorted(want)
-        return sig, lv, measure_levels(jg, eps_ref, np.array(lv), delta_sl, period)
+        return sig, lv, measure_levels(jg, eps_ref, np.array(lv), delta_sl, period, runs=runs)
 
     n_workers = measure_workers(workers, len(jobs))
     if n_workers > 1:

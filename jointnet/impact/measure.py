@@ -41,6 +41,31 @@ level (eleven measured): on the paper's configuration 2 the measured drop per cy
 scatters by about 30 % from cycle to cycle (the impact sequence of a ringing beam), so
 eleven are averaged. The levels themselves are chosen by
 :func:`jointnet.impact.law.levels_for` (up to ``RHO_MAX``).
+
+**Where the peaks do not fall.** A release from the static shape can also ring a mode
+close to the followed one; their beat then sets the reference's peaks over the eleven
+cycles (the antenna's module-connection hinges: peaks 3.2, 3.0, 4.5, 3.0, 3.1, 4.4 eps_ref
+from a release at 4.5), and the secant can come out zero or negative while the impacts
+dissipate 5 % of the energy. Such a level used to say nothing, and a joint all of whose
+levels beat got no impact loss at all (13 of the antenna's 120 joints). There the drop is
+read from the energy the impacts dissipated instead (:func:`energy_drop`): the run's
+impact loss per cycle over its mean energy, read as the followed mode's (``E ~ W^2``).
+That is the joint's own dissipation only, not the energy its impacts pass to other modes,
+so it is no larger than what the peaks would show without the beat. Not with a constant
+load (gravity), whose energy is not about the unloaded state: such a level still says
+nothing. The peaks stay the reading wherever they fall, because on configuration 2 the
+energy reading is 15-50 % above the peaks' (the impacts also dissipate the energy the
+release put into the higher modes), and the references measure the reference's peaks.
+
+**Several runs per level** (``runs``, chosen by :func:`jointnet.impact.law.runs_per_level`):
+the eleven cycles of one release are one sample of a chaotic impact sequence, and a
+rounding difference (another BLAS kernel) gives another sample. A level measured by
+``runs`` releases at ``rho (1 +- RUN_SPREAD (runs - 1) / 2)`` (:func:`release_levels`;
+4 % apart, well inside the levels' own spacing) takes the mean of their mean peaks,
+drops and periods; each release starts its own sequence. Shorter runs were tried and not
+kept: four runs of seven cycles (six measured) instead of two of twelve put configuration
+2's undamped 0.5 mm pin at +24 % against the exact reference instead of -6 % (the cycles
+right after a release are not yet the decay's impact sequence).
 """
 
 from __future__ import annotations
@@ -65,7 +90,10 @@ __all__ = [
     "LevelDrop",
     "gap_signature",
     "release_state",
+    "release_levels",
+    "energy_drop",
     "CYCLES_PER_LEVEL",
+    "RUN_SPREAD",
     "RHO_MAX",
 ]
 
@@ -77,6 +105,10 @@ CYCLES_PER_LEVEL = 12
 #: batten pin's t50 18 % short of the exact reference's (docs/validation-looped.md),
 #: measuring up to its start 2 %.
 RHO_MAX = 3000.0
+#: Relative spacing of the release peaks when a level is measured by several runs
+#: (:func:`release_levels`): far below the levels' own spacing, so the runs sample the
+#: same level, and enough to start each on its own impact sequence.
+RUN_SPREAD = 0.04
 #: Events allowed per simulated cycle before a level is given up as chattering without end.
 _EVENTS_PER_CYCLE = 2000
 
@@ -221,9 +253,12 @@ class LevelDrop(NamedTuple):
 
     ``rho`` is the mean ``W / eps_ref`` of the measured cycles and ``drop`` the impact
     drop per cycle over ``eps_ref``, both NaN where the level says nothing (no
-    consistent start, fewer than two measured cycles, or peaks that did not fall);
+    consistent start, fewer than two measured cycles, or peaks that did not fall and
+    impacts that dissipated nothing);
     ``n_impacts`` and ``balance_error`` are the run's; ``period`` the mean period of
-    the measured cycles over the contact period (-), NaN where ``drop`` is.
+    the measured cycles over the contact period (-), NaN where ``drop`` is;
+    ``by_energy`` True where the drop is the impacts' energy reading
+    (:func:`energy_drop`) because the peaks did not fall.
     """
 
     rho: float
@@ -231,10 +266,81 @@ class LevelDrop(NamedTuple):
     n_impacts: int
     balance_error: float
     period: float = math.nan
+    by_energy: bool = False
 
     @property
     def measured(self) -> bool:
         return math.isfinite(self.drop)
+
+
+class _Run(NamedTuple):
+    """One release (:func:`_release_run`): peaks (s, m), impacts, energy-balance error,
+    and the energies (J) the energy reading needs."""
+
+    peak_t: np.ndarray
+    peak_w: np.ndarray
+    n_impacts: int
+    balance_error: float
+    impact_loss: float
+    energy0: float
+    energy_end: float
+
+
+def _release_run(jg, z0, cycles, period_s, v_stick, p_tol, f_tol, arrays) -> _Run:
+    """Integrate one release from ``z0`` (the compiled kernel, else the event loop)."""
+    if arrays is not None:
+        from jointnet.sim._gap1 import run_one_gap
+
+        out = run_one_gap(
+            jg.system, arrays, z0, cycles=cycles, period=period_s,
+            max_events=_EVENTS_PER_CYCLE * cycles, v_stick=v_stick, p_tol=p_tol,
+            f_tol=f_tol,
+        )  # fmt: skip
+        peak_t, peak_w, ni, imp, damp, e0, e1 = (out[k] for k in (0, 1, 2, 4, 5, 6, 7))
+        err = abs(e0 - (e1 + imp + damp)) / max(abs(e0), 1e-300)
+        return _Run(
+            np.asarray(peak_t, float), np.asarray(peak_w, float), int(ni), float(err),
+            float(imp), float(e0), float(e1),
+        )  # fmt: skip
+    run = integrate_exact(
+        jg.system, z0, cycles=cycles, period_hint=period_s,
+        max_events=_EVENTS_PER_CYCLE * cycles, samples_per_period=0,
+    )  # fmt: skip
+    return _Run(
+        np.asarray(run.peak_t, float), np.asarray(run.peak_w, float), int(run.n_impacts),
+        float(run.balance_error), float(run.impact_loss), float(run.energy0),
+        float(run.energy_end),
+    )  # fmt: skip
+
+
+def energy_drop(mean_peak: float, impact_loss: float, n_cycles: int, e0: float, e1: float):
+    r"""Drop of the peak per cycle (m) that the impacts' dissipation alone accounts for.
+
+    The impact energy lost per cycle over the run, as a fraction of the run's mean energy,
+    ``q = (D_imp / n) / ((E_0 + E_1) / 2)``, read as the followed mode's energy
+    (``E ~ W^2``): ``D_E = a (1 - sqrt(1 - q))`` at the mean peak ``a`` (module notes).
+    NaN when the energies say nothing (no cycle, no positive energy).
+
+    >>> round(energy_drop(1.0, 0.19, 1, 1.0, 1.0), 6)  # 19 % of the energy: 10 % of W
+    0.1
+    """
+    e_mean = 0.5 * (float(e0) + float(e1))
+    if not (n_cycles >= 1 and e_mean > 0 and impact_loss >= 0):
+        return math.nan
+    q = min(1.0, float(impact_loss) / n_cycles / e_mean)
+    return float(mean_peak) * (1.0 - math.sqrt(1.0 - q))
+
+
+def release_levels(rho: float, runs: int) -> np.ndarray:
+    """The ``runs`` release peaks (over ``eps_ref``) that measure level ``rho``: ``rho``
+    itself for one run, else spread evenly over ``rho (1 +- RUN_SPREAD (runs - 1) / 2)``
+    (module notes).
+
+    >>> release_levels(10.0, 1).tolist(), release_levels(10.0, 2).tolist()
+    ([10.0], [9.8, 10.2])
+    """
+    k = np.arange(int(runs), dtype=float) - (int(runs) - 1) / 2.0
+    return float(rho) * (1.0 + RUN_SPREAD * k)
 
 
 def measure_levels(
@@ -245,6 +351,7 @@ def measure_levels(
     period_s: float,
     *,
     cycles: int = CYCLES_PER_LEVEL,
+    runs: int = 1,
 ) -> list[LevelDrop]:
     """Measure a joint's impact drop from each of ``rho = levels`` (module notes).
 
@@ -260,16 +367,20 @@ def measure_levels(
     period_s : float
         Period of the followed mode in contact (s).
     cycles : int
-        Cycles per level (>= 2; the first is not measured).
+        Cycles per run (>= 2; the first is not measured).
+    runs : int
+        Releases averaged per level (:func:`release_levels`; >= 1).
 
     Returns
     -------
     list of LevelDrop
         One per level, in the order of ``levels``.
     """
-    from jointnet.sim._gap1 import HAVE_NUMBA, one_gap_arrays, run_one_gap
+    from jointnet.sim._gap1 import HAVE_NUMBA, one_gap_arrays
     from jointnet.sim.exact import FORCE_TOL, POS_TOL, STICK_VELOCITY
 
+    if int(runs) < 1:
+        raise InputError(f"must be >= 1, got {runs!r}", item="runs")
     out: list[LevelDrop] = []
     s = jg.system
     eps = float(s.eps[0])
@@ -277,38 +388,48 @@ def measure_levels(
     f_tol = FORCE_TOL * abs(float(s.K[0, 0])) * eps
     v_stick = STICK_VELOCITY * 2.0 * math.pi / period_s * eps
     arrays = one_gap_arrays(s, p_tol, f_tol) if HAVE_NUMBA else None
+    # the energies are about the unloaded state only without a constant load
+    gravity = bool(np.any(np.asarray(s.f) != 0.0))
     for rho in np.asarray(levels, dtype=float):
-        z0 = release_state(jg, float(rho) * eps_ref)
-        if z0 is None:
+        # each run: the mean peak of its measured cycles, their drop per cycle (impact
+        # part, not yet checked for sign), the impacts' energy reading of it, and the
+        # cycles' mean period
+        got: list[tuple[float, float, float, float]] = []
+        n_imp, err, started = 0, 0.0, False
+        for r in release_levels(float(rho), runs):
+            z0 = release_state(jg, float(r) * eps_ref)
+            if z0 is None:
+                continue
+            started = True
+            run = _release_run(jg, z0, cycles, period_s, v_stick, p_tol, f_tol, arrays)
+            n_imp += run.n_impacts
+            err = max(err, run.balance_error)
+            a, tp = run.peak_w[1:], run.peak_t[1:]
+            if a.size >= 2:
+                mean_a = float(np.mean(a[:-1]))
+                drop = (a[0] - a[-1]) / (a.size - 1) - delta_sl * mean_a
+                d_e = math.nan
+                if not gravity:
+                    d_e = energy_drop(
+                        mean_a, run.impact_loss, run.peak_w.size - 1, run.energy0,
+                        run.energy_end,
+                    )  # fmt: skip
+                got.append((mean_a, drop, d_e, (tp[-1] - tp[0]) / (tp.size - 1) / period_s))
+        if not started:
             out.append(LevelDrop(math.nan, math.nan, 0, 0.0))
             continue
-        if arrays is not None:
-            peak_t, peak_w, ni, _, imp, damp, e0, e1, _, _, e_cross = run_one_gap(
-                s, arrays, z0, cycles=cycles, period=period_s,
-                max_events=_EVENTS_PER_CYCLE * cycles, v_stick=v_stick, p_tol=p_tol,
-                f_tol=f_tol,
-            )  # fmt: skip
-            err = abs(e0 - (e1 + imp + damp)) / max(abs(e0), 1e-300)
-        else:
-            run = integrate_exact(
-                s, z0, cycles=cycles, period_hint=period_s,
-                max_events=_EVENTS_PER_CYCLE * cycles, samples_per_period=0,
-            )  # fmt: skip
-            peak_t, peak_w = run.peak_t, run.peak_w
-            ni, err = run.n_impacts, run.balance_error
-        a = np.asarray(peak_w, dtype=float)[1:]
-        tp = np.asarray(peak_t, dtype=float)[1:]
         rho_m = d = per = math.nan
-        if a.size >= 2:
-            mean_a = float(np.mean(a[:-1]))
-            drop = (a[0] - a[-1]) / (a.size - 1) - delta_sl * mean_a
+        by_energy = False
+        if got:
+            mean_a, drop, d_e, p = (float(np.mean(col)) for col in zip(*got, strict=True))
+            if not drop > 0.0 and d_e > 0.0:
+                # the peaks did not fall over the cycles measured (the release also rings
+                # a mode close to the followed one, and their beat sets the peaks): the
+                # impacts' dissipation is read instead (module notes)
+                drop, by_energy = d_e, True
             if drop > 0.0:
-                # a level whose peaks did not fall (energy lent to the higher modes over
-                # the cycles measured) says nothing: the neighbours' values are used there
-                rho_m, d = mean_a / eps_ref, drop / eps_ref
-                # the same cycles' mean period (peak to peak), over the contact period
-                per = (tp[-1] - tp[0]) / (tp.size - 1) / period_s
-        out.append(LevelDrop(rho_m, d, int(ni), float(err), per))
+                rho_m, d, per = mean_a / eps_ref, drop / eps_ref, p
+        out.append(LevelDrop(rho_m, d, n_imp, err, per, by_energy))
     return out
 
 
@@ -336,8 +457,9 @@ def measure_drop(
     period_s: float,
     *,
     cycles: int = CYCLES_PER_LEVEL,
+    runs: int = 1,
 ) -> ImpactDrop:
     """A joint's :class:`ImpactDrop` from the levels ``rho = levels``
     (:func:`measure_levels`, then :func:`drop_table`)."""
-    points = measure_levels(jg, eps_ref, levels, delta_sl, period_s, cycles=cycles)
+    points = measure_levels(jg, eps_ref, levels, delta_sl, period_s, cycles=cycles, runs=runs)
     return drop_table(points, eps_ref)
