@@ -3,7 +3,10 @@ r"""Compiled kernel of :func:`jointnet.sim.exact.integrate_exact` for one gap.
 The impact law (:mod:`jointnet.impact`) simulates every joint alone at a few peaks: a
 one-gap system with three contact states (free, held at ``+eps``, held at ``-eps``).
 This module runs the same exact event-driven integration as ``integrate_exact`` (the
-same states, grid, Newton-located events, Newton restitution and sticking rules),
+same states, grid, Newton-located events, Newton restitution and sticking rules, and
+the same Zeno, grazing and bracket rules that keep chatter from stalling it, stated in
+the notes of :mod:`jointnet.sim.exact`; for one gap the Zeno rule's acceleration and
+the grazing rule's wall-force rate come from the held state's own arrays),
 compiled with numba: the Python loop costs about a millisecond an event, the kernel a
 few microseconds. ``tests/test_impact.py`` checks that both give the same peaks.
 
@@ -40,7 +43,8 @@ _RESYNC = 128
 
 def one_gap_arrays(sys, p_tol: float, f_tol: float) -> dict:
     """The three states of a one-gap :class:`~jointnet.sim.exact.GapSystem` as arrays."""
-    from jointnet.sim.gaps import _State
+    from jointnet.sim.events import ACCUMULATION_FRACTION
+    from jointnet.sim.gaps import GRID_PER_PERIOD, _State
 
     n = sys.n
     nc = 2 * n
@@ -85,6 +89,7 @@ def one_gap_arrays(sys, p_tol: float, f_tol: float) -> dict:
     return {
         "lam": lam, "A": A, "a": a, "F": F, "Zs": Zs, "R": R, "o": o, "lim": lim,
         "at": at, "h": h, "mu": mu, "mu_c": mu_c,
+        "acc_t": ACCUMULATION_FRACTION * GRID_PER_PERIOD * h, "p_tol": float(p_tol),
     }  # fmt: skip
 
 
@@ -178,8 +183,9 @@ def _energy(z, v, M, K, f):
 
 
 @njit(cache=True, nogil=True)
-def _kernel(lam, A, a, F, Zs, R, o, lim, at, h, mu, mu_c, M, K, f, minv_g, eps, e, vst,
-            f_tol, z0, v0, q0, w_centre, cycles, max_events, period, floor):  # fmt: skip
+def _kernel(lam, A, a, F, Zs, R, o, lim, at, h, mu, mu_c, acc_t, M, K, f, minv_g, eps, e,
+            vst, f_tol, p_tol, z0, v0, q0, w_centre, cycles, max_events, period,
+            floor):  # fmt: skip
     n = z0.size
     nc = lam.shape[1]
     Z = np.empty(2 * n)
@@ -248,8 +254,11 @@ def _kernel(lam, A, a, F, Zs, R, o, lim, at, h, mu, mu_c, M, K, f, minv_g, eps, 
                         for k in range(nc):
                             fa += (R[q, 2 + r, k] * c[k] * np.exp(lam[q, k] * lo)).real
                         ok = True
-                        if fa >= 0:
-                            lo = _inside(R[q, 2 + r], c, lam[q], off, tau0, tau)
+                        tol = lim[q, r] - at[q, r]
+                        if fa > -tol:
+                            # on the wall to within its tolerance: the first point
+                            # inside by more than it (as integrate_exact)
+                            lo = _inside(R[q, 2 + r], c, lam[q], off + tol, tau0, tau)
                             ok = not np.isnan(lo)
                         tr = _root(R[q, 2 + r], c, lam[q], off, lo, tau, q != 0) if ok else tau0
                         if tr < best:
@@ -322,15 +331,43 @@ def _kernel(lam, A, a, F, Zs, R, o, lim, at, h, mu, mu_c, M, K, f, minv_g, eps, 
             T0 = 0.5 * (Z[n:] @ (M @ Z[n:]))
             # too slow to rebound (the accumulation rule), or not approaching the wall
             # (reached within rounding): the gap stops on it
-            ee = e if (abs(vg) >= vst and sgn * vg > 0) else 0.0
+            slow = not (abs(vg) >= vst and sgn * vg > 0)
+            ee = 0.0 if slow else e
+            qh = 1 if sgn > 0 else 2
+            if ee > 0.0 and ee < 1.0:
+                # the Zeno rule: the gap's acceleration at the stopped velocity,
+                # s a = -W s mu (W = minv_g[0]); rebounds that would accumulate within
+                # acc_t stick at once
+                for i in range(2 * n):
+                    Zx[i] = Z[i]
+                for i in range(n):
+                    Zx[n + i] -= vg * minv_g[i] / minv_g[0]
+                a_k = -minv_g[0] * (mu[qh] @ Zx + mu_c[qh])
+                if a_k > 0.0 and 2.0 * ee * abs(vg) <= (1.0 - ee) * a_k * acc_t[0]:
+                    ee = 0.0
             for i in range(n):
                 Z[n + i] -= (1.0 + ee) * vg * minv_g[i] / minv_g[0]
             imp_loss += T0 - 0.5 * (Z[n:] @ (M @ Z[n:]))
             n_imp += 1
             if ee == 0.0:
-                qh = 1 if sgn > 0 else 2
                 Z[n] = 0.0
-                if mu[qh] @ Z + mu_c[qh] <= f_tol:
+                hold = mu[qh] @ Z + mu_c[qh] <= f_tol
+                if slow and not hold and tau0 == 0.0:
+                    hold = True  # re-met its wall at the very start of its free state
+                if slow and not hold:
+                    # the grazing rule: the wall force s mu = m0 > 0 falling at m1 < 0
+                    # (the held state's own solution) would let the gap leave the wall
+                    # by (2/3) W m0^3 / m1^2: held if that is within p_tol
+                    _coef(A[qh], a[qh], Z, c)
+                    m0 = o[qh, 2]
+                    m1 = 0.0
+                    for k in range(nc):
+                        tk = R[qh, 2, k] * c[k]
+                        m0 += tk.real
+                        m1 += (tk * lam[qh, k]).real
+                    if m0 > 0.0 and m1 < 0.0:
+                        hold = 2.0 * minv_g[0] * m0**3 <= 3.0 * p_tol * m1 * m1
+                if hold:
                     q = qh
         else:  # release
             q = 0
@@ -374,8 +411,10 @@ def run_one_gap(sys, arrays: dict, z0, *, cycles: int, period: float, max_events
     return _kernel(
         arrays["lam"], arrays["A"], arrays["a"], arrays["F"], arrays["Zs"], arrays["R"],
         arrays["o"], arrays["lim"], arrays["at"], arrays["h"], arrays["mu"], arrays["mu_c"],
+        arrays["acc_t"],
         np.ascontiguousarray(sys.M), np.ascontiguousarray(sys.K), np.ascontiguousarray(sys.f),
-        minv_g, eps, float(sys.restitution[0]), float(v_stick), float(f_tol), z,
+        minv_g, eps, float(sys.restitution[0]), float(v_stick), float(f_tol),
+        float(arrays["p_tol"]), z,
         np.zeros(sys.n), q0, float(w_centre), int(cycles), int(max_events), float(period),
         float(floor),
     )  # fmt: skip

@@ -18,12 +18,19 @@ import numpy as np
 from jointnet.errors import InputError
 from jointnet.model import frozen_array
 from jointnet.sim._gap1 import _inside, _root
-from jointnet.sim.gaps import FORCE_TOL, POS_TOL, GapSystem, _State
+from jointnet.sim.gaps import FORCE_TOL, GRID_PER_PERIOD, POS_TOL, GapSystem, _State
 
-__all__ = ["ExactRun", "integrate_exact", "STICK_VELOCITY", "EXACT_STOP_REASONS"]
+__all__ = [
+    "ExactRun", "integrate_exact", "STICK_VELOCITY", "ACCUMULATION_FRACTION",
+    "EXACT_STOP_REASONS",
+]
 
-#: Impacts slower than this fraction of ``omega_1 eps`` stick (the accumulation rule).
+#: Impacts slower than this fraction of ``omega_1 eps`` stick (the accumulation rule),
+#: whatever the sign of the wall force (the grazing rule; :mod:`jointnet.sim.exact`).
 STICK_VELOCITY = 1e-6
+#: A rebound sequence that would accumulate within this fraction of the fastest period of
+#: the contact state is collapsed into sticking (the Zeno rule; :mod:`jointnet.sim.exact`).
+ACCUMULATION_FRACTION = 1e-3
 #: Values of :attr:`ExactRun.stop_reason`.
 EXACT_STOP_REASONS = ("cycles", "t_end", "peak_floor", "max_events", "wall_time", "no_crossing")
 #: Grid points evaluated at once: the first block after an event, and the largest.
@@ -49,7 +56,14 @@ class ExactRun:
         ``T + V`` at the start and at the end (J).
     impact_loss, damping_loss : float
         Energy lost at impacts and to damping (J).
+    accumulation_loss : float
+        The part of ``impact_loss`` taken by the Zeno rule (J): at each collapsed rebound
+        sequence, the kinetic energy its rebounds would have dissipated after the first
+        impact (``e^2`` of the first impact's relative kinetic energy).
     n_impacts, n_events : int
+    n_collapsed, n_grazing : int
+        Rebound sequences collapsed by the Zeno rule; slow impacts held by the grazing
+        rule although the wall force was tensile (:mod:`jointnet.sim.exact`).
     stop_reason : str
         One of :data:`EXACT_STOP_REASONS`.
     t_end : float
@@ -69,6 +83,9 @@ class ExactRun:
     damping_loss: float
     n_impacts: int
     n_events: int
+    accumulation_loss: float
+    n_collapsed: int
+    n_grazing: int
     stop_reason: str
     t_end: float
     run_time_s: float
@@ -217,6 +234,9 @@ class _ExactLoop:
         self.E0 = sys.energy(z, v)
         self.imp_loss = 0.0
         self.damp_loss = 0.0
+        self.acc_loss = 0.0
+        self.at_start = False  # the last event at its state's start (tau = 0)
+        self.n_collapsed = self.n_grazing = 0
         self.t = 0.0
         self.sampling = samples_per_period > 0
         self.dt_out = period / samples_per_period if self.sampling else math.inf
@@ -303,6 +323,9 @@ class _ExactLoop:
             damping_loss=float(self.damp_loss),
             n_impacts=self.n_imp,
             n_events=self.n_ev,
+            accumulation_loss=float(self.acc_loss),
+            n_collapsed=self.n_collapsed,
+            n_grazing=self.n_grazing,
             stop_reason=self.reason,
             t_end=t,
             run_time_s=time.perf_counter() - t_start,
@@ -360,6 +383,7 @@ class _ExactLoop:
         if self.reason:
             return
         assert event is not None  # no reason: the search stopped on an event
+        self.at_start = tau0 == 0.0
         self._apply_event(st, event[1])
         if self.n_ev >= self.max_events:
             self.reason = "max_events"
@@ -380,10 +404,13 @@ class _ExactLoop:
             lo = a_tau
             o_r = off[row] - st.root_at[r]
             fa = float((B[row] @ np.exp(st.lam * lo)).real) + o_r
-            if fa >= 0:
-                # at the state's start on the wall (released, or just stuck):
-                # the first point of (a, b) inside is the bracket's left end
-                lo = _inside(B[row], ones, st.lam, o_r, lo, b_tau)
+            tol = float(st.lim[r] - st.root_at[r])
+            if fa > -tol:
+                # on the wall to within its tolerance (the state's start after an impact
+                # or a release): the bracket's left end is the first point of (a, b)
+                # inside by more than the tolerance (else a root at the rounding of the
+                # start would be taken: the grazing re-contacts of the module notes)
+                lo = _inside(B[row], ones, st.lam, o_r + tol, lo, b_tau)
             tr = lo if math.isnan(lo) else _root(
                 B[row], ones, st.lam, o_r, lo, b_tau, bool(st.kind[r] == 1)
             )
@@ -454,6 +481,45 @@ class _ExactLoop:
                     self.dt_out *= 2
                     self.next_sample = self.ts_out[-1] + self.dt_out
 
+    def _accumulates(self, st: _State, z, v_stop, held_stop, k: int, s_: int, vk: float,
+                     e_k: float) -> bool:
+        """The Zeno rule (:mod:`jointnet.sim.exact`): would gap ``k``'s rebounds at speed
+        ``vk`` accumulate within ``ACCUMULATION_FRACTION`` of ``st``'s fastest period?
+
+        ``v_stop, held_stop``: the velocity and held gaps after a plastic impact. The gap's
+        acceleration is taken with it free and ``held_stop`` held (the state its
+        rebounds fly in), at the stopped velocity; ``s_ a > 0`` presses it on the wall.
+        """  # fmt: skip
+        sys = self.sys
+        F = sys.f - sys.K @ z - sys.C @ v_stop
+        if held_stop:
+            sh = self.state_of(held_stop)
+            F = F - sys.G[[kk for kk, _ in sh.active]].T @ (sh.mu_rows @ F)
+        a_k = s_ * float(sys.G[k] @ (sys.Minv @ F))
+        if not a_k > 0.0:
+            return False
+        t_acc = 2.0 * e_k * abs(vk) / ((1.0 - e_k) * a_k) if e_k < 1.0 else math.inf
+        return t_acc <= ACCUMULATION_FRACTION * st.h * GRID_PER_PERIOD
+
+    def _grazes(self, trial, k: int, s_: int, z, v) -> bool:
+        """The grazing rule (:mod:`jointnet.sim.exact`): would gap ``k``, at rest on its
+        wall with a tensile wall force ``mu_0`` that falls at the rate ``-mu_1``, leave
+        it by less than its position tolerance, ``(2/3) W mu_0^3 / mu_1^2 <= POS_TOL
+        eps_k``? ``W``: the gap's inverse effective mass with the others of ``trial``
+        held; ``mu_0, mu_1`` from the held state ``trial``'s own solution."""
+        sys = self.sys
+        sh = self.state_of(trial)
+        i = sh.active.index((k, s_))
+        row = 2 + 2 * sh.free.size + i
+        B = sh.RV[row] * sh.coefficients(z, v)
+        mu0 = float(B.sum().real) + float(sh.o_s[row])
+        mu1 = float((B * sh.lam).sum().real)
+        if not (mu0 > 0.0 and mu1 < 0.0):
+            return False
+        GA = sys.G[[kk for kk, _ in sh.active]]
+        w_k = 1.0 / float(np.linalg.inv(GA @ sys.Minv @ GA.T)[i, i])
+        return (2.0 / 3.0) * w_k * mu0**3 / mu1**2 <= self.p_tol[k]
+
     def _apply_event(self, st: _State, r_ev: int) -> None:
         """The impact (with sticking) or release of event row ``r_ev``, at the current state."""
         sys, z, v, t, active = self.sys, self.z, self.v, self.t, self.active
@@ -469,11 +535,22 @@ class _ExactLoop:
             T0 = 0.5 * v @ sys.M @ v
             e_k = float(sys.restitution[k])
             vk = float(gk @ v)
-            if abs(vk) < self.vst[k] or s_ * vk <= 0.0:
+            slow = abs(vk) < self.vst[k] or s_ * vk <= 0.0
+            if slow:
                 # too slow to rebound (the accumulation rule), or not approaching the wall
                 # at all (a wall reached within rounding): the gap stops on it
                 e_k = 0.0
-            v, held = _impulse(sys, v, sorted(active), k, e_k)
+            v_stop, held_stop = _impulse(sys, v, sorted(active), k, 0.0)
+            if e_k > 0.0 and self._accumulates(st, z, v_stop, held_stop, k, s_, vk, e_k):
+                # the Zeno rule: the rebounds would accumulate at once; the gap sticks
+                e_k = 0.0
+                self.n_collapsed += 1
+                # what the rebounds after the first would have dissipated
+                v_reb = _impulse(sys, v, sorted(active), k, float(sys.restitution[k]))[0]
+                self.acc_loss += 0.5 * (v_reb @ sys.M @ v_reb - v_stop @ sys.M @ v_stop)
+            v, held = (v_stop, held_stop) if e_k == 0.0 else _impulse(
+                sys, v, sorted(active), k, e_k
+            )
             self.imp_loss += T0 - 0.5 * v @ sys.M @ v
             self.n_imp += 1
             active = list(held)
@@ -482,7 +559,14 @@ class _ExactLoop:
                 mg = sys.Minv @ gk
                 v = v - mg * (float(gk @ v) / float(gk @ mg))
                 trial = sorted([*active, (k, s_)])
-                if self.wall_force(trial, z, v)[trial.index((k, s_))] <= self.f_tol[k]:
+                tensile = self.wall_force(trial, z, v)[trial.index((k, s_))] > self.f_tol[k]
+                # (or the gap re-met its wall at the very start of its free state)
+                if slow and tensile and (self.at_start or self._grazes(trial, k, s_, z, v)):
+                    # the grazing rule: the flight it would start stays within the
+                    # position tolerance of the wall; the gap is held
+                    self.n_grazing += 1
+                    tensile = False
+                if not tensile:
                     active = trial
             if e_k > 0.0 or (k, s_) not in active:
                 if grp not in {int(sys.group[kk]) for kk, _ in active}:

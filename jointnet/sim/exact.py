@@ -30,11 +30,53 @@ Events, located on each state's own modal solution:
   accumulation rule that ends a Zeno sequence of ever smaller rebounds: below
   ``v_stick`` the rebound would carry less than ``(v_stick/v_0)^2`` of the energy), the
   gap stays at the wall as a constraint.
+- **Zeno rule** (an accumulation point of rebounds): at an impact with ``0 < e_k < 1``
+  on a gap that the structure presses on the wall (its acceleration ``a`` with the gap
+  free, the other held gaps held, at the stopped velocity: ``s a > 0``), the rebounds
+  under that nearly constant acceleration form a geometric series, flights
+  ``2 e^j v_0 / a``, which accumulates after ``T_acc = 2 e v_0 / ((1 - e) a)`` and
+  dissipates the whole relative kinetic energy of the first impact (each flight returns
+  at the speed it left). When ``T_acc <= ACCUMULATION_FRACTION`` (1e-3) of the contact
+  state's fastest period, the series is summed: the first impact is plastic and the gap
+  sticks. The energy removed is the series' own, counted as impact loss (the share of
+  the rebounds after the first, ``e^2`` of the first impact's relative kinetic energy,
+  is reported as ``accumulation_loss``), so the energy balance stays closed; the error
+  is in the timing, the gap held up to ``T_acc`` before the accumulation point, over
+  which the force on it changes by at most ``2 pi 1e-3`` of its fastest mode's
+  amplitude. The rule ends a series in a few impacts. Resolved impact by impact, the
+  series did not reach ``v_stick`` on the 6-bay mast's knees: the impacts are located
+  to the rounding ``d`` of the modal sums (about 1e-16 m), which set a floor
+  ``sqrt(2 a d / (1 - e^2))`` under the rebound speed (1.7e-7 m/s, 25 times its
+  ``v_stick``), and the loop ran an impact a nanosecond (the bracket rule of the root
+  location, below, now ends such a series too, once a flight is shallower than
+  ``POS_TOL eps``).
+- **grazing rule**: an impact slower than ``v_stick`` onto a wall whose force would be
+  tensile (the gap, stopped, would leave it) holds the gap when the flight it would
+  start stays within the position tolerance: with ``mu_0 > 0`` the force and
+  ``mu_1 < 0`` its rate in the held state, the flight's depth
+  ``(2/3) W mu_0^3 / mu_1^2 <= POS_TOL eps`` (``W``: the gap's inverse effective mass),
+  or the gap re-met the wall at the very start of its free state (a flight the search
+  could not resolve). If the force stays tensile, the held state's release search lets
+  the gap go at once. Without the rule a gap that reached its wall at zero speed while
+  its wall force crossed zero (tensile to compressive) was left free and re-met its
+  wall at the rounding of its position, about 1e-13 s later, each time (5 million
+  impacts on configuration 2 with ``e = 0``; the force needed 4e-9 s to turn). The
+  wall does no work on a held gap (it does not move), so the energy balance is
+  unchanged; the error is a flight shallower than ``POS_TOL eps`` not flown, and the
+  wall's tensile impulse until its force turns, about ``mu_0 tau_c / 2`` (there 1e-6 N
+  over 4e-9 s, 2e-15 N s, against 2e-5 to 4e-4 N s at the pin's impacts).
 - **release**: a held gap's wall force turns tensile (``s mu > 0``).
 
 Root location: each state's gap positions and wall forces are evaluated on a grid of
 ``1/GRID_PER_PERIOD`` of its fastest mode's period (vectorised) and the first sign change
-is refined by Brent's method on the exact solution. A grazing contact that enters and
+is refined by Newton's method (bisection as the fallback) on the exact solution. A row
+that starts on its wall to within its tolerance (a free state after an impact, a held
+one after sticking) is bracketed from its first point inside by more than the
+tolerance, not from its start: its rounding there (some 1e-17 m on configuration 2's
+pin) is no root. So a rebound shallower than ``POS_TOL eps`` is not
+flown: the gap meets the wall again at the state's start, not approaching it, and
+sticks (the energy its flight would have dissipated, at most ``m a POS_TOL eps``, is
+counted as impact loss). A grazing contact that enters and
 leaves the wall between two grid points (less than a twelfth of the fastest period) is
 missed; its impact velocity would be below ``omega_max eps / 12``. Tolerances:
 positions ``POS_TOL`` of the clearance, forces ``FORCE_TOL`` of the gap's stiffness
@@ -51,7 +93,10 @@ Notes
 Cost: one eigendecomposition of a ``2 m x 2 m`` matrix per distinct contact state
 (cached), then per state visited a grid evaluation (``O(m)`` per point and output) and a
 few root refinements. Chatter (many micro-impacts as higher modes ring at the walls)
-costs one state change each.
+costs one state change each; the Zeno and grazing rules bound it where it would
+otherwise not end (a rebound series held above ``v_stick`` by rounding, re-contacts at
+the rounding of a wall), so that the 6-bay mast's knee pairs, which completed no cycle
+in 150 s, now run some 25 events a cycle (docs/validation-series.md).
 
 Where the code is: :mod:`jointnet.sim.gaps` (the :class:`GapSystem`, each contact
 state's exact solution, and the :class:`GapSystem` of a Craig-Bampton model),
@@ -72,6 +117,7 @@ import numpy as np
 from jointnet.errors import InputError
 from jointnet.model import Model
 from jointnet.sim.events import (
+    ACCUMULATION_FRACTION,
     EXACT_STOP_REASONS,
     STICK_VELOCITY,
     ExactRun,
@@ -100,6 +146,7 @@ __all__ = [
     "POS_TOL",
     "FORCE_TOL",
     "STICK_VELOCITY",
+    "ACCUMULATION_FRACTION",
     "EXACT_STOP_REASONS",
 ]
 
@@ -144,8 +191,10 @@ def simulate_exact(
     -------
     TimeHistory
         ``settings["method"] = "exact"``, with the energy balance (``energy0_J``,
-        ``impact_loss_J``, ``damping_loss_J``, ``energy_end_J``, ``balance_error``) and
-        the counts of impacts and events.
+        ``impact_loss_J``, ``damping_loss_J``, ``energy_end_J``, ``balance_error``; the
+        Zeno rule's share of the impact loss ``accumulation_loss_J``) and the counts of
+        impacts, events, collapsed rebound sequences (``n_collapsed``) and grazing holds
+        (``n_grazing``).
     """
     t0 = time.perf_counter()
     model, mode, amp, n_cyc = _run_args(model, mode, amplitude, cycles, t_end)
@@ -200,12 +249,16 @@ def _settings(st: _Setup, run: ExactRun, amp: float, setup_s: float) -> dict[str
         "restitution": np.asarray(st.jf.restitution).tolist(),
         "mechanism_spring": MECHANISM_SPRING,
         "stick_velocity": STICK_VELOCITY,
+        "accumulation_fraction": ACCUMULATION_FRACTION,
         "grid_per_period": GRID_PER_PERIOD,
         "amplitude": amp,
         "n_impacts": run.n_impacts,
         "n_events": run.n_events,
         "energy0_J": run.energy0,
         "impact_loss_J": run.impact_loss,
+        "accumulation_loss_J": run.accumulation_loss,
+        "n_collapsed": run.n_collapsed,
+        "n_grazing": run.n_grazing,
         "damping_loss_J": run.damping_loss,
         "energy_end_J": run.energy_end,
         "balance_error": run.balance_error,
