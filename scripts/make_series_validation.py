@@ -3,6 +3,10 @@
 Usage::
 
     python scripts/make_series_validation.py
+    python scripts/make_series_validation.py --only knee_b3_c0,knee_b4_c0 --only knee_b0_c1
+
+``--only JOINTS`` (repeatable; comma-separated joint names) runs only the cases whose
+kept joints include all of ``JOINTS`` and prints their rows without writing the page.
 
 Two questions the whole-truss validation leaves open (docs/theory.md §4b):
 
@@ -240,14 +244,32 @@ def _f(x: float, digits: int = 3) -> str:
     return "n/a" if not math.isfinite(x) else f"{x:.{digits}g}"
 
 
-def main() -> int:
+def _selected(argv: list[str]) -> tuple[tuple, ...] | None:
+    """The cases ``--only`` selects (module notes), or None without it."""
+    import argparse
+
+    ap = argparse.ArgumentParser(description="docs/validation-series.md")
+    ap.add_argument("--only", action="append", default=[], metavar="JOINTS",
+                    help="run only the cases keeping all these (comma-separated) joints")
+    args = ap.parse_args(argv)
+    if not args.only:
+        return None
+    wanted = [set(w.split(",")) for w in args.only]
+    cases = tuple(c for c in CASES if any(w <= set(c[2]) for w in wanted))
+    if not cases:
+        ap.error(f"--only {args.only}: no case keeps these joints")
+    return cases
+
+
+def main(argv: list[str] | None = None) -> int:
     from jointnet.catalogue import write_structure_files
     from jointnet.io import load
 
+    only = _selected(sys.argv[1:] if argv is None else argv)
     bases = {}
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
-        for example, opts, keep in CASES:
+        for example, opts, keep in CASES if only is None else only:
             key = (example, opts)
             if key not in bases:
                 files = write_structure_files(example, Path(tmp) / f"{example}{len(bases)}",
@@ -261,6 +283,12 @@ def main() -> int:
             rows.append(dict(case=name, keep=keep, t50x=t50x, t10x=t10x, stop=stop,
                              run_s=run_s, t50m=t50m, t10m=t10m, R=R))  # fmt: skip
             sys.stderr.write(f"{rows[-1]}\n")
+        if only is not None:
+            for r in rows:
+                print(f"{r['case']} | {', '.join(r['keep'])} | exact t50 {_f(r['t50x'])} s, "
+                      f"t10 {_f(r['t10x'])} s ({r['stop']}, {r['run_s']:.3g} s) | measured "
+                      f"t50 {_f(r['t50m'])} s, t10 {_f(r['t10m'])} s")
+            return 0
         freq = {}
         for case, key in (("mast-2bays", _M2), ("mast", _M6)):
             freq[case] = frequency_rows(case, bases[key])
@@ -298,6 +326,20 @@ def main() -> int:
             f"{_f(r['t10m'])} ({pct(r['t10m'], r['t10x'])}) | {rel} | "
             f"{alone if len(r['keep']) > 1 else ''} |"
         )
+    m6 = [100.0 * (r["t50m"] - r["t50x"]) / r["t50x"] for r in rows
+          if r["case"] == "mast bays=6" and len(r["keep"]) == 2 and math.isfinite(r["t50x"])]
+    span = f"{-max(m6):.0f}-{-min(m6):.0f} %" if m6 else "n/a"
+    stalled = [f"{r['case']} {', '.join(r['keep'])}" for r in rows if r["stop"] == "wall_time"]
+    chatter = (
+        [f"- Stopped at the wall time (stop `wall_time`): {'; '.join(stalled)}."] if stalled
+        else [
+            f"- Every case ends on its cycles or its floor within the {WALL_S:g} s wall time",
+            f"  (longest {max(r['run_s'] for r in rows):.3g} s): the exact reference's Zeno, "
+            "bracket",
+            "  and grazing rules (docs/simulate.md) end the chatter of the pairs that used to "
+            "stall.",
+        ]
+    )
     lines += [
         "",
         "- **The masts' joints alone** are measured within -15 % to +7 % in t50, most within",
@@ -305,7 +347,7 @@ def main() -> int:
         "- **The sums** hold for every pair of the 2-bay mast, including pairs in which one",
         "  joint's release unloads the other almost entirely; on the 6-bay mast's longeron a",
         "  pair decays about as slowly as its stronger member alone and the sum of the two",
-        "  drops is 27-39 % too lossy, as on the antenna's front/rear hinge pair. The load",
+        f"  drops is {span} too lossy in t50, as on the antenna's front/rear hinge pair. The load",
         "  relief does not tell the two kinds apart (both masts have pairs that unload each",
         "  other), so a sharing factor computed from it would be wrong on one of them.",
         "- **The 3-longeron mast** (a structure no law was developed on) is outside what the",
@@ -318,9 +360,7 @@ def main() -> int:
         "  M-orthogonal projection) instead of the reference DOF's peaks, in the measurement",
         "  and in the references' comparison, is what this case needs (docs/theory.md",
         "  §4b: tried in the measurement alone, not adopted).",
-        "- A chattering pair stops the exact reference at its wall time (stop `wall_time`,",
-        "  n/a): an event-driven kernel with an accumulation rule for several gaps is needed",
-        "  before coupled joints can be measured together.",
+        *chatter,
         "",
         "## 2. Breakpoints of the combined slack (static pushover)",
         "",
