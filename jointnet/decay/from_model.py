@@ -307,6 +307,30 @@ def _with_measured_drops(
     ]
 
 
+def _with_speed_ratio(jm, ns, joints: list[JointDecayInput]) -> list[JointDecayInput]:
+    """The joints with ``speed_ratio`` set where the mode's only clearance joint has one
+    side held by a support (``m_a`` or ``m_b`` infinite in ``jm``): the contact mode's
+    M-orthogonal projection on the floating state's mode, both 1 at the reference,
+
+        c = psi^T M phi / psi^T M psi = sqrt(MAC m*_c / m*_f)
+
+    (``ns.mac_contact[1]``, ``ns.m_star``; docs/theory.md §1, *The crossing speed*).
+    Elsewhere the joints are returned unchanged."""
+    clear = [p for p, jt in enumerate(joints) if jt.eps > 0.0]
+    if len(clear) != 1 or np.asarray(ns.eps_ref).size != 1:
+        return joints
+    p = clear[0]
+    if not (np.isfinite(joints[p].eps_ref) and np.isinf([jm.m_a[p], jm.m_b[p]]).any()):
+        return joints
+    mac, m_c, m_f = float(ns.mac_contact[1]), float(ns.m_star[0]), float(ns.m_star[1])
+    c = float(np.sqrt(mac * m_c / m_f)) if m_f > 0 else float("nan")
+    if not (np.isfinite(c) and c > 0):
+        return joints
+    out = list(joints)
+    out[p] = dataclasses.replace(joints[p], speed_ratio=c)
+    return out
+
+
 def _constricted_inputs(model, jm) -> list[JointDecayInput]:
     """The constricted joints (no clearance: ``eps_ref = 0``, always in contact) with
     their friction, Eq. (23), from the contact mode's joint forces."""
@@ -373,6 +397,11 @@ def decay_input(
       ``m = inf``: ``rho = 0`` and no impact loss, as for the paper's configuration 1
       (impact negligible). A joint that does not move in the contact mode (``psi = 0``)
       has no impact loss.
+    - **Crossing speed.** Where the mode's only clearance joint has a side held by a
+      support (no impact table is measured for it), the joint gets ``speed_ratio``
+      ``c = sqrt(MAC m*_c / m*_f)``, the contact mode's M-orthogonal projection on the
+      floating state's mode (``states``), and the stepper's period crosses the
+      clearance at ``c`` times the contact speed (docs/theory.md §1).
 
     Parameters
     ----------
@@ -443,6 +472,7 @@ def decay_input(
             measured_e.append(_restitution(model.joint_types[model.joints[int(j)].type]))
     w0 = an.amplitude if peak0 is None else peak0
     joints = _with_measured_drops(model, jm, joints, measured, measured_e, w0, impact_cache)
+    joints = _with_speed_ratio(jm, ns, joints)
     joints.extend(_constricted_inputs(model, jm))
     return ModeDecayInput(law, tuple(joints), delta_sl=float(an.delta_sl), mode=int(jm.mode))
 

@@ -33,6 +33,7 @@ from jointnet.decay.single import (
 from jointnet.errors import InputError
 from jointnet.impact.measure import ImpactDrop
 from jointnet.laws.friction import full_slip_moment_unchecked
+from jointnet.laws.transition import transition_frequency, transition_frequency_scalar
 from jointnet.model import frozen_array
 
 __all__ = [
@@ -82,6 +83,13 @@ class JointDecayInput:
     impact_drop : ImpactDrop or None
         The joint's impact drop of the reference peak per cycle, measured on its own
         sides (:mod:`jointnet.impact`, the default law); used instead of ``impact``.
+    speed_ratio : float or None
+        ``c`` (-), > 0: the reference coordinate's speed just after the joint releases
+        over its speed in contact, the M-orthogonal projection of the contact mode
+        ``phi`` on the joint's floating mode ``psi`` (both 1 at the reference),
+        ``c = psi^T M phi / psi^T M psi`` (docs/theory.md §1, *The crossing speed*).
+        Given (by :func:`jointnet.decay.from_model.decay_input`) for a joint with one
+        side held by a support, the mode's only clearance; None: not known.
     kind : str
         ``"constricted"``, ``"small_clearance"`` or ``"none"`` (the friction law), derived.
     """
@@ -95,6 +103,7 @@ class JointDecayInput:
     impact_psi: float | None = None
     impact_share: float = 1.0
     impact_drop: ImpactDrop | None = None
+    speed_ratio: float | None = None
     kind: str = field(init=False)
 
     def __post_init__(self) -> None:
@@ -122,6 +131,9 @@ class JointDecayInput:
         if self.impact_psi is not None:
             psi = _num(self.impact_psi, f"{self.name}.impact_psi", strict=True)
             object.__setattr__(self, "impact_psi", psi)
+        if self.speed_ratio is not None:
+            c = _num(self.speed_ratio, f"{self.name}.speed_ratio", strict=True)
+            object.__setattr__(self, "speed_ratio", c)
         share = _num(self.impact_share, f"{self.name}.impact_share")
         if share > 1.0:
             raise InputError(
@@ -460,6 +472,79 @@ def _measured_period(law: ForceLaw, joints: tuple[JointDecayInput, ...]) -> _Mea
     return _MeasuredPeriod(er, tuple(drop.rho.tolist()), tuple(ratio.tolist()))
 
 
+@dataclass(frozen=True)
+class _ProjectedPeriod:
+    r"""The period of a single-clearance mode whose joint has one supported side, as a
+    factor on the force law's period (docs/theory.md §1, *The crossing speed*).
+
+    .. math::
+
+        T(W) = T_{law}(W)\, \frac{f(a)}{f_c(a)}, \qquad a = W - \varepsilon_{ref}
+
+    with ``f`` Eq. (2) (Eq. 3 for ``f0 = 0``) and ``f_c`` the same with the floating arc
+    started at ``c`` times the speed at the contact point
+    (:func:`jointnet.laws.transition.transition_frequency`, ``speed_ratio``): the free
+    side turns about the joint with the momentum of the contact mode, i.e. with the
+    contact mode's M-orthogonal projection on the floating mode. 1 at or below the
+    contact point (no contact arc: the floating state's own motion).
+
+    Examples
+    --------
+    >>> pp = _ProjectedPeriod(1e-3, 0.0, 10.0, 0.5)
+    >>> round(pp.at(2e-3), 12), pp.at(0.5e-3)  # (1 + 4/pi) / (1 + 2/pi) at a = eps
+    (1.388984529648, 1.0)
+    """
+
+    eps_ref: float  # m
+    f0: float  # Hz, the floating segment's
+    f1: float  # Hz, the contact segment's
+    c: float  # - (speed_ratio)
+
+    def at(self, w: float) -> float:
+        """The factor at the peak ``w`` (m), in plain floats (the cycle loop)."""
+        a = w - self.eps_ref
+        if not a > 0.0:
+            return 1.0
+        f0, f1, e = self.f0, self.f1, self.eps_ref
+        return transition_frequency_scalar(f0, f1, e, a) / transition_frequency_scalar(
+            f0, f1, e, a, self.c
+        )
+
+    def at_array(self, w: np.ndarray) -> np.ndarray:
+        """The factor at peaks ``w`` (m), any shape."""
+        a = np.asarray(w, dtype=float) - self.eps_ref
+        pos = a > 0.0
+        ap = np.where(pos, a, 1.0)
+        f = transition_frequency(self.f0, self.f1, self.eps_ref, ap)
+        fc = transition_frequency(self.f0, self.f1, self.eps_ref, ap, self.c)
+        return np.where(pos, np.asarray(f) / np.asarray(fc), 1.0)
+
+
+def _period_rule(
+    law: ForceLaw, joints: tuple[JointDecayInput, ...]
+) -> _MeasuredPeriod | _ProjectedPeriod | None:
+    """The period's correction of a single-clearance mode, or None (the force law's).
+
+    A property of the inputs, for a mode with exactly one clearance joint (``eps > 0``):
+    its measured period where its impact table carries one (both sides move,
+    :func:`_measured_period`), else the projected crossing speed where the joint has a
+    ``speed_ratio`` (one side supported: no impact table, :class:`_ProjectedPeriod`).
+    Several clearance joints keep the law (docs/theory.md §4b).
+    """
+    mp = _measured_period(law, joints)
+    if mp is not None:
+        return mp
+    clear = [jt for jt in joints if jt.eps > 0.0]
+    if len(clear) != 1 or clear[0].speed_ratio is None:
+        return None
+    jt = clear[0]
+    er = jt.eps_ref
+    if not (np.isfinite(er) and er > 0.0) or law.breakpoints.size != 1:
+        return None
+    f = law.segment_frequency_hz
+    return _ProjectedPeriod(er, float(f[0]), float(f[-1]), float(jt.speed_ratio))
+
+
 @dataclass(frozen=True, eq=False)
 class ModeDecayInput:
     r"""Everything the stepper needs for one mode, as plain data.
@@ -478,9 +563,11 @@ class ModeDecayInput:
     mode : int
         1-based mode number, for reports.
     measured_period : bool
-        Use the period measured in the joint's exact gap system where the mode has a
-        single clearance joint with a measured impact table (:func:`_measured_period`;
-        default True); False: the force law's period everywhere.
+        Where the mode has a single clearance joint, correct the force law's period
+        (:func:`_period_rule`; default True): by the period measured in the joint's
+        exact gap system where its impact table carries one (:func:`_measured_period`),
+        else by the projected crossing speed where the joint has a ``speed_ratio``
+        (:class:`_ProjectedPeriod`). False: the force law's period everywhere.
 
     Attributes
     ----------
@@ -508,7 +595,8 @@ class ModeDecayInput:
     xi_sl : float
         ``1 - (1 - delta_sl)^2`` (-).
     period_source : str
-        ``"measured"`` where the measured period is used, else ``"law"``.
+        ``"measured"`` where the measured period is used, ``"projected"`` where the
+        projected crossing speed is, else ``"law"``.
 
     Examples
     --------
@@ -539,7 +627,7 @@ class ModeDecayInput:
     _cs: _ConstrictedGroup = field(init=False, repr=False)
     _solved: tuple = field(init=False, repr=False)  # (index, eps_ref, E_FL(a) closure)
     _order: np.ndarray = field(init=False, repr=False)
-    _period: _MeasuredPeriod | None = field(init=False, repr=False)
+    _period: _MeasuredPeriod | _ProjectedPeriod | None = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         joints, names, d = _checked_mode_input(self.law, self.joints, self.delta_sl, self.mode)
@@ -576,7 +664,7 @@ class ModeDecayInput:
             raise InputError(
                 f"must be True or False, got {self.measured_period!r}", item="measured_period"
             )
-        set_(self, "_period", _measured_period(self.law, joints) if self.measured_period else None)
+        set_(self, "_period", _period_rule(self.law, joints) if self.measured_period else None)
 
     @property
     def n_joints(self) -> int:
@@ -584,11 +672,14 @@ class ModeDecayInput:
 
     @property
     def period_source(self) -> str:
-        return "law" if self._period is None else "measured"
+        if self._period is None:
+            return "law"
+        return "measured" if isinstance(self._period, _MeasuredPeriod) else "projected"
 
     def period_s(self, w) -> np.ndarray:
-        """Period (s) at peaks ``w`` (m): the force law's, times the measured factor
-        where the mode has one (:class:`_MeasuredPeriod`); ``inf`` for a mechanism peak."""
+        """Period (s) at peaks ``w`` (m): the force law's, times the measured or the
+        projected factor where the mode has one (:func:`_period_rule`); ``inf`` for a
+        mechanism peak."""
         t = np.asarray(period(self.law, w), dtype=float)
         return t if self._period is None else t * self._period.at_array(w)
 

@@ -19,7 +19,7 @@ __all__ = ["transition_frequency", "transition_frequency_scalar", "bilinear_peri
 
 
 def transition_frequency(
-    f0: object, f1: object, clearance: object, amplitude: object
+    f0: object, f1: object, clearance: object, amplitude: object, speed_ratio: object = 1.0
 ) -> np.ndarray | float:
     r"""Free-vibration frequency of the bilinear joint oscillator, Eq. (2) and Eq. (3).
 
@@ -40,6 +40,13 @@ def transition_frequency(
     rewritten without the ``1/f0`` and the ill-conditioned ``acos`` near ``G = 1``,
     and it tends to Eq. (3) continuously as ``f0 -> 0`` (``eps / v`` floating time).
 
+    ``speed_ratio`` ``c`` (jointnet's extension, docs/theory.md §1, *The crossing
+    speed*): the floating arc starts at ``c v`` instead of ``v``, the floating time is
+    ``atan2(eps omega0, c v) / omega0`` (``eps / (c v)`` for ``f0 = 0``), the contact
+    arc is unchanged. ``c = 1`` is Eq. (2) itself; a structure whose floating mode is
+    not its contact mode crosses its clearance at the contact mode's projected speed
+    ``c = psi^T M phi / psi^T M psi`` (:mod:`jointnet.decay.inputs`).
+
     Parameters
     ----------
     f0 : float or array_like
@@ -51,30 +58,38 @@ def transition_frequency(
         Half clearance ``eps`` (m, or rad for a rotation), >= 0.
     amplitude : float or array_like
         Overshoot beyond the clearance ``a = w_peak - eps`` (same unit as
-        ``clearance``), >= 0. All four arguments broadcast together.
+        ``clearance``), >= 0.
+    speed_ratio : float or array_like
+        ``c`` (-), > 0: the speed at which the floating arc starts over the contact
+        arc's speed at the contact point; 1 (the default) is Eq. (2). All five
+        arguments broadcast together.
 
     Returns
     -------
     float or ndarray
         Frequency ``f`` (Hz), the broadcast shape. ``f0`` where ``a = 0`` (no contact),
-        ``f1`` where ``f0 == f1`` or the clearance is 0.
+        ``f1`` where ``f0 == f1`` (one oscillator: ``speed_ratio`` does not apply) or
+        the clearance is 0.
 
     Examples
     --------
     >>> round(transition_frequency(0.0, 20.0, 1e-3, 1e-3), 6)
     12.220309
+    >>> round(transition_frequency(0.0, 20.0, 1e-3, 1e-3, speed_ratio=0.5), 6)  # f1 / (1 + 4/pi)
+    8.798017
     """
     f0a = nonneg(f0, "f0")
     f1a = positive(f1, "f1")
     eps = nonneg(clearance, "clearance")
     a = nonneg(amplitude, "amplitude")
-    f0a, f1a, eps, a = np.broadcast_arrays(f0a, f1a, eps, a)
+    sr = positive(speed_ratio, "speed_ratio")
+    f0a, f1a, eps, a, sr = np.broadcast_arrays(f0a, f1a, eps, a, sr)
 
     w0 = 2.0 * np.pi * f0a
     w1 = 2.0 * np.pi * f1a
     c = eps * (f0a / f1a) ** 2
     y = np.sqrt(a * (a + 2.0 * c))
-    v = w1 * y
+    v = w1 * y * sr
     with np.errstate(divide="ignore", invalid="ignore"):
         t_contact = np.arctan2(y, c) / w1
         floating = w0 > 0
@@ -118,7 +133,9 @@ def bilinear_period(
         return _out(1.0 / f)
 
 
-def transition_frequency_scalar(f0: float, f1: float, eps: float, a: float) -> float:
+def transition_frequency_scalar(
+    f0: float, f1: float, eps: float, a: float, speed_ratio: float = 1.0
+) -> float:
     """Plain-float kernel of :func:`transition_frequency` (Eq. 2) for the cycle loop.
 
     No checks: the caller passes finite floats that :func:`transition_frequency` would
@@ -135,7 +152,7 @@ def transition_frequency_scalar(f0: float, f1: float, eps: float, a: float) -> f
     t_contact = math.atan2(y, c) / w1
     if f0 > 0.0:
         w0 = 2.0 * math.pi * f0
-        t_float = math.atan2(eps * w0, w1 * y) / w0
+        t_float = math.atan2(eps * w0, speed_ratio * w1 * y) / w0
     else:
-        t_float = eps / (w1 * y)
+        t_float = eps / (speed_ratio * w1 * y)
     return 1.0 / (4.0 * (t_contact + t_float))
