@@ -422,13 +422,25 @@ def _cantilever_mode(sp, L):
 
 @pytest.mark.parametrize("root", ["small_clearance", "constricted"])
 def test_paper_configuration_1_fe_equals_the_single_joint_laws(tmp_path, root) -> None:
-    from jointnet.decay.from_model import predict_decay
+    import dataclasses
+
+    from jointnet.decay.from_model import decay_input, predict_decay
     from jointnet.paper import Config1
+    from jointnet.reduction import joint_modes
 
     name = f"paper-config1-{root.replace('_', '-')}"
     model = _paper_model(tmp_path, name)
     sp = Config1(root=root)
-    d = predict_decay(model, 1, cycles=300)
+    d_default = predict_decay(model, 1, cycles=300)
+    # the single-joint laws take Eq. (3) as printed: the structure's input with the force
+    # law's period (by default a supported side's clearance is crossed at the projected
+    # speed, docs/theory.md §1: checked at the end)
+    inp = decay_input(model, joint_modes(model, 1), 1)
+    an = model.analysis
+    d = step_decay(
+        dataclasses.replace(inp, measured_period=False), float(an.amplitude), cycles=300,
+        peak_floor=an.amplitude_floor,
+    )  # fmt: skip
     m_star, f1, M0, P = _cantilever_mode(sp.beam, sp.beam.length)
     k = m_star * (2 * np.pi * f1) ** 2
     I_joint = sp.b * sp.h**3 / 12
@@ -456,6 +468,18 @@ def test_paper_configuration_1_fe_equals_the_single_joint_laws(tmp_path, root) -
     np.testing.assert_allclose(d.freq_hz[:n], s.freq_hz[:n], rtol=1e-2)
     np.testing.assert_allclose(d.t_s[:n], s.t_s[:n], rtol=1e-2)
     np.testing.assert_allclose(d.xi[:n], s.xi[:n], rtol=1e-2)
+    # the default: the same peaks (the losses per cycle do not depend on the period), the
+    # frequency Eq. (3) with the crossing speed c (rounding, 1e-12)
+    np.testing.assert_array_equal(d_default.peak_m, d.peak_m)
+    if root == "small_clearance":
+        assert inp.period_source == "projected"
+        c = inp.joints[0].speed_ratio
+        er = float(inp.eps_ref[0])
+        f_c = transition_frequency(0.0, inp.f_contact_hz, er, d.peak_start - er, speed_ratio=c)
+        np.testing.assert_allclose(d_default.freq_hz, f_c, rtol=1e-12)
+    else:
+        assert inp.period_source == "law"
+        np.testing.assert_array_equal(d_default.freq_hz, d.freq_hz)
 
 
 @pytest.mark.parametrize("delta_sl", [0.0, 0.01])
@@ -599,15 +623,19 @@ def test_fe_configurations_against_the_single_joint_examples(tmp_path) -> None:
     import jointnet
     from jointnet import paper as P
     from jointnet.catalogue import write_structure_files
-    from jointnet.decay.from_model import predict_decay
+    from jointnet.decay.from_model import decay_input, predict_decay
+    from jointnet.reduction import joint_modes
 
-    # configuration 1, small clearance: the same problem in both
+    # configuration 1, small clearance: the same problem in both, with the force law's
+    # period (Eq. 3 as printed; the default's crossing speed: the test above)
     case = P.case_from_config(P.configuration("paper-config1-small-clearance"))
     s = P.predict_case(case)
     files = write_structure_files("paper-config1-small-clearance", tmp_path / "c1")
     m = jointnet.load(files["model"])
     m = dataclasses.replace(m, analysis=dataclasses.replace(m.analysis, amplitude_floor=None))
-    d = predict_decay(m, 1, cycles=case.n_cycles or 1000, impact_law="paper")
+    inp = decay_input(m, joint_modes(m, 1), 1, impact_law="paper")
+    inp = dataclasses.replace(inp, measured_period=False)
+    d = step_decay(inp, float(m.analysis.amplitude), cycles=case.n_cycles or 1000)
     n = min(d.n_cycles, s.n_cycles)
     assert abs(d.n_cycles - s.n_cycles) <= 1  # two computations of a count: within one
     # brief's 1 %; measured 3.7e-8 (40 elements against the Euler-beam mode)
