@@ -191,3 +191,30 @@ def test_a_tip_mass_on_a_light_beam_is_the_bilinear_oscillator(tmp_path):
     np.testing.assert_allclose(
         f, transition_frequency(0.0, inp.f_contact_hz, eps, w - eps), rtol=1e-4
     )
+
+
+def test_the_example_script_runs(tmp_path):
+    # examples/crossing_speed.py on a coarse beam: c is the beam's (20 elements: 1e-4),
+    # the projected frequency is Eq. (3)'s with c at every peak (rounding, 1e-12), and
+    # the slower period stretches t50 (the losses per cycle are the same)
+    import runpy
+
+    path = Path(__file__).resolve().parents[1] / "examples" / "crossing_speed.py"
+    res = runpy.run_path(str(path))["main"](tmp_path / "out", elements=20)
+    assert (tmp_path / "out" / "results.json").is_file()
+    c = res["speed_ratio"]
+    assert c == pytest.approx(_cantilever_c(), rel=1e-4)
+    assert res["projected"]["period_source"] == "projected"
+    assert res["law"]["period_source"] == "law"
+    eps, f1 = res["eps_ref_m"], res["f_contact_hz"]
+    a = np.array(res["peaks_m"]) - eps
+    np.testing.assert_allclose(
+        res["projected"]["f_at_peaks_hz"],
+        transition_frequency(0.0, f1, eps, a, speed_ratio=c),
+        rtol=1e-12,
+    )
+    np.testing.assert_allclose(
+        res["law"]["f_at_peaks_hz"], transition_frequency(0.0, f1, eps, a), rtol=1e-12
+    )
+    assert res["projected"]["cycles"] == res["law"]["cycles"]
+    assert res["projected"]["t50_s"] > res["law"]["t50_s"]
