@@ -218,3 +218,18 @@ def test_the_example_script_runs(tmp_path):
     )
     assert res["projected"]["cycles"] == res["law"]["cycles"]
     assert res["projected"]["t50_s"] > res["law"]["t50_s"]
+
+
+@pytest.mark.parametrize("f0", [0.0, 3.0, 9.0])
+def test_projected_factor_is_the_ratio_of_the_two_frequencies(f0):
+    # _ProjectedPeriod evaluates the arcs of transition_frequency itself: the factor is
+    # f(a) / f_c(a) to rounding (1e-13), 1 at or below the contact point and for f0 = f1
+    pp = _ProjectedPeriod(1e-3, f0, 10.0, 0.7)
+    w = 1e-3 + np.logspace(-7, -1, 25)
+    want = np.asarray(transition_frequency(f0, 10.0, 1e-3, w - 1e-3)) / np.asarray(
+        transition_frequency(f0, 10.0, 1e-3, w - 1e-3, speed_ratio=0.7)
+    )
+    np.testing.assert_allclose(pp.at_array(w), want, rtol=1e-13)
+    np.testing.assert_allclose([pp.at(float(x)) for x in w], want, rtol=1e-13)
+    assert pp.at(0.9e-3) == 1.0 and pp.at_array(np.array([1e-3]))[0] == 1.0
+    assert _ProjectedPeriod(1e-3, 10.0, 10.0, 0.7).at(5e-3) == 1.0
