@@ -555,14 +555,14 @@ def _period_rule(
     if mp is not None:
         return mp
     clear = [jt for jt in joints if jt.eps > 0.0]
-    if len(clear) != 1 or clear[0].speed_ratio is None:
+    c = clear[0].speed_ratio if len(clear) == 1 else None
+    if c is None:
         return None
-    jt = clear[0]
-    er = jt.eps_ref
+    er = clear[0].eps_ref
     if not (np.isfinite(er) and er > 0.0) or law.breakpoints.size != 1:
         return None
     f = law.segment_frequency_hz
-    return _ProjectedPeriod(er, float(f[0]), float(f[-1]), float(jt.speed_ratio))
+    return _ProjectedPeriod(er, float(f[0]), float(f[-1]), float(c))
 
 
 @dataclass(frozen=True, eq=False)

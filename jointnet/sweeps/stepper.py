@@ -108,8 +108,8 @@ def lockstep_ok(inps: list[ModeDecayInput]) -> bool:
     """The inputs can be stepped together: one law object, no Eq. (21) closures, the
     same measured impact tables (or none; inputs whose tables differ, a restitution
     sample of a measured joint, go through :func:`step_decay`), and the force law's
-    period (a single-clearance mode that steps with its measured period,
-    ``ModeDecayInput.period_source``, goes through :func:`step_decay` too)."""
+    period (a single-clearance mode that steps with a corrected period, measured or
+    projected, ``ModeDecayInput.period_source``, goes through :func:`step_decay` too)."""
     first = inps[0]
     return all(
         i.law is first.law
