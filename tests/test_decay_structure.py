@@ -431,11 +431,14 @@ def test_paper_configuration_1_fe_equals_the_single_joint_laws(tmp_path, root) -
     name = f"paper-config1-{root.replace('_', '-')}"
     model = _paper_model(tmp_path, name)
     sp = Config1(root=root)
-    d_default = predict_decay(model, 1, cycles=300)
+    # the single-joint laws are the paper's: no impact loss at the supported root (Sec.
+    # III's reading, the "paper" impact law; the default measures the root's state
+    # switches, docs/theory.md §4b: checked at the end)
+    d_default = predict_decay(model, 1, cycles=300, impact_law="paper")
     # the single-joint laws take Eq. (3) as printed: the structure's input with the force
     # law's period (by default a supported side's clearance is crossed at the projected
     # speed, docs/theory.md §1: checked at the end)
-    inp = decay_input(model, joint_modes(model, 1), 1)
+    inp = decay_input(model, joint_modes(model, 1), 1, impact_law="paper")
     an = model.analysis
     d = step_decay(
         dataclasses.replace(inp, measured_period=False), float(an.amplitude), cycles=300,
@@ -477,9 +480,21 @@ def test_paper_configuration_1_fe_equals_the_single_joint_laws(tmp_path, root) -
         er = float(inp.eps_ref[0])
         f_c = transition_frequency(0.0, inp.f_contact_hz, er, d.peak_start - er, speed_ratio=c)
         np.testing.assert_allclose(d_default.freq_hz, f_c, rtol=1e-12)
+        # the measured law (the default) adds the root's state-switch loss: a table with
+        # drops but no period (the projected period stays), and a faster decay
+        inp_m = decay_input(model, joint_modes(model, 1), 1)
+        drop = inp_m.joints[0].impact_drop
+        assert drop is not None and float(drop.drop.max()) > 0 and drop.period is None
+        assert inp_m.period_source == "projected"
+        d_m = predict_decay(model, 1, cycles=300)
+        n_m = min(d_m.n_cycles, d_default.n_cycles)
+        assert np.all(d_m.peak_m[1:n_m] < d_default.peak_m[1:n_m])
     else:
         assert inp.period_source == "law"
         np.testing.assert_array_equal(d_default.freq_hz, d.freq_hz)
+        # no clearance at the constricted root: nothing to measure, the default is the same
+        d_m = predict_decay(model, 1, cycles=300)
+        np.testing.assert_array_equal(d_m.peak_m, d_default.peak_m)
 
 
 @pytest.mark.parametrize("delta_sl", [0.0, 0.01])

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import math
 
 import numpy as np
 
@@ -252,23 +253,36 @@ def _impact_input(
 ) -> tuple[Impact | None, float | None, float, bool]:
     """Joint ``p``'s impact: ``(impact, psi, share, measure)``.
 
-    Every clearance joint whose two sides both move (finite masses and frequencies,
-    ``m_b > 0``) and that moves in the contact mode (``psi > 0``) with a share ``s > 0``
-    of it (:func:`~jointnet.decay.inputs.impact_share`, side masses capped at the
-    structure's) impacts: with the measured law (``"auto"``, ``"structure"``) it is
-    marked for measuring (``measure`` True, no Eq. 28 data); with ``"paper"`` it gets
-    Eq. (28) with ``rho = m_a / m_b``, its ``psi`` (m/m or rad/m) and ``s``. Any other
-    joint: ``(None, None, 1.0, False)``, no impact loss.
+    With the measured law (``"auto"``, ``"structure"``) a clearance joint the mode
+    closes (finite ``eps_ref``) is marked for measuring (``measure`` True, no Eq. 28
+    data) where one of its sides is held by a support (``m_a`` or ``m_b`` infinite:
+    its contact mode clamps it, ``psi = 0``, but each crossing of its clearance
+    switches the state), or where both sides move (``m_a, m_b > 0``) and it moves in
+    the contact mode (``psi > 0``) with a share ``s > 0`` of it
+    (:func:`~jointnet.decay.inputs.impact_share`, side masses capped at the
+    structure's): its gap system's exact runs hold the loss of the contact and release
+    switches (docs/theory.md §4b). With ``"paper"`` the two sides must both move
+    (finite masses and frequencies) and the joint gets Eq. (28) with
+    ``rho = m_a / m_b``, its ``psi`` (m/m or rad/m) and ``s``. Any other joint:
+    ``(None, None, 1.0, False)``, no impact loss.
     """
     none = (None, None, 1.0, False)
     m_a, m_b = float(jm.m_a[p]), float(jm.m_b[p])
     f_a, f_b = float(jm.f_a[p]), float(jm.f_b[p])
-    if not (
-        np.isfinite(jm.eps_ref[p])
-        and all(np.isfinite(v) for v in (m_a, m_b, f_a, f_b))
-        and m_b > 0
-    ):
+    measured = law_name in ("auto", "structure")
+    if measured:
+        # the joint's own gap system is simulated: a side held by a support (m = inf,
+        # no side frequency) is fine, the state switch's loss is measured there too
+        ok = not (math.isnan(m_a) or math.isnan(m_b)) and m_a > 0 and m_b > 0
+    else:
+        ok = all(np.isfinite(v) for v in (m_a, m_b, f_a, f_b)) and m_b > 0
+    if not (np.isfinite(jm.eps_ref[p]) and ok):
         return none
+    if measured and math.isinf(max(m_a, m_b)):
+        # a side held by a support: the contact mode clamps the joint (psi = 0 at a root
+        # hinge held on its stop), yet the mode crosses its clearance (eps_ref finite) and
+        # each crossing switches the state (docs/theory.md §4b): measured
+        return None, None, 1.0, True
     psi = _contact_psi(jm, p)
     if not psi > 0:
         # the joint does not move in the contact mode: its pair holds none of it
@@ -279,7 +293,7 @@ def _impact_input(
     share = float(impact_share(m_a, m_b, psi, m_c, bool(whole.bridges[j])))
     if not share > 0:
         return none
-    if law_name in ("auto", "structure"):
+    if measured:
         return None, None, 1.0, True
     jt = model.joint_types[model.joints[j].type]
     imp = Impact(
@@ -295,12 +309,19 @@ def _with_measured_drops(
 ) -> list[JointDecayInput]:
     """The joints with the impact drop per cycle measured on their own sides
     (:func:`jointnet.impact.law.structure_drops`) for those at ``measured`` (indices
-    into ``joints``, restitutions ``measured_e``), up to the peak ``w0`` (m)."""
+    into ``joints``, restitutions ``measured_e``), up to the peak ``w0`` (m). A joint
+    with a side held by a support keeps its table's drops but not its periods: its
+    mode's period is the projected crossing speed's (:func:`_with_speed_ratio`)."""
     if not measured:
         return joints
     from jointnet.impact.law import structure_drops
 
     drops = structure_drops(model, jm, w0, measured, measured_e, cache=cache)
+    for p in drops:
+        if np.isinf([jm.m_a[p], jm.m_b[p]]).any():
+            # a side held by a support: the table is for the drop only; the period stays
+            # the projected crossing speed's (_with_speed_ratio, docs/theory.md §1)
+            drops[p] = dataclasses.replace(drops[p], period=None)
     return [
         dataclasses.replace(jt, impact_drop=drops[p]) if p in drops else jt
         for p, jt in enumerate(joints)
@@ -309,7 +330,8 @@ def _with_measured_drops(
 
 def _with_speed_ratio(jm, ns, joints: list[JointDecayInput]) -> list[JointDecayInput]:
     """The joints with ``speed_ratio`` set where the mode's only clearance joint has one
-    side held by a support (``m_a`` or ``m_b`` infinite in ``jm``): the contact mode's
+    side held by a support (``m_a`` or ``m_b`` infinite in ``jm``; its measured impact
+    table, if any, carries no period, :func:`_with_measured_drops`): the contact mode's
     M-orthogonal projection on the floating state's mode, both 1 at the reference,
 
         c = psi^T M phi / psi^T M psi = sqrt(MAC m*_c / m*_f)
@@ -385,7 +407,7 @@ def decay_input(
       the joint is a bridge with exactly one supported side (``jointnet.graph``), and
       ``g = |gravity|``. Elsewhere the weight on the joint is not determined by the
       graph and Eq. (37) is not applied.
-    - **Impact.** Every clearance joint whose two sides both move: Eq. (28) at its own
+    - **Impact** (``"paper"``). Every clearance joint whose two sides both move: Eq. (28) at its own
       clearance with ``rho = m_a / m_b``, ``f_a, f_b`` of the sides (``JointModes``),
       ``e`` (default 0) and ``analysis.impact_calibration`` (default the paper's
       constants), with ``psi`` the joint's motion along its clearance direction in the
@@ -393,12 +415,16 @@ def decay_input(
       ``s = min(1, (m_a + m_b) psi^2 / m*)`` of the mode its sides carry (1 for a graph
       bridge: the sides are the whole structure), so ``C_ref = s C / psi``; ``m_a, m_b``
       (in ``s`` and in ``rho``) capped at the structure's mass
-      (:func:`~jointnet.decay.inputs.impact_share`). A side held by a support has
-      ``m = inf``: ``rho = 0`` and no impact loss, as for the paper's configuration 1
-      (impact negligible). A joint that does not move in the contact mode (``psi = 0``)
-      has no impact loss.
+      (:func:`~jointnet.decay.inputs.impact_share`). With ``"paper"`` a side held by a
+      support has ``m = inf``: ``rho = 0`` and no impact loss (the paper's Sec. III
+      reading of configuration 1, impact negligible); with the measured law such a
+      joint is measured like any other (its floating state, a mechanism, regularised:
+      :mod:`jointnet.impact.sides`), which holds the loss of its state switches
+      (docs/theory.md §4b). A joint with two moving sides that does not move in the
+      contact mode (``psi = 0``) has no impact loss.
     - **Crossing speed.** Where the mode's only clearance joint has a side held by a
-      support (no impact table is measured for it), the joint gets ``speed_ratio``
+      support (its measured table, if any, gives the drop, not the period), the joint
+      gets ``speed_ratio``
       ``c = sqrt(MAC m*_c / m*_f)``, the contact mode's M-orthogonal projection on the
       floating state's mode (``states``), and the stepper's period crosses the
       clearance at ``c`` times the contact speed (docs/theory.md §1).

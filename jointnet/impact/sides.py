@@ -19,6 +19,27 @@ is ``|r_d| <= eps_d`` with ``eps_d`` the joint's clearance along ``d``: a pin in
 hole (the same ``eps`` on its two translations) moves along ``d`` in a straight line
 through the hole, so ``eps_d = eps``; a box of different clearances is crossed at
 ``min_k eps_k / |d_k|``.
+
+**A floating state that is a mechanism.** Where one side of the joint is held by a
+support and nothing else holds the other (the paper's configuration 1: the beam turns
+freely about its root hinge), the gap coordinate has no stiffness of its own in the
+floating state (``K_j[0, 0] = 0``: Craig-Bampton's constraint modes do not couple to
+``eta`` in ``K``), and the exact method, which solves each state by its modes, refuses
+it. There the floating state is regularised by a spring on the gap coordinate,
+
+.. math::
+
+    k_{reg} = (\beta\, \omega_c)^2\, M_j[0, 0], \qquad \beta = \texttt{FLOATING\_SPRING}
+    = 10^{-2}
+
+with ``omega_c`` the followed mode's frequency in contact: the rigid turn's own period
+is then 100 contact periods. A flight across the clearance lasts less than half a
+contact period at the levels measured (``rho >= 1.5``), over which the spring changes
+the gap's motion by about ``(beta omega_c t)^2 / 2 <= 5e-4`` of it, and it is
+conservative (its energy is in the balance and returned at the next contact). Tested
+against the closed-form free flight of a bar on a hinge between two stops
+(tests/test_impact_supported.py). The spring is applied only where the floating
+stiffness is below it, so joints whose sides both move are unchanged.
 """
 
 from __future__ import annotations
@@ -29,7 +50,13 @@ import numpy as np
 
 from jointnet.sim.exact import GapSystem
 
-__all__ = ["JointGap", "joint_gap", "opening_direction", "clearance_along"]
+__all__ = [
+    "JointGap", "joint_gap", "opening_direction", "clearance_along", "floating_spring",
+    "FLOATING_SPRING",
+]
+
+#: The regularising spring's frequency over the followed mode's (module notes).
+FLOATING_SPRING = 1e-2
 
 
 @dataclass(frozen=True)
@@ -91,6 +118,19 @@ def clearance_along(eps_entries: np.ndarray, d: np.ndarray) -> float:
     return float(np.min(eps_e[big] / np.abs(d[big])))
 
 
+def floating_spring(M: np.ndarray, K: np.ndarray, mode_index: int) -> float:
+    """The regularising spring ``k_reg = (FLOATING_SPRING omega_c)^2 M[0, 0]`` on the gap
+    coordinate of a joint system (module notes; N/m or N m/rad), ``omega_c^2`` the
+    followed fixed-interface mode's ``K[i, i] / M[i, i]`` (``i = 1 + mode_index``).
+
+    >>> floating_spring(np.diag([2.0, 1.0]), np.diag([0.0, 1e4]), 0)  # 0.01^2 * 1e4 * 2
+    2.0
+    """
+    i = 1 + int(mode_index)
+    w2 = float(K[i, i]) / float(M[i, i])
+    return FLOATING_SPRING**2 * w2 * float(M[0, 0])
+
+
 def joint_gap(
     cb, damping: np.ndarray, entries: np.ndarray, direction: np.ndarray, mode_index: int,
     restitution: float,
@@ -128,6 +168,10 @@ def joint_gap(
     cs = cb.system.clearance
     k0 = np.asarray(cs.k0, dtype=float)[np.asarray(entries, int)]
     K[0, 0] += float(d @ (k0 * d))
+    k_reg = floating_spring(M, K, int(mode_index))
+    if K[0, 0] < k_reg:
+        # the floating state is (nearly) a mechanism: regularised (module notes)
+        K[0, 0] = k_reg
     C = T.T @ np.asarray(damping) @ T
     eps = clearance_along(np.asarray(cs.eps, dtype=float)[np.asarray(entries, int)], d)
     G = np.zeros((1, 1 + m))
