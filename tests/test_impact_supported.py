@@ -189,3 +189,19 @@ def test_configuration_1_root_is_measured_with_its_energy_balance_closed(tmp_pat
     jg = joint_gap(cb, modal_damping(cb, 0.01), ent, d, _mode_index(cb, jm), 0.0)
     k_reg = floating_spring(jg.system.M, jg.system.K, jg.mode_index)
     assert jg.system.K[0, 0] == pytest.approx(k_reg, rel=1e-9)
+
+
+def test_the_example_script_runs(tmp_path):
+    """examples/supported_side.py on a coarse beam: the paper law has no table, the
+    measured one has a positive one, keeps the projected period and decays sooner."""
+    import json
+    import runpy
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "examples" / "supported_side.py"
+    res = runpy.run_path(str(path))["main"](tmp_path / "out", elements=20)
+    assert json.loads((tmp_path / "out" / "results.json").read_text())["auto"]["cycles"] > 0
+    assert res["paper"]["table_rho"] is None
+    assert max(res["auto"]["table_drop_over_eps_ref"]) > 0
+    assert res["auto"]["period_source"] == res["paper"]["period_source"] == "projected"
+    assert res["auto"]["t50_s"] < res["paper"]["t50_s"]
