@@ -548,7 +548,8 @@ def _period_rule(
     A property of the inputs, for a mode with exactly one clearance joint (``eps > 0``):
     its measured period where its impact table carries one (both sides move,
     :func:`_measured_period`), else the projected crossing speed where the joint has a
-    ``speed_ratio`` (one side supported: no impact table, :class:`_ProjectedPeriod`).
+    ``speed_ratio`` (one side supported: its impact table, if any, carries no period,
+    :class:`_ProjectedPeriod`).
     Several clearance joints keep the law (docs/theory.md §4b).
     """
     mp = _measured_period(law, joints)
