@@ -148,8 +148,11 @@ def main() -> int:
         "The run times were measured side by side in one process on the 2-core machine; the",
         "exact reference here is the compiled one-gap kernel (a Python event loop is about",
         "30x slower), so its ratio to the prediction is much smaller than the penalty",
-        "reference's in docs/validation.md: the measured impact law itself runs four short",
-        "exact simulations of the same kind.",
+        "reference's in docs/validation.md: the measured impact law itself runs 12-14 short",
+        "exact simulations of the same kind (six or seven levels, two releases each, for the",
+        "mode's one impacting joint), so on this one-gap structure the exact reference costs",
+        "about as much as the prediction. The ratio that matters for a structure with many",
+        "joints is against the penalty reference (docs/validation.md).",
         "",
     ]
     write_page(PAGE, lines)
