@@ -20,7 +20,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-from jointnet.errors import InputError
+from jointnet.errors import InputError, did_you_mean
 
 __all__ = [
     "Structure",
@@ -188,10 +188,7 @@ def resolve(name: str) -> Structure:
 
 def _get(name: str) -> Structure:
     if name not in STRUCTURES:
-        import difflib
-
-        close = difflib.get_close_matches(name, list(STRUCTURES), n=1)
-        hint = f"; did you mean {close[0]!r}?" if close else ""
+        hint = did_you_mean(name, STRUCTURES)
         raise InputError(
             f"unknown example {name!r} (known: {', '.join(STRUCTURES)}){hint}", item="NAME"
         )

@@ -8,6 +8,7 @@ one-line message on stderr and exit code 2.
 from __future__ import annotations
 
 __all__ = [
+    "did_you_mean",
     "InputError",
     "JointnetError",
     "NoRootError",
@@ -46,6 +47,26 @@ class InputError(JointnetError, ValueError):
         self.reason = message
         parts = [p for p in (file, item, message) if p]
         super().__init__(": ".join(parts))
+
+
+def did_you_mean(word: str, choices, prefix: str | None = None) -> str:
+    """The ``"; did you mean X?"`` hint of an error message for the closest of ``choices``
+    to ``word`` (:func:`difflib.get_close_matches`), or ``""`` when none is close. ``X``
+    is the choice's repr, or ``'PREFIX' + choice`` in quotes when ``prefix`` is given (a
+    key path: ``'builder.bay_length'``).
+
+    >>> did_you_mean("moduls", ["modes", "mode_count"]), did_you_mean("x", ["abc"])
+    ("; did you mean 'modes'?", '')
+    >>> did_you_mean("bay_lenght", ["bay_length"], "builder.")
+    "; did you mean 'builder.bay_length'?"
+    """
+    import difflib
+
+    close = difflib.get_close_matches(word, list(choices), n=1)
+    if not close:
+        return ""
+    shown = repr(close[0]) if prefix is None else f"'{prefix}{close[0]}'"
+    return f"; did you mean {shown}?"
 
 
 class NoRootError(JointnetError, ValueError):

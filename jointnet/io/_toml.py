@@ -9,7 +9,6 @@ item (``table.key``) and what is wrong. The model file's tables
 
 from __future__ import annotations
 
-import difflib
 import math
 from collections.abc import Mapping
 from pathlib import Path
@@ -17,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from jointnet.errors import InputError
+from jointnet.errors import InputError, did_you_mean
 from jointnet.model import frozen_array
 
 __all__ = ["TomlReader"]
@@ -35,8 +34,7 @@ class TomlReader:
     def check_keys(self, table: Mapping[str, Any], allowed: tuple[str, ...], item: str) -> None:
         for key in table:
             if key not in allowed:
-                close = difflib.get_close_matches(key, allowed, n=1)
-                hint = f"; did you mean {close[0]!r}?" if close else ""
+                hint = did_you_mean(key, allowed)
                 where = f"{item}.{key}" if item else key
                 raise self.error(where, f"unknown key{hint} (allowed: {', '.join(allowed)})")
 
@@ -116,8 +114,7 @@ class TomlReader:
         if not isinstance(value, str):
             raise self.error(where, f"must be a string, got {_typename(value)} {value!r}")
         if choices is not None and value not in choices:
-            close = difflib.get_close_matches(value, choices, n=1)
-            hint = f"; did you mean {close[0]!r}?" if close else ""
+            hint = did_you_mean(value, choices)
             raise self.error(where, f"{value!r} is not one of {', '.join(choices)}{hint}")
         return value
 
@@ -149,8 +146,7 @@ class TomlReader:
             raise self.error(where, f"must be a list of DOF names ({' '.join(names)})")
         for v in value:
             if v not in names:
-                close = difflib.get_close_matches(v, names, n=1)
-                hint = f"; did you mean {close[0]!r}?" if close else ""
+                hint = did_you_mean(v, names)
                 raise self.error(where, f"{v!r} is not a DOF name ({' '.join(names)}){hint}")
         if len(set(value)) != len(value):
             raise self.error(where, f"repeated DOF name in {value!r}")

@@ -30,13 +30,12 @@ The rules applied here (documented for users in ``docs/model-file.md``):
 
 from __future__ import annotations
 
-import difflib
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from jointnet.errors import InputError
+from jointnet.errors import InputError, did_you_mean
 from jointnet.io.mesh import MeshData, read_mesh, split_node
 from jointnet.io.model_file import ModelSettings, NodeSpec, read_model_file
 from jointnet.model import (
@@ -113,8 +112,7 @@ class _Err:
 
 
 def _hint(name: str, known: list[str]) -> str:
-    close = difflib.get_close_matches(name, known, n=1)
-    hint = f"; did you mean {close[0]!r}?" if close else ""
+    hint = did_you_mean(name, known)
     listed = ", ".join(known[:20]) + (", ..." if len(known) > 20 else "")
     return f"{hint} (tags in the mesh: {listed or 'none'})"
 

@@ -6,10 +6,10 @@ its shape's dimensions (docs/model-file.md lists the shapes and their keys).
 
 from __future__ import annotations
 
-import difflib
 import math
 from typing import Any
 
+from jointnet.errors import did_you_mean
 from jointnet.io._toml import TomlReader
 from jointnet.model import Material, Section
 
@@ -80,8 +80,7 @@ def parse_sections(
         ctx.check_keys(s, (*_SECTION_COMMON, *_SHAPE_KEYS[shape]), item)
         mat_name = ctx.string(s, "material", item)
         if mat_name not in materials:
-            close = difflib.get_close_matches(mat_name, list(materials), n=1)
-            hint = f"; did you mean {close[0]!r}?" if close else ""
+            hint = did_you_mean(mat_name, materials)
             known = ", ".join(materials) or "none defined"
             raise ctx.error(
                 f"{item}.material", f"unknown material {mat_name!r}{hint} (known: {known})"

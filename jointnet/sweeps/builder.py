@@ -15,13 +15,12 @@ builder derives from them: joint axes, the reference node's position).
 
 from __future__ import annotations
 
-import difflib
 import tomllib
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from jointnet.errors import InputError
+from jointnet.errors import InputError, did_you_mean
 
 __all__ = ["builder_of", "check_option", "rebuilt_raw"]
 
@@ -49,8 +48,7 @@ def check_option(raw: Mapping[str, Any], key: str, where: str | None, item: str)
     st = resolve(got[0])
     if key not in st.geometry:
         known = ", ".join(st.geometry) or "none"
-        close = difflib.get_close_matches(key, list(st.geometry), n=1)
-        hint = f"; did you mean 'builder.{close[0]}'?" if close else ""
+        hint = did_you_mean(key, st.geometry, "builder.")
         raise InputError(
             f"{key!r} is not a geometry option of the {st.name!r} builder{hint} (options "
             f"that move the nodes and keep the joints: {known})",

@@ -27,7 +27,6 @@ range when the mass outside it is below :data:`NORMAL_TAIL_MAX`, and refused bey
 from __future__ import annotations
 
 import ast
-import difflib
 import fnmatch
 import math
 import re
@@ -36,7 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import special
 
-from jointnet.errors import InputError
+from jointnet.errors import InputError, did_you_mean
 
 __all__ = [
     "Distribution",
@@ -203,8 +202,7 @@ def parse_distribution(text: str, *, item: str = "", where: str | None = None) -
             ) from None
     kind, inner = m.group(1), m.group(2)
     if kind not in _KINDS or kind == "list":
-        close = difflib.get_close_matches(kind, _KINDS, n=1)
-        hint = f"; did you mean {close[0]!r}?" if close else ""
+        hint = did_you_mean(kind, _KINDS)
         raise InputError(
             f"unknown distribution {kind!r}{hint} (known: {', '.join(_KINDS[:-1])}, [a, b, ...])",
             file=where,
@@ -275,8 +273,7 @@ def variation(path: str, dist_text: str, *, where: str | None = None, item: str 
     parts = path.split(".")
     tables = ("joints", "analysis", "sections", "materials", "builder")
     if parts[0] not in tables:
-        close = difflib.get_close_matches(parts[0], tables, n=1)
-        hint = f"; did you mean {close[0]!r}?" if close else ""
+        hint = did_you_mean(parts[0], tables)
         raise InputError(
             f"unknown parameter table {parts[0]!r}{hint} (known: {', '.join(tables)})",
             file=where,
@@ -285,8 +282,7 @@ def variation(path: str, dist_text: str, *, where: str | None = None, item: str 
     if parts[0] == "analysis":
         if len(parts) != 2 or parts[1] not in ANALYSIS_KEYS:
             key = parts[-1]
-            close = difflib.get_close_matches(key, ANALYSIS_KEYS, n=1)
-            hint = f"; did you mean 'analysis.{close[0]}'?" if close else ""
+            hint = did_you_mean(key, ANALYSIS_KEYS, "analysis.")
             raise InputError(
                 f"unknown parameter{hint} (analysis keys a sweep varies: "
                 f"{', '.join(ANALYSIS_KEYS)})",
@@ -309,8 +305,7 @@ def variation(path: str, dist_text: str, *, where: str | None = None, item: str 
         table, pattern, key = parts[0], ".".join(parts[1:-1]), parts[-1]
         keys = {"joints": JOINT_KEYS, "sections": SECTION_KEYS, "materials": MATERIAL_KEYS}[table]
         if key not in keys:
-            close = difflib.get_close_matches(key, keys, n=1)
-            hint = f"; did you mean '{table}.{pattern}.{close[0]}'?" if close else ""
+            hint = did_you_mean(key, keys, f"{table}.{pattern}.")
             raise InputError(
                 f"unknown parameter {key!r}{hint} (keys a sweep varies in {table}: "
                 f"{', '.join(keys)})",
@@ -335,8 +330,7 @@ def match_names(pattern: str, names: list[str], what: str, item: str,
         hits = fnmatch.filter(names, pattern + "_*")
     if hits:
         return hits
-    close = difflib.get_close_matches(pattern, names, n=1)
-    hint = f"; did you mean {close[0]!r}?" if close else ""
+    hint = did_you_mean(pattern, names)
     listed = ", ".join(names[:8]) + (", ..." if len(names) > 8 else "")
     raise InputError(
         f"no {what} matches {pattern!r}{hint} ({what}s: {listed or 'none'})", file=where, item=item
