@@ -17,7 +17,6 @@ the reference coordinate (the readings: :mod:`jointnet.decay.cycle_stepper`).
 # ruff: noqa: E741  (l and I are the paper's symbols for the joint length and area moment)
 from __future__ import annotations
 
-import math
 from bisect import bisect_right
 from dataclasses import dataclass, field
 
@@ -34,6 +33,7 @@ from jointnet.decay.single import (
 from jointnet.errors import InputError
 from jointnet.impact.measure import ImpactDrop
 from jointnet.laws.friction import full_slip_moment_unchecked
+from jointnet.laws.transition import transition_frequency, transition_frequency_scalar
 from jointnet.model import frozen_array
 
 __all__ = [
@@ -483,8 +483,7 @@ class _ProjectedPeriod:
 
     with ``f`` Eq. (2) (Eq. 3 for ``f0 = 0``) and ``f_c`` the same with the floating arc
     started at ``c`` times the speed at the contact point
-    (:func:`jointnet.laws.transition.transition_frequency`, ``speed_ratio``; the same
-    quarter-period arcs evaluated here, tested equal to it): the free
+    (:func:`jointnet.laws.transition.transition_frequency`, ``speed_ratio``): the free
     side turns about the joint with the momentum of the contact mode, i.e. with the
     contact mode's M-orthogonal projection on the floating mode. 1 at or below the
     contact point (no contact arc: the floating state's own motion).
@@ -506,38 +505,19 @@ class _ProjectedPeriod:
         a = w - self.eps_ref
         if not a > 0.0 or self.f0 == self.f1:
             return 1.0
-        e, c = self.eps_ref, self.c
-        w1 = 2.0 * math.pi * self.f1
-        cc = e * (self.f0 / self.f1) ** 2
-        y = math.sqrt(a * (a + 2.0 * cc))
-        t_c = math.atan2(y, cc) / w1  # the contact arc (Eq. 2's, transition_frequency)
-        v = w1 * y
-        if self.f0 > 0.0:
-            w0 = 2.0 * math.pi * self.f0
-            t_f, t_fc = math.atan2(e * w0, v) / w0, math.atan2(e * w0, c * v) / w0
-        else:
-            t_f, t_fc = e / v, e / (c * v)
-        return (t_c + t_fc) / (t_c + t_f)
+        arg = (self.f0, self.f1, self.eps_ref, a)
+        return transition_frequency_scalar(*arg) / transition_frequency_scalar(*arg, self.c)
 
     def at_array(self, w: np.ndarray) -> np.ndarray:
-        """The factor at peaks ``w`` (m), any shape (the same arithmetic as :meth:`at`)."""
+        """The factor at peaks ``w`` (m), any shape (:meth:`at` elementwise)."""
         a = np.asarray(w, dtype=float) - self.eps_ref
         if self.f0 == self.f1:
             return np.ones_like(a)
         pos = a > 0.0
-        a = np.where(pos, a, 1.0)
-        e, c = self.eps_ref, self.c
-        w1 = 2.0 * math.pi * self.f1
-        cc = e * (self.f0 / self.f1) ** 2
-        y = np.sqrt(a * (a + 2.0 * cc))
-        t_c = np.arctan2(y, cc) / w1
-        v = w1 * y
-        if self.f0 > 0.0:
-            w0 = 2.0 * math.pi * self.f0
-            t_f, t_fc = np.arctan2(e * w0, v) / w0, np.arctan2(e * w0, c * v) / w0
-        else:
-            t_f, t_fc = e / v, e / (c * v)
-        return np.where(pos, (t_c + t_fc) / (t_c + t_f), 1.0)
+        a = np.where(pos, a, self.eps_ref)  # any overshoot > 0 where masked
+        f = (self.f0, self.f1, self.eps_ref)
+        ratio = transition_frequency(*f, a) / transition_frequency(*f, a, speed_ratio=self.c)
+        return np.where(pos, ratio, 1.0)
 
 
 def _period_rule(
