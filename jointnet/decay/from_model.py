@@ -248,6 +248,12 @@ class _Structure:
         return joint_bridges(self._model)
 
 
+def _supported_side(jm, p: int) -> bool:
+    """Joint ``p`` has a side held by a support (its side mass ``m_a`` or ``m_b`` in ``jm``
+    infinite)."""
+    return bool(np.isinf([jm.m_a[p], jm.m_b[p]]).any())
+
+
 def _impact_input(
     model, jm, p: int, j: int, cal, law_name: str, whole: _Structure
 ) -> tuple[Impact | None, float | None, float, bool]:
@@ -278,7 +284,7 @@ def _impact_input(
         ok = all(np.isfinite(v) for v in (m_a, m_b, f_a, f_b)) and m_b > 0
     if not (np.isfinite(jm.eps_ref[p]) and ok):
         return none
-    if measured and math.isinf(max(m_a, m_b)):
+    if measured and _supported_side(jm, p):
         # a side held by a support: the contact mode clamps the joint (psi = 0 at a root
         # hinge held on its stop), yet the mode crosses its clearance (eps_ref finite) and
         # each crossing switches the state (docs/theory.md §4b): measured
@@ -318,7 +324,7 @@ def _with_measured_drops(
 
     drops = structure_drops(model, jm, w0, measured, measured_e, cache=cache)
     for p in drops:
-        if np.isinf([jm.m_a[p], jm.m_b[p]]).any():
+        if _supported_side(jm, p):
             # a side held by a support: the table is for the drop only; the period stays
             # the projected crossing speed's (_with_speed_ratio, docs/theory.md §1)
             drops[p] = dataclasses.replace(drops[p], period=None)
@@ -342,7 +348,7 @@ def _with_speed_ratio(jm, ns, joints: list[JointDecayInput]) -> list[JointDecayI
     if len(clear) != 1 or np.asarray(ns.eps_ref).size != 1:
         return joints
     p = clear[0]
-    if not (np.isfinite(joints[p].eps_ref) and np.isinf([jm.m_a[p], jm.m_b[p]]).any()):
+    if not (np.isfinite(joints[p].eps_ref) and _supported_side(jm, p)):
         return joints
     mac, m_c, m_f = float(ns.mac_contact[1]), float(ns.m_star[0]), float(ns.m_star[1])
     c = float(np.sqrt(mac * m_c / m_f)) if m_f > 0 else float("nan")
