@@ -27,7 +27,12 @@ Two questions the whole-truss validation leaves open (docs/theory.md §4b):
    is rebuilt with these breakpoints in place of each joint's own ``eps_ref`` (the same
    nested states, released in the pushover's order) and its frequency at equal peak is
    compared with the penalty references of docs/validation.md (their saved histories,
-   ``docs/validation/<case>/history.pkl``, which scripts/make_validation.py writes).
+   ``docs/validation/<case>/history.pkl``, which scripts/make_validation.py writes), by
+   the same frequency at equal peak as that page. The same comparison for the *closing
+   sequence* (:func:`closing_sequence`): the quasi-static path from rest with every
+   joint floating, pushed outwards through the release states, each state's shape the
+   mode cluster that carries the contact mode's reference motion, each joint closing
+   where its accumulated opening reaches its clearance.
 
 Nothing here changes the prediction: it measures what a sharing model would have to
 reproduce. The page is generated; do not edit it by hand.
@@ -72,11 +77,6 @@ CASES = (
 )  # fmt: skip
 #: Exact reference: cycles and wall time per case (a chattering pair stops at the wall).
 CYCLES, WALL_S = 250, 150.0
-#: Peaks (m) at which the frequencies are compared, per validation case.
-PEAKS = {
-    "mast-2bays": (4.5e-3, 3e-3, 2e-3, 1.5e-3, 1e-3, 0.8e-3, 0.6e-3, 0.43e-3, 0.25e-3),
-    "mast": (4.8e-3, 4e-3, 3e-3, 2.5e-3, 2e-3, 1.5e-3, 1.2e-3),
-}
 
 
 def _gap_coordinates(jm, cb):
@@ -203,12 +203,109 @@ def pushover_breakpoints(model, jm, n_loads: int = 240) -> np.ndarray:
     return out
 
 
-def frequency_rows(case: str, model) -> list[dict] | None:
-    """Frequency at the compared peaks: reference, the prediction, and the prediction with
-    the pushover's breakpoints in its force law."""
+def _closing_step(eps, rel, d0, r) -> float:
+    """Reference travel ``dx >= 0`` after which a floating joint closes: its opening
+    ``d0 + dx r`` (per entry) reaches its clearance, on the radial norm for a pin in a
+    hole (equal translation clearances, as ``eps_ref`` reads it); ``inf`` if never."""
+    trans = rel < 3
+    steps = []
+    if np.count_nonzero(trans) >= 2 and np.allclose(eps[trans], eps[trans][0], rtol=1e-9):
+        a0, ra, e = d0[trans], r[trans], float(eps[trans][0])
+        A, B, C = ra @ ra, 2.0 * (a0 @ ra), a0 @ a0 - e * e
+        if A > 0:
+            steps.append((-B + math.sqrt(max(B * B - 4.0 * A * C, 0.0))) / (2.0 * A))
+        rest = ~trans
+    else:
+        rest = np.ones(rel.size, bool)
+    for e, a, ri in zip(eps[rest], d0[rest], r[rest], strict=True):
+        if ri != 0:
+            steps.append((e - a) / ri if ri > 0 else (-e - a) / ri)
+    return max(min(steps), 0.0) if steps else math.inf
+
+
+def closing_sequence(jm, n_modes: int = 40):
+    """Breakpoints and segment frequencies of the closing sequence (module notes, 2).
+
+    From the reference at rest with every clearance joint floating, the reference
+    coordinate ``x`` (m) is pushed outwards through the states: in each state (full
+    re-solve) the followed shape is the mode cluster, up to 1.2 times the contact
+    eigenvalue, that carries the largest share ``(y_i^T M phi_c) y_i(ref)`` of the
+    contact mode's reference motion (zero-frequency modes one cluster), the contact
+    mode projected on it and scaled to 1 at the reference; every floating joint's
+    opening grows along it from its value at the state's start, and the first joint to
+    reach its clearance closes, which starts the next state. Returns each joint's
+    closing point (m, ``inf`` if it never closes), and the force law built from them
+    with each segment's frequency that of its state's cluster (the contact frequency
+    beyond the last).
+    """
+    from jointnet._reference import reference_row
+    from jointnet.decay.force_law import force_law
+    from jointnet.fe import with_contact
+    from jointnet.reduction.basis import eig_lowest
+
+    system = jm.system
+    cs = system.clearance
+    t = reference_row(system, jm.reference)
+    lam, X, _ = eig_lowest(system.K, system.M, 12, -1.0)
+    f = np.sqrt(np.maximum(lam, 0.0)) / (2 * np.pi)
+    i0 = int(np.argmin(np.abs(f - float(jm.f_contact))))
+    q = X[:, i0] / (t @ X[:, i0])
+    Mq, lam_c = system.M @ q, float(lam[i0])
+    entries = [np.asarray(e) for e in jm.entries]
+    floating = set(range(len(entries)))
+    x, opening = 0.0, np.zeros(cs.k)
+    closes = np.full(len(entries), np.inf)
+    f_seg: list[float] = []
+    while floating:
+        contact = np.ones(cs.k, bool)
+        for p in floating:
+            contact[entries[p]] = False
+        K = with_contact(system, contact).K
+        theta, Y, _ = eig_lowest(K, system.M, min(n_modes, system.n - 2), -1e-3 * lam_c)
+        c = Y.T @ Mq
+        part = c * (t @ Y)
+        label = np.where(theta <= 1e-6 * lam_c, -1, np.arange(theta.size))
+        share: dict[int, float] = {}
+        for i in np.flatnonzero(theta <= 1.2 * lam_c):
+            share[int(label[i])] = share.get(int(label[i]), 0.0) + float(part[i])
+        best = max(share, key=lambda k: abs(share[k]))
+        idx = np.flatnonzero(label == best)
+        psi = Y[:, idx] @ c[idx]
+        psi = psi / (t @ psi)
+        w2 = c[idx] ** 2
+        f_seg.append(math.sqrt(max(float(w2 @ theta[idx] / w2.sum()), 0.0)) / (2 * np.pi))
+        rate = psi[cs.q_index]
+        steps = {p: _closing_step(np.asarray(cs.eps)[entries[p]],
+                                  np.asarray(cs.rel_dof)[entries[p]],
+                                  opening[entries[p]], rate[entries[p]])
+                 for p in floating}  # fmt: skip
+        p_next = min(steps, key=steps.get)
+        if not math.isfinite(steps[p_next]):
+            break
+        x += steps[p_next]
+        opening = opening + steps[p_next] * rate
+        closes[p_next] = x
+        floating.discard(p_next)
+    bps = np.sort(closes[np.isfinite(closes)])
+    f_all = np.asarray(f_seg[: bps.size] + [float(jm.f_contact)])
+    m_c = float(jm.m_star_contact)
+    return closes, force_law(bps, m_c * (2 * np.pi * f_all) ** 2, m_c)
+
+
+#: Force-law constructions compared in section 2 (labels of :func:`frequency_rows`).
+LAWS = ("own", "pushover", "closing")
+
+
+def frequency_rows(case: str, model, pushover: bool = True) -> dict | None:
+    """The frequency at equal peak (:func:`jointnet.validation.freq_at_equal_peak`, the
+    windows of docs/validation.md) of the prediction, of the prediction with the
+    pushover's breakpoints and of the prediction with the closing sequence's force law,
+    each joint's losses on its own ``eps_ref``."""
     from jointnet.decay import structure as ds
     from jointnet.decay.from_model import _force_law
     from jointnet.reduction import joint_modes, nested_states
+    from jointnet.validation import freq_at_equal_peak
+    from jointnet.validation.structure import time_to_fraction
 
     path = ROOT / "docs" / "validation" / case / "history.pkl"
     if not path.exists():
@@ -216,28 +313,27 @@ def frequency_rows(case: str, model) -> list[dict] | None:
     with open(path, "rb") as fh:
         h = pickle.load(fh)
     pt = np.asarray(h.peak_t)
-    pw = np.asarray(h.peak_w) - h.w_centre
-    f_ref = 1.0 / np.diff(pt)
+    a = np.asarray(h.amplitude)
+    t10 = time_to_fraction(pt, a, 0.1)
+    n_ok = int(np.searchsorted(pt, t10)) if math.isfinite(t10) else h.n_cycles
     jm = joint_modes(model, 1)
     amp = float(model.analysis.amplitude)
-    curves = {}
     inp = ds.decay_input(model, jm, 1, peak0=amp)
-    ns = nested_states(dataclasses.replace(jm, eps_ref=pushover_breakpoints(model, jm)))
-    pushed = dataclasses.replace(inp)  # a copy, checked as built
-    # the pushover's force law with each joint's losses on its own eps_ref: set past the
-    # input's check that the law's breakpoints are the joints' eps_ref (probe only)
-    object.__setattr__(pushed, "law", _force_law(jm, ns))
-    for label, one in (("own", inp), ("pushover", pushed)):
+    laws = {"own": inp.law, "closing": closing_sequence(jm)[1]}
+    if pushover:
+        ns = nested_states(dataclasses.replace(jm, eps_ref=pushover_breakpoints(model, jm)))
+        laws["pushover"] = _force_law(jm, ns)
+    out: dict = {}
+    for label, law in laws.items():
+        one = dataclasses.replace(inp)  # a copy, checked as built
+        # the law with each joint's losses on its own eps_ref: set past the input's check
+        # that the law's breakpoints are the joints' eps_ref (probe only)
+        object.__setattr__(one, "law", law)
         d = ds.step_decay(one, amp, cycles=int(model.analysis.cycles),
                           peak_floor=model.analysis.amplitude_floor)  # fmt: skip
-        curves[label] = (np.asarray(d.peak_m), np.asarray(d.freq_hz))
-    rows = []
-    for w in PEAKS[case]:
-        row = {"peak_mm": w * 1e3, "ref": float(f_ref[np.argmin(np.abs(pw[1:] - w))])}
-        for label, (pk, fr) in curves.items():
-            row[label] = float(fr[np.argmin(np.abs(pk - w))])
-        rows.append(row)
-    return rows
+        ok = np.isfinite(d.freq_hz) & (d.freq_hz > 0)
+        out[label] = freq_at_equal_peak(pt, a, n_ok, d.peak_start[ok], d.freq_hz[ok])
+    return out
 
 
 def _f(x: float, digits: int = 3) -> str:
@@ -290,7 +386,11 @@ def main(argv: list[str] | None = None) -> int:
                       f"t50 {_f(r['t50m'])} s, t10 {_f(r['t10m'])} s")
             return 0
         freq = {}
-        for case, key in (("mast-2bays", _M2), ("mast", _M6)):
+        for case, key in (("mast-2bays", _M2), ("mast", _M6), ("antenna", _ANT)):
+            if key not in bases:
+                files = write_structure_files(key[0], Path(tmp) / f"{key[0]}{len(bases)}",
+                                              force=True, options=dict(key[1]))  # fmt: skip
+                bases[key] = load(files["model"])
             freq[case] = frequency_rows(case, bases[key])
     from _tables import pct, write_page  # scripts/_tables.py
 
@@ -362,36 +462,68 @@ def main(argv: list[str] | None = None) -> int:
         "  §4b: tried in the measurement alone, not adopted).",
         *chatter,
         "",
-        "## 2. Breakpoints of the combined slack (static pushover)",
+        "## 2. Breakpoints of the combined slack",
         "",
+        "The frequency at equal peak of docs/validation.md (windows of two reference cycles",
+        "down to the reference's t10, `jointnet.validation.freq_at_equal_peak`) against the",
+        "saved penalty references, for three force laws of the same mode, each joint's",
+        "losses kept on its own `eps_ref`: **own**, the prediction's (each joint's",
+        "`eps_ref` read with it released alone, the nested states' tracked frequencies);",
+        "**pushover**, the static pushover's breakpoints in the same nested states; and",
+        "**closing**, the closing sequence (module notes of the script): from rest with",
+        "every joint floating, the reference pushed outwards through the states, each",
+        "state's shape the mode cluster that carries the contact mode's reference motion,",
+        "the joints' openings accumulated state by state until each reaches its clearance,",
+        "each segment at its state's frequency.",
+        "",
+        "| case | windows | own: worst / median | pushover: worst / median | "
+        "closing: worst / median |",
+        "|---|---|---|---|---|",
     ]
+
+    def _wm(r) -> str:
+        e = 100.0 * np.asarray(r.rel_err)
+        return f"{e[np.argmax(np.abs(e))]:+.1f} / {np.median(e):+.1f} %" if e.size else "n/a"
+
     for case, fr in freq.items():
         if fr is None:
-            lines += [f"{case}: no saved reference (run scripts/make_validation.py).", ""]
+            lines.append(f"| {case} | no saved reference (scripts/make_validation.py) | | | |")
+            continue
+        cells = " | ".join(_wm(fr[k]) if k in fr else "n/a" for k in LAWS)
+        lines.append(f"| {case} | {fr['own'].rel_err.size} | {cells} |")
+    lines.append("")
+    for case, fr in freq.items():
+        if fr is None:
             continue
         lines += [
-            f"**{case}**: frequency (Hz) at equal peak, the reference, the prediction, and the "
-            "prediction with the pushover's breakpoints.",
+            f"**{case}**, window by window (Hz; every second window):",
             "",
-            "| peak mm | reference | prediction (err) | with pushover breakpoints (err) |",
-            "|---|---|---|---|",
+            "| mean peak mm | reference | own (err) | pushover (err) | closing (err) |",
+            "|---|---|---|---|---|",
         ]
-        for r in fr:
-            lines.append(
-                f"| {r['peak_mm']:.2f} | {r['ref']:.1f} | {r['own']:.1f} "
-                f"({pct(r['own'], r['ref'])}) | {r['pushover']:.1f} "
-                f"({pct(r['pushover'], r['ref'])}) |"
-            )
+        own = fr["own"]
+        for w in range(0, own.rel_err.size, 2):
+            cells = []
+            for k in LAWS:
+                r = fr.get(k)
+                cells.append(f"{r.f_pred_hz[w]:.1f} ({100 * r.rel_err[w]:+.1f} %)" if r else "n/a")
+            lines.append(f"| {1e3 * own.peak_m[w]:.2f} | {own.f_ref_hz[w]:.1f} | "
+                         f"{' | '.join(cells)} |")  # fmt: skip
         lines.append("")
     lines += [
-        "On the 2-bay mast the pushover's breakpoints (up to 20 times the joints' own",
-        "`eps_ref`) put the frequency at equal peak within 3.5 % of the reference's down to",
-        "an eighth of the start peak, where each joint's own `eps_ref` leaves it up to 12.5 %",
-        "high. On the 6-bay mast",
-        "the same construction is too soft from the start: in the static solution many",
-        "lightly loaded joints float at the peak and the nested states release them",
-        "entirely, which the reference's motion does not show. Neither construction is",
-        "right on both masts; the prediction keeps the joints' own `eps_ref`.",
+        "- **Pushover**: within 5 % on the 2-bay mast and the antenna, where the own",
+        "  breakpoints leave the 2-bay mast up to 14 % high; far too soft on the 6-bay mast:",
+        "  in the static solution many lightly loaded joints float at the peak and the",
+        "  nested states release them entirely, which the reference's motion does not show.",
+        "- **Closing sequence**: halves the own breakpoints' worst error on both masts",
+        "  (the 2-bay mast's joints close between 0.03 and 0.38 mm, and its frequency",
+        "  jumps from 40 to 120 Hz near 0.13 mm, the slack the reference's frequency shows),",
+        "  but is too soft on the antenna: there the states' reference motion splits over",
+        "  modes that cancel (the followed cluster's share of it is -3.3 to +4.5 in the first",
+        "  states, against 0-1.0 on the masts), and the ribs' hinges, which barely open in",
+        "  their own release (`eps_ref` 1-35 um), close only at 0.5-0.7 mm.",
+        "- No construction is within 5 % on all three; the prediction keeps the joints' own",
+        "  `eps_ref`.",
         "",
     ]
     write_page(PAGE, lines)
