@@ -13,6 +13,7 @@ from sweep_models import paper_law_mast
 import jointnet
 from jointnet.catalogue import write_structure_files
 from jointnet.cli import main
+from jointnet.decay.slack import offset_consistent
 from jointnet.errors import InputError
 from jointnet.sweeps import apply_batch, apply_sample, prepare
 from jointnet.sweeps.base import law_from_states
@@ -158,8 +159,12 @@ def test_projection_reused_across_orders(mast):
             / jm.eps_ref[list(jm.names).index(nm)] for j, nm in enumerate(base.names)}  # fmt: skip
     inp = apply_sample(base, vals)
     w = nested_states(j2, eigensolver="warm")
-    law = law_from_states(w, float(jm.m_star_contact))
-    np.testing.assert_allclose(inp.law.breakpoints, law.breakpoints, rtol=1e-12)
+    # scaled to the sample's contact-branch offset, as decay_input scales the base's law;
+    # alpha = S / S_law carries the two solvers' slopes' 1e-7 into the breakpoints
+    law, alpha = offset_consistent(law_from_states(w, float(jm.m_star_contact)),
+                                   sum(jt.slack_ref for jt in inp.joints))  # fmt: skip
+    assert alpha != 1.0 and inp.slack_scale == pytest.approx(alpha, rel=1e-7)
+    np.testing.assert_allclose(inp.law.breakpoints, law.breakpoints, rtol=1e-7)
     np.testing.assert_allclose(inp.law.stiffness, law.stiffness, rtol=1e-7)
 
 

@@ -130,8 +130,7 @@ class Decay:
         Peak of the reference DOF at the end of each cycle (m): what a sensor sees.
     a_m : ndarray, shape (n_cycles,)
         Overshoot at the end of each cycle beyond the largest ``eps_ref`` below the
-        peak (m): the distance into the force law's current segment; the paper's ``a``
-        for one joint; 0 when no joint is in contact.
+        peak (m): the paper's ``a`` for one joint; 0 when no joint is in contact.
     freq_hz : ndarray, shape (n_cycles,)
         Frequency of each cycle (Hz), exact for the force law at its starting peak (times
         the measured factor of a single-clearance mode, ``ModeDecayInput.period_source``).
@@ -639,8 +638,9 @@ def _assemble(
     t_end = np.cumsum(1.0 / f)
     t_start = np.concatenate(([0.0], t_end[:-1]))
 
-    # a: distance into the force law's segment that holds the end peak
-    b = inp.law.breakpoints
+    # a: distance beyond the largest eps_ref below the end peak (the law's breakpoints
+    # are the joints' eps_ref times slack_scale)
+    b = inp.law.breakpoints if inp.slack_scale == 1.0 else inp.law.breakpoints / inp.slack_scale
     s = np.searchsorted(b, we, side="left")
     below = np.concatenate(([0.0], b))[s]
     a_m = np.where(s > 0, we - below, 0.0)

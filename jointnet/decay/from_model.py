@@ -29,6 +29,7 @@ from jointnet.decay.single import (
     Impact,
     SmallClearanceFriction,
 )
+from jointnet.decay.slack import joint_slack, offset_consistent
 from jointnet.errors import InputError
 from jointnet.model import IMPACT_LAWS
 
@@ -382,7 +383,7 @@ def _constricted_inputs(model, jm) -> list[JointDecayInput]:
 
 def decay_input(
     model, jm, mode: int | None = None, *, states=None, calibration=None, peak0=None,
-    impact_law: str | None = None, impact_cache=None, progress=None,
+    impact_law: str | None = None, impact_cache=None, progress=None, slack_offset: bool = True,
 ) -> ModeDecayInput:
     r"""Map one mode's joint modes and the model's joint parameters to a mode's input.
 
@@ -434,6 +435,14 @@ def decay_input(
       ``c = sqrt(MAC m*_c / m*_f)``, the contact mode's M-orthogonal projection on the
       floating state's mode (``states``), and the stepper's period crosses the
       clearance at ``c`` times the contact speed (docs/theory.md §1).
+    - **The contact branch's offset** (several clearance joints). Every clearance joint
+      gets ``slack_ref``, its share ``s_j = eps_j |f_j| / k*`` of the contact branch's
+      offset (:func:`jointnet.decay.slack.joint_slack`), and where the mode has two or
+      more joints with a finite ``eps_ref > 0`` the force law's breakpoints are scaled
+      by ``alpha = sum_j s_j / S_law`` (:func:`jointnet.decay.slack.offset_consistent`,
+      ``ModeDecayInput.slack_scale``): the law's contact branch is centred where the
+      structure's is, which fixes its frequency at large amplitude (docs/force-law.md
+      §1.1). ``slack_offset=False`` keeps the joints' own ``eps_ref`` as breakpoints.
 
     Parameters
     ----------
@@ -458,6 +467,9 @@ def decay_input(
         Reused measured tables (:class:`jointnet.impact.law.DropCache`).
     progress : callable, optional
         ``progress(done, total)`` over the nested release states.
+    slack_offset : bool
+        Scale the force law's breakpoints to the contact branch's offset where the mode
+        has several clearance joints (above; default True).
 
     Returns
     -------
@@ -505,8 +517,15 @@ def decay_input(
     w0 = an.amplitude if peak0 is None else peak0
     joints = _with_measured_drops(model, jm, joints, measured, measured_e, w0, impact_cache)
     joints = _with_speed_ratio(jm, ns, joints)
+    slack = joint_slack(jm)
+    joints = [
+        dataclasses.replace(jt, slack_ref=float(s)) for jt, s in zip(joints, slack, strict=True)
+    ]
+    law, alpha = offset_consistent(law, float(slack.sum())) if slack_offset else (law, 1.0)
     joints.extend(_constricted_inputs(model, jm))
-    return ModeDecayInput(law, tuple(joints), delta_sl=float(an.delta_sl), mode=int(jm.mode))
+    return ModeDecayInput(
+        law, tuple(joints), delta_sl=float(an.delta_sl), mode=int(jm.mode), slack_scale=alpha
+    )
 
 
 def predict_decay(

@@ -90,6 +90,14 @@ class JointDecayInput:
         ``c = psi^T M phi / psi^T M psi`` (docs/theory.md §1, *The crossing speed*).
         Given (by :func:`jointnet.decay.from_model.decay_input`) for a joint with one
         side held by a support, the mode's only clearance; None: not known.
+    slack_ref : float
+        ``s_j`` (m), >= 0: the joint's share of the mode's contact-branch offset, the
+        virtual work of the contact mode's joint force through the clearance over
+        ``k*`` (:func:`jointnet.decay.slack.joint_slack`); linear in the clearance.
+        0 (the default): not known. Where the mode has several clearance joints,
+        :func:`jointnet.decay.from_model.decay_input` scales the force law's
+        breakpoints so that its contact branch is centred at ``sum_j s_j``
+        (:class:`ModeDecayInput` ``slack_scale``).
     kind : str
         ``"constricted"``, ``"small_clearance"`` or ``"none"`` (the friction law), derived.
     """
@@ -104,6 +112,7 @@ class JointDecayInput:
     impact_share: float = 1.0
     impact_drop: ImpactDrop | None = None
     speed_ratio: float | None = None
+    slack_ref: float = 0.0
     kind: str = field(init=False)
 
     def __post_init__(self) -> None:
@@ -134,6 +143,7 @@ class JointDecayInput:
         if self.speed_ratio is not None:
             c = _num(self.speed_ratio, f"{self.name}.speed_ratio", strict=True)
             object.__setattr__(self, "speed_ratio", c)
+        object.__setattr__(self, "slack_ref", _num(self.slack_ref, f"{self.name}.slack_ref"))
         share = _num(self.impact_share, f"{self.name}.impact_share")
         if share > 1.0:
             raise InputError(
@@ -556,7 +566,8 @@ class ModeDecayInput:
     ----------
     law : ForceLaw
         The mode's restoring force in the reference coordinate; its breakpoints are the
-        finite positive ``eps_ref`` of the joints (checked), its last slope is ``k*``.
+        finite positive ``eps_ref`` of the joints times ``slack_scale`` (checked), its
+        last slope is ``k*``.
     joints : sequence of JointDecayInput
         The joints, in the model's order (names unique).
     delta_sl : float
@@ -569,6 +580,11 @@ class ModeDecayInput:
         exact gap system where its impact table carries one (:func:`_measured_period`),
         else by the projected crossing speed where the joint has a ``speed_ratio``
         (:class:`_ProjectedPeriod`). False: the force law's period everywhere.
+    slack_scale : float
+        ``alpha`` (-), > 0: the law's breakpoints over the joints' ``eps_ref``
+        (:func:`jointnet.decay.slack.offset_consistent`; default 1). Only the period
+        reads the law's breakpoints; every joint's contact, overshoot and losses stay
+        on its own ``eps_ref``.
 
     Attributes
     ----------
@@ -613,6 +629,7 @@ class ModeDecayInput:
     delta_sl: float = 0.0
     mode: int = 1
     measured_period: bool = True
+    slack_scale: float = 1.0
     names: tuple[str, ...] = field(init=False, repr=False)
     eps: np.ndarray = field(init=False, repr=False)
     eps_ref: np.ndarray = field(init=False, repr=False)
@@ -634,7 +651,8 @@ class ModeDecayInput:
         joints, names, d = _checked_mode_input(self.law, self.joints, self.delta_sl, self.mode)
         eps = np.array([jt.eps for jt in joints], dtype=float)
         eps_ref = np.array([jt.eps_ref for jt in joints], dtype=float)
-        _check_breakpoints(self.law, eps_ref)
+        alpha = _num(self.slack_scale, "slack_scale", strict=True)
+        _check_breakpoints(self.law, eps_ref if alpha == 1.0 else alpha * eps_ref)
         sc, cs, solved, mpa, fpa = _friction_groups(joints, eps_ref)
         grav = np.zeros(len(joints))
         for j, jt in enumerate(joints):
@@ -645,6 +663,7 @@ class ModeDecayInput:
 
         set_ = object.__setattr__
         set_(self, "joints", joints)
+        set_(self, "slack_scale", alpha)
         set_(self, "delta_sl", d)
         set_(self, "names", names)
         set_(self, "eps", frozen_array(eps))
@@ -745,7 +764,8 @@ def _checked_mode_input(
 
 
 def _check_breakpoints(law: ForceLaw, eps_ref: np.ndarray) -> None:
-    """The force law's breakpoints > 0 must be the joints' finite ``eps_ref > 0`` (m)."""
+    """The force law's breakpoints > 0 must be the joints' finite ``eps_ref > 0`` (m),
+    scaled by the input's ``slack_scale``."""
     finite = eps_ref[np.isfinite(eps_ref) & (eps_ref > 0)]
     bps = law.breakpoints[law.breakpoints > 0]
     if finite.size != bps.size or not np.allclose(np.sort(finite), bps, rtol=1e-12, atol=0):

@@ -50,6 +50,8 @@ __all__ = [
     "ReducedJointModes",
     "ExactJointModes",
     "joint_modes",
+    "gap_groups",
+    "gap_norm",
     "joint_rows",
     "joint_rows_compact",
     "contact_vector",
@@ -93,20 +95,50 @@ def default_n_base(model: Model, mode: int) -> int:
     return max(2 * r, r + 10)
 
 
-def _eps_ref(eps: np.ndarray, rel: np.ndarray, delta: np.ndarray, ref_value: float) -> float:
-    """Reference amplitude at which the first clearance entry (or the radial gap) closes."""
-    ref_value = abs(ref_value)
+def gap_groups(eps: np.ndarray, rel: np.ndarray) -> list[tuple[float, np.ndarray]]:
+    """A joint's gaps: ``(clearance, entry positions)`` per gap that closes by itself.
+
+    A pin in a hole (two or more translation entries with one clearance) is one radial
+    gap on the norm of its translations; every other entry is a gap of its own.
+
+    Parameters
+    ----------
+    eps : ndarray, shape (k,)
+        The joint's clearance entries' half clearances (m or rad).
+    rel : ndarray of int, shape (k,)
+        Their relative DOFs 0..5.
+
+    Returns
+    -------
+    list of (float, ndarray of int)
+        Positions into ``eps``; the norm of a vector over them is the gap's opening.
+
+    Examples
+    --------
+    >>> [(e, i.tolist()) for e, i in gap_groups(np.array([1e-3, 1e-3, 0.01]), np.array([1, 2, 3]))]
+    [(0.001, [0, 1]), (0.01, [2])]
+    """
     trans = rel < 3
     groups = []
     if np.count_nonzero(trans) >= 2 and np.allclose(eps[trans], eps[trans][0], rtol=1e-9):
-        # A pin in a hole: the gap closes on the radial norm of the translations.
-        groups.append((float(eps[trans][0]), float(np.linalg.norm(delta[trans]))))
-        rest = ~trans
+        groups.append((float(eps[trans][0]), np.flatnonzero(trans)))
+        rest = np.flatnonzero(~trans)
     else:
-        rest = np.ones(rel.size, bool)
-    groups += [(float(e), abs(float(d))) for e, d in zip(eps[rest], delta[rest], strict=True)]
+        rest = np.arange(rel.size)
+    return groups + [(float(eps[i]), np.array([i])) for i in rest]
+
+
+def gap_norm(v: np.ndarray, idx: np.ndarray) -> float:
+    """``|v[idx]|``: the radial norm of a pin's group, the absolute value of one entry."""
+    return float(np.linalg.norm(v[idx])) if idx.size > 1 else abs(float(v[idx[0]]))
+
+
+def _eps_ref(eps: np.ndarray, rel: np.ndarray, delta: np.ndarray, ref_value: float) -> float:
+    """Reference amplitude at which the first clearance entry (or the radial gap) closes."""
+    ref_value = abs(ref_value)
     out = np.inf
-    for e, d in groups:
+    for e, idx in gap_groups(eps, rel):
+        d = gap_norm(delta, idx)
         if d > 0:
             out = min(out, e * ref_value / d)
     return out

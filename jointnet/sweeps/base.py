@@ -18,7 +18,10 @@ where a sample's values become a decay input:
   eigensolve of the full model), cached by release order. What does not depend on the
   order is computed once in :func:`prepare`: the basis' projected static vectors
   (:func:`jointnet.reduction.nested.projection`) and the choice of the states'
-  eigensolver (:func:`_sample_solver`);
+  eigensolver (:func:`_sample_solver`). Each joint's share of the contact branch's
+  offset (``slack_ref``, ``eps |f| / k*``) scales with its clearance too, and the
+  sample's law is scaled to their sum as :func:`~jointnet.decay.structure.decay_input`
+  scales the base's (:func:`jointnet.decay.slack.offset_consistent`);
 - **sections and materials**: the FE model is rebuilt from the model file's tables (the mesh
   is read once) and goes through the reduction (:func:`joint_modes`, Ritz, never a full
   re-solve per joint; its states by the base's sample solver), then the joint values
@@ -43,6 +46,7 @@ import numpy as np
 
 from jointnet.decay.force_law import ForceLaw, force_law
 from jointnet.decay.single import Impact, SmallClearanceFriction
+from jointnet.decay.slack import offset_consistent
 from jointnet.decay.structure import (
     JointDecayInput,
     ModeDecayInput,
@@ -626,10 +630,11 @@ def apply_sample(base: SweepBase, values: Mapping[str, float]) -> ModeDecayInput
             # eps_ref = eps |phi(ref)| / |Delta|: linear in the joint's own clearance
             ch["eps"] = c
             ch["eps_ref"] = jt.eps_ref * (c / jt.eps)
+            ch["slack_ref"] = jt.slack_ref * (c / jt.eps)  # eps |f| / k*, linear in eps too
             new_clearance = True
         if ch:
             joints[j] = dataclasses.replace(jt, **ch)
-    law = inp.law
+    law, alpha = inp.law, inp.slack_scale
     if new_clearance:
         if base.jm is None:
             raise InputError("clearances vary but the base was prepared without clearance=True",
@@ -641,6 +646,8 @@ def apply_sample(base: SweepBase, values: Mapping[str, float]) -> ModeDecayInput
                 eps_ref_p[pos[jt.name]] = jt.eps_ref
         ns = _states_for(base, eps_ref_p)
         law = law_from_states(ns, float(base.jm.m_star_contact))
+        if inp.slack_scale != 1.0:  # the base's rule (decay_input): the sample's own offset
+            law, alpha = offset_consistent(law, float(sum(jt.slack_ref for jt in joints)))
     delta_sl = float(values.get("analysis.delta_sl", inp.delta_sl))
     return ModeDecayInput(law, tuple(joints), delta_sl=delta_sl, mode=inp.mode,
-                          measured_period=inp.measured_period)  # fmt: skip
+                          measured_period=inp.measured_period, slack_scale=alpha)  # fmt: skip

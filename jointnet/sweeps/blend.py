@@ -18,11 +18,13 @@ multilinear weights. :func:`blend_inputs` forms it:
   changes with the parameter is interpolated to second order; where the nodes release
   the joints in different orders, segment ``s`` blends the nodes' states with ``s``
   joints in contact, whichever they are (the nodes' slopes rise with ``s``, so the
-  blend's do). Blending the backbones ``F(W)`` instead (tried) puts a kink at every
-  node's breakpoint and errs to first order in the node spacing: on one joint whose
-  ``eps_ref`` doubles over the range, by 18 % in the decay's outputs (t50, t10, the
-  first and last frequency) with three nodes, against 2 % by segments; on the 6-bay
-  mast both err by 1.1 %.
+  blend's do). Where the nodes' laws are scaled to the contact branch's offset
+  (``ModeDecayInput.slack_scale``), the blend's is scaled by the same rule to its
+  joints' blended ``slack_ref``. Blending the backbones ``F(W)`` instead (tried) puts a
+  kink at every node's breakpoint and errs to first order in the node spacing: on one
+  joint whose ``eps_ref`` doubles over the range, by 18 % in the decay's outputs (t50,
+  t10, the first and last frequency) with three nodes, against 2 % by segments; on the
+  6-bay mast both err by 1.1 %.
 
 Inputs that do not have the same structure (a joint with friction at one node and none
 at the other, a joint that closes at one node and never at the other) raise
@@ -38,6 +40,7 @@ from typing import Any
 import numpy as np
 
 from jointnet.decay.force_law import ForceLaw, force_law
+from jointnet.decay.slack import offset_consistent
 from jointnet.decay.structure import JointDecayInput, ModeDecayInput
 from jointnet.impact.law import mix_drops
 from jointnet.impact.measure import ImpactDrop
@@ -101,8 +104,16 @@ def blend_inputs(
         _blend_joint([inp.joints[j] for inp in ins], w) for j in range(len(first.joints))
     )
     law = _blend_law([inp.law for inp in ins], [inp.eps_ref for inp in ins], joints, w)
+    scaled = [inp.slack_scale != 1.0 for inp in ins]
+    if any(scaled) and not all(scaled):
+        raise NotBlendable("the force law is scaled to the contact branch's offset at one "
+                           "node and not at another")  # fmt: skip
+    alpha = 1.0
+    if scaled[0]:
+        # the same rule as a direct input: the blended joints' slack centres the branch
+        law, alpha = offset_consistent(law, float(sum(jt.slack_ref for jt in joints)))
     return ModeDecayInput(law, joints, delta_sl=first.delta_sl, mode=first.mode,
-                          measured_period=first.measured_period)  # fmt: skip
+                          measured_period=first.measured_period, slack_scale=alpha)  # fmt: skip
 
 
 def _blend_joint(joints: list[JointDecayInput], w: np.ndarray) -> JointDecayInput:
@@ -165,7 +176,8 @@ def _blend_law(
 ) -> ForceLaw:
     """The blended force law (module notes): segment by segment, counted from the
     innermost, the mean ``k_s / m*`` times the blended ``m*``; the breakpoints are the
-    blended joints' ``eps_ref``, sorted."""
+    blended joints' ``eps_ref``, sorted (scaled afterwards where the nodes' laws are,
+    :func:`jointnet.decay.slack.offset_consistent`)."""
     eps = np.array([jt.eps_ref for jt in joints], dtype=float)
     closes = np.isfinite(eps)
     for e in eps_nodes:
