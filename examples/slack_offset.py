@@ -5,10 +5,11 @@ contact and the force law's contact branch is not centred where the structure's 
 The structure's offset is the virtual work of the contact mode's joint forces through
 the clearances over the modal stiffness, ``S = sum_j eps_j |f_j| / k*``
 (docs/force-law.md §1.1); :func:`jointnet.decay.from_model.decay_input` scales the law's
-breakpoints by ``alpha = S / S_law`` (the default). This script builds the 2-bay mast
+breakpoints by ``alpha = S / S_law`` with ``slack_offset=True`` (off by default: exact at
+large peaks, too soft at small ones on some trusses). This script builds the 2-bay mast
 (``jointnet example mast --bays 2``), prints the joints with the largest shares of
 ``S``, the two offsets and ``alpha``, and the predicted frequency at a few peaks with
-the scaled law and with the joints' own ``eps_ref`` (``slack_offset=False``).
+the scaled law and with the joints' own ``eps_ref`` (the default).
 
 Usage::
 
@@ -39,8 +40,8 @@ def main(out: Path, bays: int = 2) -> dict:
         files = write_structure_files("mast", tmp, options={"bays": bays})
         model = jointnet.load(files["model"])
     jm = joint_modes(model, 1)
-    scaled = decay_input(model, jm, 1)
-    own = decay_input(model, jm, 1, slack_offset=False)
+    scaled = decay_input(model, jm, 1, slack_offset=True)
+    own = decay_input(model, jm, 1)
     s = np.array([jt.slack_ref for jt in scaled.joints])  # m
     top = np.argsort(-s)[:5]
     peaks = np.array([0.5, 1.0, 2.0, 4.0]) * 1e-3  # m

@@ -293,15 +293,15 @@ def closing_sequence(jm, n_modes: int = 40):
 
 
 #: Force-law constructions compared in section 2 (labels of :func:`frequency_rows`).
-LAWS = ("own", "prediction", "pushover", "closing")
+LAWS = ("own", "offset", "pushover", "closing")
 
 
 def frequency_rows(case: str, model, pushover: bool = True) -> dict | None:
     """The frequency at equal peak (:func:`jointnet.validation.freq_at_equal_peak`, the
-    windows of docs/validation.md) of the force law with the joints' own ``eps_ref``,
-    of the prediction's (those scaled to the contact branch's offset), with the
-    pushover's breakpoints and the closing sequence's, each joint's losses on its own
-    ``eps_ref``."""
+    windows of docs/validation.md) of the prediction's force law (the joints' own
+    ``eps_ref``), of the same scaled to the contact branch's offset
+    (``slack_offset=True``), with the pushover's breakpoints and the closing sequence's,
+    each joint's losses on its own ``eps_ref``."""
     from jointnet.decay import structure as ds
     from jointnet.decay.from_model import _force_law
     from jointnet.reduction import joint_modes, nested_states
@@ -320,8 +320,8 @@ def frequency_rows(case: str, model, pushover: bool = True) -> dict | None:
     jm = joint_modes(model, 1)
     amp = float(model.analysis.amplitude)
     inp = ds.decay_input(model, jm, 1, peak0=amp)
-    own = ds.decay_input(model, jm, 1, peak0=amp, slack_offset=False).law
-    laws = {"own": own, "prediction": inp.law, "closing": closing_sequence(jm)[1]}
+    scaled = ds.decay_input(model, jm, 1, peak0=amp, slack_offset=True).law
+    laws = {"own": inp.law, "offset": scaled, "closing": closing_sequence(jm)[1]}
     if pushover:
         ns = nested_states(dataclasses.replace(jm, eps_ref=pushover_breakpoints(model, jm)))
         laws["pushover"] = _force_law(jm, ns)
@@ -469,10 +469,11 @@ def main(argv: list[str] | None = None) -> int:
         "The frequency at equal peak of docs/validation.md (windows of two reference cycles",
         "down to the reference's t10, `jointnet.validation.freq_at_equal_peak`) against the",
         "saved penalty references, for four force laws of the same mode, each joint's",
-        "losses kept on its own `eps_ref`: **own**, each joint's `eps_ref` read with it",
-        "released alone and the nested states' tracked frequencies; **prediction**, the",
-        "same law with its breakpoints scaled so that its contact branch is centred at",
-        "the contact mode's offset by virtual work (docs/force-law.md §1.1, the default);",
+        "losses kept on its own `eps_ref`: **own**, the prediction's, each joint's",
+        "`eps_ref` read with it released alone and the nested states' tracked",
+        "frequencies; **offset**, the same law with its breakpoints scaled so that its",
+        "contact branch is centred at the contact mode's offset by virtual work",
+        "(docs/force-law.md §1.1, `slack_offset=True`);",
         "**pushover**, the static pushover's breakpoints in the same nested states; and",
         "**closing**, the closing sequence (module notes of the script): from rest with",
         "every joint floating, the reference pushed outwards through the states, each",
@@ -480,7 +481,7 @@ def main(argv: list[str] | None = None) -> int:
         "the joints' openings accumulated state by state until each reaches its clearance,",
         "each segment at its state's frequency.",
         "",
-        "| case | windows | own: worst / median | prediction: worst / median | "
+        "| case | windows | own: worst / median | offset: worst / median | "
         "pushover: worst / median | closing: worst / median |",
         "|---|---|---|---|---|---|",
     ]
@@ -502,7 +503,7 @@ def main(argv: list[str] | None = None) -> int:
         lines += [
             f"**{case}**, window by window (Hz; every second window):",
             "",
-            "| mean peak mm | reference | own (err) | prediction (err) | pushover (err) | "
+            "| mean peak mm | reference | own (err) | offset (err) | pushover (err) | "
             "closing (err) |",
             "|---|---|---|---|---|---|",
         ]
@@ -516,12 +517,13 @@ def main(argv: list[str] | None = None) -> int:
                          f"{' | '.join(cells)} |")  # fmt: skip
         lines.append("")
     lines += [
-        "- **Prediction** (the offset scale): within 3 % down to a third of the start",
-        "  peak on all three (the 2-bay mast down to a fifth), where the own breakpoints",
-        "  are 5 % (2-bay) and 9.5 % (6-bay) high at a third (the offset is 2.7 times the",
-        "  own law's on the 2-bay mast, 1.07 times on the 6-bay mast, 0.68 times on the",
-        "  antenna); below, the law's inner shape is left: the 2-bay mast's last window",
-        "  -6.4 %, the 6-bay mast's last two +5.5 and +18.6 %.",
+        "- **Offset**: within 3 % down to a third of the start peak on all three (the",
+        "  2-bay mast down to a fifth), where the own breakpoints are 5 % (2-bay) and 9.5 %",
+        "  (6-bay) high at a third (the offset is 2.7 times the own law's on the 2-bay",
+        "  mast, 1.07 times on the 6-bay mast, 0.68 times on the antenna); below, the",
+        "  stretched inner segments are left: the 2-bay mast's last window -6.4 %, the",
+        "  6-bay mast's last two +5.5 and +18.6 %. On two masts not used in development it",
+        "  is too soft there (docs/force-law.md §1.1), so the prediction keeps its own.",
         "- **Pushover**: within 5 % on the 2-bay mast and the antenna; far too soft on the",
         "  6-bay mast: in the static solution many lightly loaded joints float at the peak",
         "  and the nested states release them entirely, which the reference's motion does",

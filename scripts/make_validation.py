@@ -306,11 +306,11 @@ def diagnosis(info: dict) -> list[str]:
                 text += (
                     f"Even at equal peak the prediction's frequency is{side or ' off'} "
                     "where it is worst: its force law (one mode; breakpoints at the "
-                    "joints' eps_ref scaled to the contact branch's offset, "
-                    "docs/force-law.md §1.1, which sets the frequency at large peaks; "
-                    "the contact mode's modal mass in every state) does not follow the "
-                    "reference's small peaks; docs/validation-series.md §2 compares "
-                    "other constructions of its breakpoints."
+                    "joints' own eps_ref, each read with the others in contact; the "
+                    "contact mode's modal mass in every state) does not follow the "
+                    "reference's small peaks; docs/force-law.md §1.1 and "
+                    "docs/validation-series.md §2 compare other constructions of its "
+                    "breakpoints."
                 )
             else:
                 text += (
@@ -434,9 +434,9 @@ def page(results: list[tuple[str, str, dict, str, dict]], wall_time: float) -> s
         "whose pin is the mode's only clearance, also steps with the period measured there;",
         "configuration 1's small-clearance root (one clearance, a supported side) with the",
         "contact mode's projected crossing speed (docs/theory.md §1); the trusses with the",
-        "force law's, whose breakpoints (the joints' eps_ref) are scaled so that its",
-        "contact branch is centred at the contact mode's offset by virtual work",
-        "(docs/force-law.md §1.1). The column `t50 Eq. 28` is the same prediction",
+        "force law's, whose breakpoints are the joints' own eps_ref (scaling them to the",
+        "contact branch's offset by virtual work, an option, is measured in",
+        "docs/force-law.md §1.1). The column `t50 Eq. 28` is the same prediction",
         "with `impact_law = \"paper\"` (Eq. 28 with the share mapping) against the same",
         "reference; with it the configuration 1 cases have no impact loss (a supported side;",
         "Sec. III). The constricted case's reference slides (micro-slip, docs/simulate.md).",

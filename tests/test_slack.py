@@ -113,8 +113,8 @@ def test_offset_consistent_scales_the_breakpoints():
 
 def test_decay_input_scales_only_the_law(mast2):
     model, jm = mast2
-    inp = decay_input(model, jm, 1)
-    own = decay_input(model, jm, 1, slack_offset=False)
+    inp = decay_input(model, jm, 1, slack_offset=True)
+    own = decay_input(model, jm, 1)  # the default: the joints' own eps_ref
     s = np.array([jt.slack_ref for jt in inp.joints])
     # the scaled law's branch is centred at the joints' offset (cumulative sums: 1e-12)
     assert law_slack(inp.law) == pytest.approx(s.sum(), rel=1e-12)
@@ -130,7 +130,7 @@ def test_decay_input_scales_only_the_law(mast2):
 def test_single_clearance_mode_is_not_scaled(config2):
     # one clearance: its period is measured in its own gap system (docs/theory.md §4b)
     model, jm = config2
-    inp = decay_input(model, jm, 1)
+    inp = decay_input(model, jm, 1, slack_offset=True)
     assert inp.slack_scale == 1.0
     np.testing.assert_array_equal(inp.law.breakpoints, inp.eps_ref)
     assert 0.0 < inp.joints[0].slack_ref < inp.eps_ref[0]
@@ -161,3 +161,24 @@ def test_example_runs(tmp_path, monkeypatch):
     assert res["alpha"] == pytest.approx(res["slack_m"] / res["law_slack_own_m"], rel=1e-12)
     assert res["law_slack_scaled_m"] == pytest.approx(res["slack_m"], rel=1e-12)
     assert all(a < b for a, b in zip(res["f_scaled_hz"], res["f_own_hz"], strict=True))
+
+
+def test_blend_rescales_to_the_blended_offset():
+    from jointnet.sweeps.blend import NotBlendable, blend_inputs
+
+    def node(e1, e2, s1, s2, k):
+        joints = [JointDecayInput("a", 1e-3, e1, slack_ref=s1),
+                  JointDecayInput("b", 1e-3, e2, slack_ref=s2)]  # fmt: skip
+        law, alpha = offset_consistent(force_law([e1, e2], [0.0, k, 1000.0], 1.0), s1 + s2)
+        return ModeDecayInput(law, joints, slack_scale=alpha)
+
+    x, y = node(1e-3, 2e-3, 4e-4, 6e-4, 500.0), node(1.2e-3, 2.4e-3, 5e-4, 7e-4, 600.0)
+    c = blend_inputs([x, y], [0.25, 0.75])
+    # the blend obeys the direct rule: its branch at the blended joints' offset
+    assert law_slack(c.law) == pytest.approx(0.25 * 1e-3 + 0.75 * 1.2e-3, rel=1e-12)
+    fin = np.sort(c.eps_ref)
+    np.testing.assert_allclose(c.law.breakpoints, c.slack_scale * fin, rtol=1e-15)
+    unscaled = ModeDecayInput(force_law([1e-3, 2e-3], [0.0, 500.0, 1000.0], 1.0),
+                              x.joints)  # fmt: skip
+    with pytest.raises(NotBlendable, match="offset"):
+        blend_inputs([x, unscaled], [0.5, 0.5])

@@ -159,13 +159,24 @@ def test_projection_reused_across_orders(mast):
             / jm.eps_ref[list(jm.names).index(nm)] for j, nm in enumerate(base.names)}  # fmt: skip
     inp = apply_sample(base, vals)
     w = nested_states(j2, eigensolver="warm")
-    # scaled to the sample's contact-branch offset, as decay_input scales the base's law;
-    # alpha = S / S_law carries the two solvers' slopes' 1e-7 into the breakpoints
-    law, alpha = offset_consistent(law_from_states(w, float(jm.m_star_contact)),
-                                   sum(jt.slack_ref for jt in inp.joints))  # fmt: skip
-    assert alpha != 1.0 and inp.slack_scale == pytest.approx(alpha, rel=1e-7)
-    np.testing.assert_allclose(inp.law.breakpoints, law.breakpoints, rtol=1e-7)
+    law = law_from_states(w, float(jm.m_star_contact))
+    assert inp.slack_scale == 1.0  # the default: the joints' own eps_ref
+    np.testing.assert_allclose(inp.law.breakpoints, law.breakpoints, rtol=1e-12)
     np.testing.assert_allclose(inp.law.stiffness, law.stiffness, rtol=1e-7)
+    # a base whose law is scaled to the contact branch's offset (decay_input with
+    # slack_offset=True): each sample is rescaled to its own joints' offset, which
+    # scales with the clearances; alpha = S / S_law carries the two solvers' slopes'
+    # 1e-7 into the breakpoints
+    law0, a0 = offset_consistent(base.inp.law, sum(jt.slack_ref for jt in base.inp.joints))
+    scaled = dataclasses.replace(base, inp=dataclasses.replace(base.inp, law=law0,
+                                                               slack_scale=a0))  # fmt: skip
+    inp_s = apply_sample(scaled, vals)
+    law_s, alpha = offset_consistent(law, sum(jt.slack_ref for jt in inp_s.joints))
+    assert a0 != 1.0 and alpha != 1.0
+    assert inp_s.slack_scale == pytest.approx(alpha, rel=1e-7)
+    np.testing.assert_allclose(inp_s.law.breakpoints, law_s.breakpoints, rtol=1e-7)
+    np.testing.assert_allclose([jt.slack_ref for jt in inp_s.joints],
+                               [jt.slack_ref for jt in inp.joints], rtol=1e-15)  # fmt: skip
 
 
 def test_sample_solver_rule():

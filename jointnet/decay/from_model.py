@@ -383,7 +383,7 @@ def _constricted_inputs(model, jm) -> list[JointDecayInput]:
 
 def decay_input(
     model, jm, mode: int | None = None, *, states=None, calibration=None, peak0=None,
-    impact_law: str | None = None, impact_cache=None, progress=None, slack_offset: bool = True,
+    impact_law: str | None = None, impact_cache=None, progress=None, slack_offset: bool = False,
 ) -> ModeDecayInput:
     r"""Map one mode's joint modes and the model's joint parameters to a mode's input.
 
@@ -437,12 +437,14 @@ def decay_input(
       clearance at ``c`` times the contact speed (docs/theory.md §1).
     - **The contact branch's offset** (several clearance joints). Every clearance joint
       gets ``slack_ref``, its share ``s_j = eps_j |f_j| / k*`` of the contact branch's
-      offset (:func:`jointnet.decay.slack.joint_slack`), and where the mode has two or
-      more joints with a finite ``eps_ref > 0`` the force law's breakpoints are scaled
-      by ``alpha = sum_j s_j / S_law`` (:func:`jointnet.decay.slack.offset_consistent`,
-      ``ModeDecayInput.slack_scale``): the law's contact branch is centred where the
-      structure's is, which fixes its frequency at large amplitude (docs/force-law.md
-      §1.1). ``slack_offset=False`` keeps the joints' own ``eps_ref`` as breakpoints.
+      offset (:func:`jointnet.decay.slack.joint_slack`). With ``slack_offset=True``, where
+      the mode has two or more joints with a finite ``eps_ref > 0``, the force law's
+      breakpoints are scaled by ``alpha = sum_j s_j / S_law``
+      (:func:`jointnet.decay.slack.offset_consistent`, ``ModeDecayInput.slack_scale``),
+      which makes the law's frequency at large peaks exact but stretches its inner
+      segments; measured on five trusses (docs/force-law.md §1.1) it is too soft at
+      small peaks on the two that were not used in development, so it is off by
+      default.
 
     Parameters
     ----------
@@ -469,7 +471,8 @@ def decay_input(
         ``progress(done, total)`` over the nested release states.
     slack_offset : bool
         Scale the force law's breakpoints to the contact branch's offset where the mode
-        has several clearance joints (above; default True).
+        has several clearance joints (above; default False: the joints' own
+        ``eps_ref``).
 
     Returns
     -------

@@ -34,7 +34,10 @@ the law's offset ``S_law`` is not ``S``. :func:`offset_consistent` scales the la
 breakpoints by ``alpha = S / S_law``: the shape of the law (its segments' slopes, the
 order of the releases, the breakpoints' ratios) is kept and its contact branch is put
 where the structure's is. On the 2-bay mast example ``alpha = 2.68``, the 6-bay mast
-1.07, the antenna 0.68 (docs/validation.md).
+1.07, the antenna 0.68. It makes the frequency at large peaks exact on every truss
+measured, but the stretched inner segments are too soft at small peaks on the masts
+not used in development, so :func:`jointnet.decay.from_model.decay_input` applies it
+only when asked (``slack_offset=True``; docs/force-law.md §1.1 has the measurements).
 """
 
 from __future__ import annotations
