@@ -205,21 +205,20 @@ def pushover_breakpoints(model, jm, n_loads: int = 240) -> np.ndarray:
 
 def _closing_step(eps, rel, d0, r) -> float:
     """Reference travel ``dx >= 0`` after which a floating joint closes: its opening
-    ``d0 + dx r`` (per entry) reaches its clearance, on the radial norm for a pin in a
-    hole (equal translation clearances, as ``eps_ref`` reads it); ``inf`` if never."""
-    trans = rel < 3
+    ``d0 + dx r`` (per gap of :func:`jointnet.reduction.joint_modes.gap_groups`: the
+    radial norm of a pin in a hole, each other entry alone) reaches its clearance;
+    ``inf`` if never."""
+    from jointnet.reduction.joint_modes import gap_groups
+
     steps = []
-    if np.count_nonzero(trans) >= 2 and np.allclose(eps[trans], eps[trans][0], rtol=1e-9):
-        a0, ra, e = d0[trans], r[trans], float(eps[trans][0])
-        A, B, C = ra @ ra, 2.0 * (a0 @ ra), a0 @ a0 - e * e
-        if A > 0:
-            steps.append((-B + math.sqrt(max(B * B - 4.0 * A * C, 0.0))) / (2.0 * A))
-        rest = ~trans
-    else:
-        rest = np.ones(rel.size, bool)
-    for e, a, ri in zip(eps[rest], d0[rest], r[rest], strict=True):
-        if ri != 0:
-            steps.append((e - a) / ri if ri > 0 else (-e - a) / ri)
+    for e, idx in gap_groups(eps, rel):
+        a0, ra = d0[idx], r[idx]
+        if idx.size > 1:
+            A, B, C = ra @ ra, 2.0 * (a0 @ ra), a0 @ a0 - e * e
+            if A > 0:
+                steps.append((-B + math.sqrt(max(B * B - 4.0 * A * C, 0.0))) / (2.0 * A))
+        elif ra[0] != 0:
+            steps.append((e - a0[0]) / ra[0] if ra[0] > 0 else (-e - a0[0]) / ra[0])
     return max(min(steps), 0.0) if steps else math.inf
 
 
