@@ -75,6 +75,13 @@ CASES = [
         {},
         "ETS-VIII-like 7-module hexagonal truss reflector, module-connection and rib hinges",
     ),
+    (
+        "mast-2bays-tip",
+        "mast",
+        {"bays": 2, "tip_mass": 2.0, "width": 0.5},
+        "2-bay mast with a 2 kg tip mass, 0.5 m wide: a truss no law was developed on",
+    ),
+    ("mast-3bays", "mast", {"bays": 3}, "3-bay hinged truss mast: a truss no law was developed on"),
 ]
 
 
@@ -86,6 +93,8 @@ WALL_TIME = {
     "mast-2bays": 1800.0,
     "mast": 3600.0,
     "antenna": 3600.0,
+    "mast-2bays-tip": 1800.0,
+    "mast-3bays": 2400.0,
 }
 
 
@@ -94,7 +103,7 @@ def run_case(case: str, example: str, options: dict, wall_time: float) -> dict:
     from jointnet.io import load
     from jointnet.report.compare_plots import plot_compare
     from jointnet.sim.penalty import simulate
-    from jointnet.validation import compare_structure
+    from jointnet.validation.structure import compare_structure
 
     with tempfile.TemporaryDirectory() as tmp:
         files = write_structure_files(example, tmp, force=True, options=options)
