@@ -640,7 +640,7 @@ def _assemble(
 
     # a: distance beyond the largest eps_ref below the end peak (the law's breakpoints
     # are the joints' eps_ref times slack_scale)
-    b = inp.law.breakpoints if inp.slack_scale == 1.0 else inp.law.breakpoints / inp.slack_scale
+    b = inp.law.breakpoints / inp.slack_scale  # exact for the default scale 1
     s = np.searchsorted(b, we, side="left")
     below = np.concatenate(([0.0], b))[s]
     a_m = np.where(s > 0, we - below, 0.0)

@@ -29,7 +29,7 @@ from jointnet.decay.single import (
     Impact,
     SmallClearanceFriction,
 )
-from jointnet.decay.slack import joint_slack, offset_consistent
+from jointnet.decay.slack import joint_slack, offset_consistent, total_slack
 from jointnet.errors import InputError
 from jointnet.model import IMPACT_LAWS
 
@@ -524,7 +524,7 @@ def decay_input(
     joints = [
         dataclasses.replace(jt, slack_ref=float(s)) for jt, s in zip(joints, slack, strict=True)
     ]
-    law, alpha = offset_consistent(law, float(slack.sum())) if slack_offset else (law, 1.0)
+    law, alpha = offset_consistent(law, total_slack(joints)) if slack_offset else (law, 1.0)
     joints.extend(_constricted_inputs(model, jm))
     return ModeDecayInput(
         law, tuple(joints), delta_sl=float(an.delta_sl), mode=int(jm.mode), slack_scale=alpha

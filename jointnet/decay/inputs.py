@@ -94,10 +94,10 @@ class JointDecayInput:
         ``s_j`` (m), >= 0: the joint's share of the mode's contact-branch offset, the
         virtual work of the contact mode's joint force through the clearance over
         ``k*`` (:func:`jointnet.decay.slack.joint_slack`); linear in the clearance.
-        0 (the default): not known. Where the mode has several clearance joints,
+        0 (the default): not known. With ``slack_offset=True``,
         :func:`jointnet.decay.from_model.decay_input` scales the force law's
-        breakpoints so that its contact branch is centred at ``sum_j s_j``
-        (:class:`ModeDecayInput` ``slack_scale``).
+        breakpoints of a mode with several clearance joints so that its contact branch
+        is centred at ``sum_j s_j`` (:class:`ModeDecayInput` ``slack_scale``).
     kind : str
         ``"constricted"``, ``"small_clearance"`` or ``"none"`` (the friction law), derived.
     """
@@ -652,7 +652,7 @@ class ModeDecayInput:
         eps = np.array([jt.eps for jt in joints], dtype=float)
         eps_ref = np.array([jt.eps_ref for jt in joints], dtype=float)
         alpha = _num(self.slack_scale, "slack_scale", strict=True)
-        _check_breakpoints(self.law, eps_ref if alpha == 1.0 else alpha * eps_ref)
+        _check_breakpoints(self.law, alpha * eps_ref)  # exact for the default scale 1
         sc, cs, solved, mpa, fpa = _friction_groups(joints, eps_ref)
         grav = np.zeros(len(joints))
         for j, jt in enumerate(joints):
@@ -765,7 +765,7 @@ def _checked_mode_input(
 
 def _check_breakpoints(law: ForceLaw, eps_ref: np.ndarray) -> None:
     """The force law's breakpoints > 0 must be the joints' finite ``eps_ref > 0`` (m),
-    scaled by the input's ``slack_scale``."""
+    as passed: the caller scales them by the input's ``slack_scale``."""
     finite = eps_ref[np.isfinite(eps_ref) & (eps_ref > 0)]
     bps = law.breakpoints[law.breakpoints > 0]
     if finite.size != bps.size or not np.allclose(np.sort(finite), bps, rtol=1e-12, atol=0):

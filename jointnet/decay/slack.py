@@ -46,7 +46,7 @@ import numpy as np
 
 from jointnet.decay.force_law import ForceLaw, force_law
 
-__all__ = ["joint_slack", "law_slack", "offset_consistent"]
+__all__ = ["joint_slack", "total_slack", "law_slack", "offset_consistent"]
 
 
 def joint_slack(jm) -> np.ndarray:
@@ -88,6 +88,12 @@ def joint_slack(jm) -> np.ndarray:
         f_ex = force[p, rel] * (1.0 - ratio)  # beyond the floating spring (module notes)
         out[p] = sum(e * gap_norm(f_ex, i) for e, i in gap_groups(eps, rel))
     return out / float(jm.k_star_contact)
+
+
+def total_slack(joints) -> float:
+    """``S = sum_j s_j`` (m) of a mode's :class:`~jointnet.decay.inputs.JointDecayInput`
+    (their ``slack_ref``)."""
+    return float(sum(jt.slack_ref for jt in joints))
 
 
 def law_slack(law: ForceLaw) -> float:

@@ -21,6 +21,7 @@ from jointnet._csv import csv_text
 from jointnet._json import finite_or_none
 from jointnet.decay.force_law import potential_energy
 from jointnet.decay.prediction import ModePrediction
+from jointnet.decay.slack import total_slack
 from jointnet.decay.structure import MECHANISMS, Decay
 
 __all__ = [
@@ -162,7 +163,7 @@ def mode_summary(res: ModeResult, top: int = 10) -> dict[str, Any]:
         "k_star": inp.k_star,
         "n_joints": inp.n_joints,
         "slack_scale": inp.slack_scale,
-        "contact_offset_m": float(sum(jt.slack_ref for jt in inp.joints)),
+        "contact_offset_m": total_slack(inp.joints),
         "period_source": inp.period_source,
         "peak0_m": d.peak0,
         "amplitude_note": res.amplitude_note,

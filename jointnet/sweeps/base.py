@@ -19,9 +19,9 @@ where a sample's values become a decay input:
   order is computed once in :func:`prepare`: the basis' projected static vectors
   (:func:`jointnet.reduction.nested.projection`) and the choice of the states'
   eigensolver (:func:`_sample_solver`). Each joint's share of the contact branch's
-  offset (``slack_ref``, ``eps |f| / k*``) scales with its clearance too, and the
-  sample's law is scaled to their sum as :func:`~jointnet.decay.structure.decay_input`
-  scales the base's (:func:`jointnet.decay.slack.offset_consistent`);
+  offset (``slack_ref``, ``eps |f| / k*``) scales with its clearance too; where the
+  base's law is scaled to that offset (``decay_input(..., slack_offset=True)``), each
+  sample's law is scaled to its own (:func:`jointnet.decay.slack.offset_consistent`);
 - **sections and materials**: the FE model is rebuilt from the model file's tables (the mesh
   is read once) and goes through the reduction (:func:`joint_modes`, Ritz, never a full
   re-solve per joint; its states by the base's sample solver), then the joint values
@@ -46,7 +46,7 @@ import numpy as np
 
 from jointnet.decay.force_law import ForceLaw, force_law
 from jointnet.decay.single import Impact, SmallClearanceFriction
-from jointnet.decay.slack import offset_consistent
+from jointnet.decay.slack import offset_consistent, total_slack
 from jointnet.decay.structure import (
     JointDecayInput,
     ModeDecayInput,
@@ -647,7 +647,7 @@ def apply_sample(base: SweepBase, values: Mapping[str, float]) -> ModeDecayInput
         ns = _states_for(base, eps_ref_p)
         law = law_from_states(ns, float(base.jm.m_star_contact))
         if inp.slack_scale != 1.0:  # the base's rule (decay_input): the sample's own offset
-            law, alpha = offset_consistent(law, float(sum(jt.slack_ref for jt in joints)))
+            law, alpha = offset_consistent(law, total_slack(joints))
     delta_sl = float(values.get("analysis.delta_sl", inp.delta_sl))
     return ModeDecayInput(law, tuple(joints), delta_sl=delta_sl, mode=inp.mode,
                           measured_period=inp.measured_period, slack_scale=alpha)  # fmt: skip

@@ -40,7 +40,7 @@ from typing import Any
 import numpy as np
 
 from jointnet.decay.force_law import ForceLaw, force_law
-from jointnet.decay.slack import offset_consistent
+from jointnet.decay.slack import offset_consistent, total_slack
 from jointnet.decay.structure import JointDecayInput, ModeDecayInput
 from jointnet.impact.law import mix_drops
 from jointnet.impact.measure import ImpactDrop
@@ -111,7 +111,7 @@ def blend_inputs(
     alpha = 1.0
     if scaled[0]:
         # the same rule as a direct input: the blended joints' slack centres the branch
-        law, alpha = offset_consistent(law, float(sum(jt.slack_ref for jt in joints)))
+        law, alpha = offset_consistent(law, total_slack(joints))
     return ModeDecayInput(law, joints, delta_sl=first.delta_sl, mode=first.mode,
                           measured_period=first.measured_period, slack_scale=alpha)  # fmt: skip
 
