@@ -156,7 +156,9 @@ def _measured(model) -> tuple[float, float]:
     from jointnet.decay.structure import predict_decay
     from jointnet.validation import time_to_fraction
 
-    d = predict_decay(model, mode=1, impact_law="auto")
+    # the sum of the joints' drops, each measured alone (what this page measures), not the
+    # collective measurement the default now adds for several clearances (§4c)
+    d = predict_decay(model, mode=1, impact_law="auto", collective=False)
     return (time_to_fraction(np.asarray(d.t_s), np.asarray(d.peak_m), 0.5),
             time_to_fraction(np.asarray(d.t_s), np.asarray(d.peak_m), 0.1))  # fmt: skip
 
@@ -406,7 +408,9 @@ def main(argv: list[str] | None = None) -> int:
         "structure no law was developed on): the listed joints keep",
         "one translation clearance, every other joint is rigid. Exact: the event-driven",
         f"reference, at most {CYCLES} cycles or {WALL_S:g} s. Measured: the prediction with the",
-        "default impact law, i.e. the sum of the listed joints' drops, each measured alone.",
+        "measured impact law without the collective measurement (`collective=False`), i.e.",
+        "the sum of the listed joints' drops, each measured alone (with the collective",
+        "measurement, the default since this page was made: docs/theory.md §4c).",
         "Relief `R(i -> j)`: the contact-mode force left in joint j when joint i floats, as a",
         "fraction of its all-contact force (0: i's release unloads j entirely, 1: no effect).",
         "",

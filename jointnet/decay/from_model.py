@@ -384,6 +384,7 @@ def _constricted_inputs(model, jm) -> list[JointDecayInput]:
 def decay_input(
     model, jm, mode: int | None = None, *, states=None, calibration=None, peak0=None,
     impact_law: str | None = None, impact_cache=None, progress=None, slack_offset: bool = False,
+    collective: bool | None = None,
 ) -> ModeDecayInput:
     r"""Map one mode's joint modes and the model's joint parameters to a mode's input.
 
@@ -445,6 +446,17 @@ def decay_input(
       segments; measured on five trusses (docs/force-law.md §1.1) it is too soft at
       small peaks on the two that were not used in development, so it is off by
       default.
+    - **The collective measurement** (several clearance joints with measured tables).
+      The joints' drops are measured one by one with the others in contact, and joints
+      that share a load path do not add their drops (docs/theory.md §4c). The mode's
+      drop and period are measured with every clearance free
+      (:func:`jointnet.impact.collective.mode_collective`: the structure's gap system
+      stepped by Moreau-Jean from the release at ``peak0``); the joints' tables are
+      scaled to its drop and the law's period to its period
+      (``ModeDecayInput.collective``). By default only where the structure has at most
+      ``COLLECTIVE_MAX_ENTRIES`` clearance entries (its cost grows with the cube of the
+      walls in contact: 8 s for the 6-bay mast's 144, minutes for the antenna's 240);
+      elsewhere the drops add.
 
     Parameters
     ----------
@@ -473,6 +485,9 @@ def decay_input(
         Scale the force law's breakpoints to the contact branch's offset where the mode
         has several clearance joints (above; default False: the joints' own
         ``eps_ref``).
+    collective : bool, optional
+        The collective measurement (below): None (the default) where its rule and its
+        cost guard allow, True wherever its rule allows, False never.
 
     Returns
     -------
@@ -525,10 +540,35 @@ def decay_input(
         dataclasses.replace(jt, slack_ref=float(s)) for jt, s in zip(joints, slack, strict=True)
     ]
     law, alpha = offset_consistent(law, total_slack(joints)) if slack_offset else (law, 1.0)
+    coll = None
+    if law_name != "paper" and _collective_applies(joints, jm, collective):
+        from jointnet.impact.collective import mode_collective
+
+        coll = mode_collective(model, jm, float(w0))
     joints.extend(_constricted_inputs(model, jm))
     return ModeDecayInput(
-        law, tuple(joints), delta_sl=float(an.delta_sl), mode=int(jm.mode), slack_scale=alpha
+        law, tuple(joints), delta_sl=float(an.delta_sl), mode=int(jm.mode), slack_scale=alpha,
+        collective=coll,
     )
+
+
+def _collective_applies(joints: list[JointDecayInput], jm, collective: bool | None) -> bool:
+    """The collective measurement's rule (:mod:`jointnet.impact.collective`): two or more
+    clearance joints (``eps > 0``) that close in the mode (finite ``eps_ref > 0``) and
+    lose by a measured table; by default (``collective=None``) also at most
+    ``COLLECTIVE_MAX_ENTRIES`` clearance entries in the structure (the cost guard),
+    ``True`` without the guard, ``False`` never."""
+    from jointnet.impact.collective import COLLECTIVE_MAX_ENTRIES
+
+    if collective is False:
+        return False
+    n = sum(
+        1 for jt in joints
+        if jt.eps > 0 and np.isfinite(jt.eps_ref) and jt.eps_ref > 0 and jt.impact_drop is not None
+    )  # fmt: skip
+    if n < 2:
+        return False
+    return collective is True or int(jm.system.clearance.k) <= COLLECTIVE_MAX_ENTRIES
 
 
 def predict_decay(
@@ -541,6 +581,7 @@ def predict_decay(
     calibration=None,
     impact_law: str | None = None,
     impact_cache=None,
+    collective: bool | None = None,
 ) -> Decay:
     r"""Whole-structure free decay of one mode from a model (docs/theory.md §2).
 
@@ -569,6 +610,9 @@ def predict_decay(
         Default ``analysis.impact_law`` (:func:`decay_input`).
     impact_cache : DropCache, optional
         Measured impact tables to reuse (:class:`jointnet.impact.law.DropCache`).
+    collective : bool, optional
+        The collective measurement (:func:`decay_input`): None by its rule and cost
+        guard, True by its rule, False never.
 
     Returns
     -------
@@ -598,5 +642,5 @@ def predict_decay(
 
     return predict_mode(
         model, mode, amplitude, cycles, exact=exact, calibration=calibration,
-        impact_law=impact_law, impact_cache=impact_cache,
+        impact_law=impact_law, impact_cache=impact_cache, collective=collective,
     ).decay  # fmt: skip

@@ -31,6 +31,7 @@ from jointnet.decay.single import (
     _num,
 )
 from jointnet.errors import InputError
+from jointnet.impact.collective import CollectiveDrop
 from jointnet.impact.measure import ImpactDrop
 from jointnet.laws.friction import full_slip_moment_unchecked
 from jointnet.laws.transition import transition_frequency, transition_frequency_scalar
@@ -556,6 +557,97 @@ def _period_rule(
     return _ProjectedPeriod(er, float(f[0]), float(f[-1]), float(c))
 
 
+@dataclass(frozen=True)
+class _Collective:
+    r"""The collective measurement (:mod:`jointnet.impact.collective`) as two factors,
+    each linear in the peak ``W`` between its points and held outside them: ``share`` on
+    the joints' measured drops (at the drops' peaks), ``ratio`` on the force law's period
+    (at the periods' peaks).
+
+    .. math::
+
+        s_k = \frac{D_k}{\sum_j D_j(W_k)}, \qquad
+        r_k = \frac{P_k\, T_c}{T_{law}(W_k)}
+
+    Examples
+    --------
+    >>> c = _Collective((1e-3, 3e-3), (0.5, 0.7), (1e-3, 3e-3), (1.2, 1.1))
+    >>> round(c.at(2e-3), 12), c.at(5e-3)
+    (1.15, 1.1)
+    >>> c.share_at(np.array([0.5e-3, 2e-3])).round(12).tolist()
+    [0.5, 0.6]
+    """
+
+    peak: tuple[float, ...]  # m, ascending: the drops'
+    share: tuple[float, ...]  # -
+    period_peak: tuple[float, ...]  # m, ascending: the periods'
+    ratio: tuple[float, ...]  # -
+    n_steps: int = 0  # the measurement's Moreau-Jean steps
+
+    def scaled(self, c: float) -> _Collective:
+        """The same factors for clearances scaled by ``c`` (> 0): at peaks ``c`` times
+        theirs (rigid walls scale lengths, not times)."""
+        c = float(c)
+        return _Collective(tuple(x * c for x in self.peak), self.share,
+                           tuple(x * c for x in self.period_peak), self.ratio,
+                           self.n_steps)  # fmt: skip
+
+    @staticmethod
+    def blend(parts: list[_Collective], w) -> _Collective:
+        """The weighted mean of factors (a geometry blend's nodes), each read linearly in
+        the peak and held at its ends, on the union of their peaks."""
+        pk = np.unique(np.concatenate([np.asarray(c.peak) for c in parts]))
+        pp = np.unique(np.concatenate([np.asarray(c.period_peak) for c in parts]))
+        sh = sum(wi * c.share_at(pk) for wi, c in zip(w, parts, strict=True))
+        ra = sum(wi * c.at_array(pp) for wi, c in zip(w, parts, strict=True))
+        return _Collective(tuple(pk.tolist()), tuple(np.asarray(sh).tolist()),
+                           tuple(pp.tolist()), tuple(np.asarray(ra).tolist()),
+                           sum(c.n_steps for c in parts))  # fmt: skip
+
+    def at(self, w: float) -> float:
+        """The period factor at the peak ``w`` (m), in plain floats (the cycle loop)."""
+        pk, r = self.period_peak, self.ratio
+        k = bisect_right(pk, w)
+        if k == 0:
+            return r[0]
+        if k == len(pk):
+            return r[-1]
+        return r[k - 1] + (w - pk[k - 1]) * (r[k] - r[k - 1]) / (pk[k] - pk[k - 1])
+
+    def at_array(self, w: np.ndarray) -> np.ndarray:
+        """The period factor at peaks ``w`` (m), any shape."""
+        return np.interp(np.asarray(w, dtype=float), self.period_peak, self.ratio)
+
+    def share_at(self, w: np.ndarray) -> np.ndarray:
+        """The drops' factor at peaks ``w`` (m), any shape."""
+        return np.interp(np.asarray(w, dtype=float), self.peak, self.share)
+
+
+def _collective_factors(
+    law: ForceLaw, cd: CollectiveDrop, tab: _DropTables, eps_ref: np.ndarray
+) -> _Collective | None:
+    """:class:`_Collective` of a measurement against the joints' tables and the law, or
+    None where no point has a table sum to scale (every table below its contact point)
+    or no finite period factor."""
+    pk = np.asarray(cd.peak, dtype=float)
+    if tab.index.size:
+        d = tab(pk) * (pk[:, None] > eps_ref[tab.index][None, :])
+        tot = d.sum(axis=1)
+    else:
+        tot = np.zeros(pk.size)
+    ok = tot > 0
+    pp = np.asarray(cd.period_peak, dtype=float)
+    t_c = 1.0 / float(law.segment_frequency_hz[-1])
+    ratio = np.asarray(cd.period) * t_c / np.asarray(period(law, pp), dtype=float)
+    okp = np.isfinite(ratio) & (ratio > 0)
+    if not (np.any(ok) and np.any(okp)):
+        return None
+    return _Collective(
+        tuple(pk[ok].tolist()), tuple((np.asarray(cd.drop)[ok] / tot[ok]).tolist()),
+        tuple(pp[okp].tolist()), tuple(ratio[okp].tolist()), int(cd.n_steps),
+    )  # fmt: skip
+
+
 @dataclass(frozen=True, eq=False)
 class ModeDecayInput:
     r"""Everything the stepper needs for one mode, as plain data.
@@ -580,6 +672,14 @@ class ModeDecayInput:
         exact gap system where its impact table carries one (:func:`_measured_period`),
         else by the projected crossing speed where the joint has a ``speed_ratio``
         (:class:`_ProjectedPeriod`). False: the force law's period everywhere.
+    collective : CollectiveDrop, optional
+        The mode's impact drop and period measured with every clearance at once
+        (:mod:`jointnet.impact.collective`): the joints' measured drops are scaled by
+        its share (:meth:`impact_drop_at`) and the law's period by its ratio
+        (:class:`_Collective`; with ``measured_period``). A sweep's samples carry
+        their base's factors instead (a :class:`_Collective`: the base's sharing, not
+        one recomputed against the sample's own tables). None (the default): the
+        joints' drops add.
     slack_scale : float
         ``alpha`` (-), > 0: the law's breakpoints over the joints' ``eps_ref``
         (:func:`jointnet.decay.slack.offset_consistent`; default 1). Only the period
@@ -613,7 +713,8 @@ class ModeDecayInput:
         ``1 - (1 - delta_sl)^2`` (-).
     period_source : str
         ``"measured"`` where the measured period is used, ``"projected"`` where the
-        projected crossing speed is, else ``"law"``.
+        projected crossing speed is, ``"collective"`` where the collective
+        measurement's is, else ``"law"``.
 
     Examples
     --------
@@ -630,6 +731,7 @@ class ModeDecayInput:
     mode: int = 1
     measured_period: bool = True
     slack_scale: float = 1.0
+    collective: CollectiveDrop | _Collective | None = None
     names: tuple[str, ...] = field(init=False, repr=False)
     eps: np.ndarray = field(init=False, repr=False)
     eps_ref: np.ndarray = field(init=False, repr=False)
@@ -645,7 +747,10 @@ class ModeDecayInput:
     _cs: _ConstrictedGroup = field(init=False, repr=False)
     _solved: tuple = field(init=False, repr=False)  # (index, eps_ref, E_FL(a) closure)
     _order: np.ndarray = field(init=False, repr=False)
-    _period: _MeasuredPeriod | _ProjectedPeriod | None = field(init=False, repr=False)
+    _period: _MeasuredPeriod | _ProjectedPeriod | _Collective | None = field(
+        init=False, repr=False
+    )
+    _coll: _Collective | None = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         joints, names, d = _checked_mode_input(self.law, self.joints, self.delta_sl, self.mode)
@@ -675,7 +780,16 @@ class ModeDecayInput:
         set_(self, "impact_gradient_ref", frozen_array(cref))
         set_(self, "impact_share", frozen_array(shares))
         set_(self, "xi_sl", 1.0 - (1.0 - d) ** 2)
-        set_(self, "_tab", _DropTables.of(tables))
+        raw = _DropTables.of(tables)
+        coll = None
+        if isinstance(self.collective, _Collective):
+            coll = self.collective  # a base's factors, carried to a sample (jointnet.sweeps)
+        elif self.collective is not None:
+            if not isinstance(self.collective, CollectiveDrop):
+                raise InputError("must be a CollectiveDrop or None", item="collective")
+            coll = _collective_factors(self.law, self.collective, raw, eps_ref)
+        set_(self, "_coll", coll)
+        set_(self, "_tab", raw)
         set_(self, "_sc", sc)
         set_(self, "_cs", cs)
         set_(self, "_solved", solved)
@@ -684,7 +798,8 @@ class ModeDecayInput:
             raise InputError(
                 f"must be True or False, got {self.measured_period!r}", item="measured_period"
             )
-        set_(self, "_period", _period_rule(self.law, joints) if self.measured_period else None)
+        rule = coll if coll is not None else _period_rule(self.law, joints)
+        set_(self, "_period", rule if self.measured_period else None)
 
     @property
     def n_joints(self) -> int:
@@ -694,6 +809,8 @@ class ModeDecayInput:
     def period_source(self) -> str:
         if self._period is None:
             return "law"
+        if isinstance(self._period, _Collective):
+            return "collective"
         return "measured" if isinstance(self._period, _MeasuredPeriod) else "projected"
 
     def period_s(self, w) -> np.ndarray:
@@ -717,7 +834,10 @@ class ModeDecayInput:
         d = self.impact_gradient_ref[None, :] / f[:, None]
         tab = self._tab
         if tab.index.size:
-            d[:, tab.index] += tab(w)
+            t = tab(w)
+            if self._coll is not None:
+                t *= self._coll.share_at(w)[:, None]  # the collective's sharing
+            d[:, tab.index] += t
         d *= w[:, None] > self.eps_ref[None, :]
         return d
 

@@ -154,6 +154,7 @@ def predict_mode(
     progress: Progress | None = None,
     impact_law: str | None = None,
     impact_cache: Any = None,
+    collective: bool | None = None,
 ) -> ModePrediction:
     r"""Whole-structure free decay of one mode, with its joint modes and mapping.
 
@@ -182,6 +183,9 @@ def predict_mode(
         Default ``analysis.impact_law`` (:func:`jointnet.decay.from_model.decay_input`).
     impact_cache : DropCache, optional
         Measured impact tables to reuse (:class:`jointnet.impact.law.DropCache`).
+    collective : bool, optional
+        The collective measurement (:func:`jointnet.decay.from_model.decay_input`): None
+        by its rule and cost guard, True by its rule, False never.
     progress : callable, optional
         ``progress(stage, done, total)``, called as the work advances (stages
         ``"joint modes"``, ``"decay"``); the library prints nothing itself.
@@ -240,7 +244,7 @@ def predict_mode(
         check_amplitude(model, float(amplitude), item="amplitude", unit=model.length_unit)
     inp = decay_input(
         model, jm, mode, calibration=calibration, peak0=float(amp), impact_law=impact_law,
-        impact_cache=impact_cache, progress=stage("nested states"),
+        impact_cache=impact_cache, progress=stage("nested states"), collective=collective,
     )  # fmt: skip
     decay = step_decay(inp, float(amp), cycles=n_cyc, peak_floor=an.amplitude_floor)
     if progress is not None:

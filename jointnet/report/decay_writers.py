@@ -165,6 +165,8 @@ def mode_summary(res: ModeResult, top: int = 10) -> dict[str, Any]:
         "slack_scale": inp.slack_scale,
         "contact_offset_m": total_slack(inp.joints),
         "period_source": inp.period_source,
+        "impact_sharing": "collective" if inp._coll is not None else "sum",
+        "collective_steps": inp._coll.n_steps if inp._coll is not None else 0,
         "peak0_m": d.peak0,
         "amplitude_note": res.amplitude_note,
         "n_cycles": d.n_cycles,

@@ -414,7 +414,8 @@ def apply_batch(base: SweepBase, values: Mapping[str, np.ndarray], n: int) -> Ba
     del J
     tab_grid, tab_w = _restitution_tables(base, e_meas, n) if e_meas else (None, None)
     return Batch(inp.law, nom.eps_ref, nom.sc_index, nom.sc_eps, c2, cs, grav, cref, xi,
-                 amp.reshape(n), tab=nom.tab, tab_grid=tab_grid, tab_w=tab_w)  # fmt: skip
+                 amp.reshape(n), tab=nom.tab, tab_grid=tab_grid, tab_w=tab_w,
+                 period_rule=nom.period_rule, share_rule=nom.share_rule)  # fmt: skip
 
 
 def _restitution_tables(base: SweepBase, e_meas: dict[int, np.ndarray], n: int):
@@ -649,5 +650,14 @@ def apply_sample(base: SweepBase, values: Mapping[str, float]) -> ModeDecayInput
         if inp.slack_scale != 1.0:  # the base's rule (decay_input): the sample's own offset
             law, alpha = offset_consistent(law, total_slack(joints))
     delta_sl = float(values.get("analysis.delta_sl", inp.delta_sl))
+    coll = inp._coll
+    if coll is not None and new_clearance:
+        # the base's collective factors at the sample's clearance scale: exact where the
+        # clearances scale together (rigid walls scale lengths), the base's sharing where
+        # they vary one by one (docs/sweep.md)
+        s0, s1 = total_slack(inp.joints), total_slack(joints)
+        if s0 > 0 and s1 > 0:
+            coll = coll.scaled(s1 / s0)
     return ModeDecayInput(law, tuple(joints), delta_sl=delta_sl, mode=inp.mode,
-                          measured_period=inp.measured_period, slack_scale=alpha)  # fmt: skip
+                          measured_period=inp.measured_period, slack_scale=alpha,
+                          collective=coll)  # fmt: skip

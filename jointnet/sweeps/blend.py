@@ -112,8 +112,17 @@ def blend_inputs(
     if scaled[0]:
         # the same rule as a direct input: the blended joints' slack centres the branch
         law, alpha = offset_consistent(law, total_slack(joints))
+    colls = [inp._coll for inp in ins]
+    if any(c is not None for c in colls) and not all(c is not None for c in colls):
+        raise NotBlendable("the collective measurement was made at one node and not at another")
+    coll = None
+    if colls[0] is not None:
+        from jointnet.decay.inputs import _Collective
+
+        coll = _Collective.blend(colls, w)  # type: ignore[arg-type]
     return ModeDecayInput(law, joints, delta_sl=first.delta_sl, mode=first.mode,
-                          measured_period=first.measured_period, slack_scale=alpha)  # fmt: skip
+                          measured_period=first.measured_period, slack_scale=alpha,
+                          collective=coll)  # fmt: skip
 
 
 def _blend_joint(joints: list[JointDecayInput], w: np.ndarray) -> JointDecayInput:

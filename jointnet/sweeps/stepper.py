@@ -108,12 +108,13 @@ def lockstep_ok(inps: list[ModeDecayInput]) -> bool:
     """The inputs can be stepped together: one law object, no Eq. (21) closures, the
     same measured impact tables (or none; inputs whose tables differ, a restitution
     sample of a measured joint, go through :func:`step_decay`), and the force law's
-    period (a single-clearance mode that steps with a corrected period, measured or
-    projected, ``ModeDecayInput.period_source``, goes through :func:`step_decay` too)."""
+    period or one collective period factor they share (a single-clearance mode that
+    steps with a corrected period, measured or projected,
+    ``ModeDecayInput.period_source``, goes through :func:`step_decay` too)."""
     first = inps[0]
     return all(
         i.law is first.law
-        and i._period is None
+        and (i._period is None or (i._coll is not None and i._period is first._period))
         and i._solved[0].size == 0
         and np.array_equal(i.eps_ref, first.eps_ref)
         and _same_tables(i, first)
@@ -285,6 +286,10 @@ class Batch:
     tab: Any = None
     tab_grid: Any = None
     tab_w: np.ndarray | None = None
+    #: The collective measurement's period factor the samples share (``at_array``), or None.
+    period_rule: Any = None
+    #: The collective measurement's factor on the measured drops (``share_at``), or None.
+    share_rule: Any = None
 
     @property
     def n(self) -> int:
@@ -318,6 +323,8 @@ def batch_from_inputs(inps: list[ModeDecayInput], peak0) -> Batch:
         xi_sl=np.array([i.xi_sl for i in inps], dtype=float),
         peak0=np.asarray(peak0, dtype=float).reshape(n),
         tab=first._tab,
+        period_rule=first._period,
+        share_rule=first._coll,
     )
 
 
@@ -412,6 +419,8 @@ def step_many(batch: Batch, *, cycles: int, peak_floor: float | None, grid: np.n
         fw = np.atleast_1d(force(law, wa))
         v = np.atleast_1d(potential_energy(law, wa))
         f = 1.0 / np.atleast_1d(period(law, wa))
+        if batch.period_rule is not None:
+            f = f / batch.period_rule.at_array(wa)
         t[sel] += 1.0 / f
         e_fr = np.zeros(act.size)
         if sc_idx.size:
@@ -455,7 +464,10 @@ def step_many(batch: Batch, *, cycles: int, peak_floor: float | None, grid: np.n
                          s_lo[r_, c_]) = seg.pick(seg_k[r_, c_], r_, q_of[c_])  # fmt: skip
                         again = w[r_] < s_lo[r_, c_]
                         r_, c_ = r_[again], c_[again]
-                rates = im_c[sel] / f[:, None] + (s_d0[sel] + s_b[sel] * (wc - s_w0[sel]))
+                drops = s_d0[sel] + s_b[sel] * (wc - s_w0[sel])
+                if batch.share_rule is not None:
+                    drops = drops * batch.share_rule.share_at(wa)[:, None]
+                rates = im_c[sel] / f[:, None] + drops
                 # joints in contact (j < k): the others add nothing
                 rates *= wc > im_eps[None, :]
                 # the drop rate of the joints still in contact: all of a row (the others
