@@ -311,7 +311,20 @@ def diagnosis(info: dict) -> list[str]:
         else:
             worst = fr.get("worst_rel_err_by_amplitude")
             side = "" if worst is None else (" high" if worst > 0 else " low")
-            if int(info.get("n_joints") or 0) > 1:
+            from jointnet.impact.collective import COLLECTIVE_MAX_ENTRIES
+
+            n_dofs = int(info.get("n_joint_dofs") or 0)
+            collective = int(info.get("n_joints") or 0) > 1 and n_dofs <= COLLECTIVE_MAX_ENTRIES
+            if collective:
+                text += (
+                    f"Even at equal peak the prediction's frequency is{side or ' off'} "
+                    "where it is worst: its period is the collective measurement's (every "
+                    "clearance free, box gaps and rigid walls, Moreau-Jean from the "
+                    "release; docs/theory.md §4c), whose frequency collapses at somewhat "
+                    "larger peaks than the penalty reference's (round holes, penalty "
+                    "contact) where the last joints open."
+                )
+            elif int(info.get("n_joints") or 0) > 1:
                 text += (
                     f"Even at equal peak the prediction's frequency is{side or ' off'} "
                     "where it is worst: its force law (one mode; breakpoints at the "
@@ -361,10 +374,11 @@ def diagnosis(info: dict) -> list[str]:
             f"Run time: the prediction took {t['prediction_s']:.3g} s against the "
             f"simulation's {t['simulation_s']:.4g} s ({_ratio(t['ratio_sim_over_pred'])} x, "
             f"below the {RATIO_TARGET:,.0f} x target). With {info['n_joints']} joints "
-            f"({info['n_joint_dofs']} clearance DOFs) the prediction's time is the "
-            "reduction: the joint modes and, mostly, the nested release states' Ritz "
-            "eigenproblems (one per joint, up to three vectors per released DOF), which "
-            "grow with the joints while the simulation's time grows with the cycles."
+            f"({info['n_joint_dofs']} clearance DOFs) the prediction's time is mostly the "
+            "collective measurement (the structure's gap system stepped by Moreau-Jean "
+            "down to 10 % of the start, docs/theory.md §4c), then the nested release "
+            "states' Ritz eigenproblems (one per joint, up to three vectors per released "
+            "DOF); issue 11's target is 100 x."
         )
     return lines
 
@@ -442,8 +456,12 @@ def page(results: list[tuple[str, str, dict, str, dict]], wall_time: float) -> s
         "a level whose peaks beat read from its impacts' dissipated energy. Configuration 2,",
         "whose pin is the mode's only clearance, also steps with the period measured there;",
         "configuration 1's small-clearance root (one clearance, a supported side) with the",
-        "contact mode's projected crossing speed (docs/theory.md §1); the trusses with the",
-        "force law's, whose breakpoints are the joints' own eps_ref (scaling them to the",
+        "contact mode's projected crossing speed (docs/theory.md §1). The masts (at most",
+        "160 clearance entries) scale the joints' drops and the force law's period to the",
+        "collective measurement: the structure with every clearance free, stepped by",
+        "Moreau-Jean from the release (docs/theory.md §4c); the antenna (240 entries, beyond",
+        "that measurement's cost guard) adds its joints' drops and steps with the force",
+        "law's period, whose breakpoints are the joints' own eps_ref (scaling them to the",
         "contact branch's offset by virtual work, an option, is measured in",
         "docs/force-law.md §1.1). The column `t50 Eq. 28` is the same prediction",
         "with `impact_law = \"paper\"` (Eq. 28 with the share mapping) against the same",
