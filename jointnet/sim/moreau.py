@@ -198,11 +198,12 @@ def _solve_on(W, qv, lam, on, key, cache_key, cache_L):
 
 @njit(cache=True, nogil=True)
 def _lcp(W, qv, lam, on, key, cache_key, cache_L):
-    """``0 <= W lam + qv  _|_  lam >= 0`` for a symmetric positive definite ``W``: the
-    active-set loop from the guess ``on`` (updated in place: the walls that push; the
-    previous step's set, so that a persistent contact costs one solve), solving on the
-    set, dropping the most negative ``lam``, adding the most violated ``w``; then
-    projected Gauss-Seidel if it has not settled. ``key`` names each row's wall; the
+    """``0 <= W lam + qv  _|_  lam >= 0`` for a symmetric positive definite ``W``, from
+    the guess ``on`` (updated in place: the walls that push; the previous step's set, so
+    that a persistent contact costs one solve): block principal pivoting, then the
+    one-wall-at-a-time active-set loop if it has not settled (dropping the most negative
+    ``lam``, adding the most violated ``w``), then projected Gauss-Seidel. ``key`` names
+    each row's wall; the
     Cholesky factor of the last set solved is kept in ``cache_key`` / ``cache_L`` (``W``
     of a set of walls does not change between steps), so a persistent set is not
     factored again. Returns the iterations taken (negative: the fallback ran)."""
@@ -234,43 +235,16 @@ def _lcp(W, qv, lam, on, key, cache_key, cache_L):
                 lam[i] = max(lam[i], 0.0)
             return it + 1
     for it in range(4 * m + 4):
-        idx = np.flatnonzero(on)
-        lam[:] = 0.0
-        if idx.size:
-            rhs = np.empty(idx.size)
-            for a in range(idx.size):
-                rhs[a] = -qv[idx[a]]
-            fits = idx.size <= cache_L.shape[0]
-            same = fits and cache_key[0] == idx.size
-            if same:
-                for a in range(idx.size):
-                    if cache_key[1 + a] != key[idx[a]]:
-                        same = False
-                        break
-            if same:
-                x = _chol_solve(cache_L[: idx.size, : idx.size], rhs)
-            else:
-                sub = np.empty((idx.size, idx.size))
-                for a in range(idx.size):
-                    for b in range(idx.size):
-                        sub[a, b] = W[idx[a], idx[b]]
-                L = _cholesky(sub)
-                x = _chol_solve(L, rhs)
-                if fits:
-                    cache_key[0] = idx.size
-                    for a in range(idx.size):
-                        cache_key[1 + a] = key[idx[a]]
-                        for b in range(a + 1):
-                            cache_L[a, b] = L[a, b]
-            worst, wi = 0.0, -1
-            for a in range(idx.size):
-                if x[a] < worst:
-                    worst, wi = x[a], idx[a]
-            if wi >= 0:
-                on[wi] = False
-                continue
-            for a in range(idx.size):
-                lam[idx[a]] = x[a]
+        # one wall at a time: the most negative impulse leaves the set, else the most
+        # violated wall enters it
+        _solve_on(W, qv, lam, on, key, cache_key, cache_L)
+        worst, wi = 0.0, -1
+        for i in range(m):
+            if on[i] and lam[i] < worst:
+                worst, wi = lam[i], i
+        if wi >= 0:
+            on[wi] = False
+            continue
         worst, wi = -tol, -1
         for i in range(m):
             if not on[i]:
