@@ -407,6 +407,21 @@ class _DropTables:
         return (drop[cols, k] + (xc - rho[cols, k]) * self.slope[cols, k]) * self.eps_ref[None, :]
 
 
+def _interp_held(x: float, xs: tuple[float, ...], ys: tuple[float, ...]) -> float:
+    """``np.interp(x, xs, ys)`` in plain floats (the cycle loop): linear between the points,
+    held at the end values outside them.
+
+    >>> _interp_held(1.5, (1.0, 2.0), (10.0, 20.0)), _interp_held(3.0, (1.0, 2.0), (10.0, 20.0))
+    (15.0, 20.0)
+    """
+    k = bisect_right(xs, x)
+    if k == 0:
+        return ys[0]
+    if k == len(xs):
+        return ys[-1]
+    return ys[k - 1] + (x - xs[k - 1]) * (ys[k] - ys[k - 1]) / (xs[k] - xs[k - 1])
+
+
 @dataclass(frozen=True)
 class _MeasuredPeriod:
     r"""The period measured in a single-clearance mode's exact gap system, as a factor
@@ -442,13 +457,7 @@ class _MeasuredPeriod:
         x = w / self.eps_ref
         if not x > 1.0:
             return 1.0
-        rho, r = self.rho, self.ratio
-        k = bisect_right(rho, x)
-        if k == 0:
-            return r[0]
-        if k == len(rho):
-            return r[-1]
-        return r[k - 1] + (x - rho[k - 1]) * (r[k] - r[k - 1]) / (rho[k] - rho[k - 1])
+        return _interp_held(x, self.rho, self.ratio)
 
     def at_array(self, w: np.ndarray) -> np.ndarray:
         """``r`` at peaks ``w`` (m), any shape."""
@@ -606,13 +615,7 @@ class _Collective:
 
     def at(self, w: float) -> float:
         """The period factor at the peak ``w`` (m), in plain floats (the cycle loop)."""
-        pk, r = self.period_peak, self.ratio
-        k = bisect_right(pk, w)
-        if k == 0:
-            return r[0]
-        if k == len(pk):
-            return r[-1]
-        return r[k - 1] + (w - pk[k - 1]) * (r[k] - r[k - 1]) / (pk[k] - pk[k - 1])
+        return _interp_held(w, self.period_peak, self.ratio)
 
     def at_array(self, w: np.ndarray) -> np.ndarray:
         """The period factor at peaks ``w`` (m), any shape."""
