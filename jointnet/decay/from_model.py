@@ -455,7 +455,7 @@ def decay_input(
       scaled to its drop and the law's period to its period
       (``ModeDecayInput.collective``). By default only where the structure has at most
       ``COLLECTIVE_MAX_ENTRIES`` clearance entries (its cost grows with the cube of the
-      walls in contact: 8 s for the 6-bay mast's 144, minutes for the antenna's 240);
+      walls in contact: about 3 s for the 6-bay mast's 144, minutes for the antenna's 240);
       elsewhere the drops add.
 
     Parameters
