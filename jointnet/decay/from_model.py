@@ -486,7 +486,7 @@ def decay_input(
         has several clearance joints (above; default False: the joints' own
         ``eps_ref``).
     collective : bool, optional
-        The collective measurement (below): None (the default) where its rule and its
+        The collective measurement (above): None (the default) where its rule and its
         cost guard allow, True wherever its rule allows, False never.
 
     Returns

@@ -5,9 +5,10 @@ contact, and the decay adds the tables. On a looped truss that sum is wrong wher
 joints share a load path: on the 6-bay mast two knees of one longeron measured together
 lose 0.54 of their two tables' sum, three 0.36, the longeron's six 0.31
 (docs/theory.md §4c). This module measures what the sum stands for: the same
-Craig-Bampton model with **every** clearance entry a box gap (:func:`structure_gap_system`,
-as the exact reference builds it; ``round_pins=True``: a pin's translations that share
-a clearance one round hole, :func:`round_holes`, as the penalty reference has it,
+Craig-Bampton model with **every** clearance entry a box gap
+(:func:`jointnet.sim.gaps.gap_system`, the exact reference's own; ``round_pins=True``: a
+pin's two translations of one clearance one round hole,
+:func:`jointnet.sim.joint_forces.round_pins`, as the penalty reference has it,
 measured in docs/theory.md §4c and not the default), released from the followed mode's
 static shape at the start peak as the reference is, and stepped by the Moreau-Jean
 scheme (:mod:`jointnet.sim.moreau`), which does not stall on a whole truss's chatter.
@@ -55,7 +56,7 @@ from jointnet.sim.moreau import run_moreau
 
 __all__ = [
     "CollectiveDrop", "collective_drop",
-    "structure_gap_system", "mode_collective", "round_holes",
+    "mode_collective",
     "CYCLES", "FLOOR", "MAX_PERIODS", "STEPS_PER_PERIOD", "BIN_RATIO", "COLLECTIVE_MAX_ENTRIES",
 ]
 
@@ -143,7 +144,7 @@ def collective_drop(
     Parameters
     ----------
     sys : GapSystem
-        The structure with every clearance entry a gap (:func:`structure_gap_system`).
+        The structure with every clearance entry a gap (:func:`jointnet.sim.gaps.gap_system`).
     z0 : ndarray
         The static release shape, as the reference simulation starts.
     delta_sl : float
@@ -206,27 +207,6 @@ def _bands(samples: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return xa[keep], da[keep]
 
 
-def structure_gap_system(cb, damping: np.ndarray, restitution: np.ndarray) -> GapSystem:
-    """The Craig-Bampton model with every clearance entry a box gap, as the exact
-    reference builds it (:func:`jointnet.sim.gaps.gap_system`: the floating springs
-    ``k0`` and the tiny mechanism spring on the gap coordinates), with ``restitution``
-    per clearance entry (-)."""
-    from jointnet.sim.gaps import MECHANISM_SPRING
-
-    nr = cb.n_r
-    cs = cb.system.clearance
-    K = np.array(cb.K, dtype=float)
-    idx = np.arange(nr)
-    K[idx, idx] += np.asarray(cs.k0, dtype=float) + MECHANISM_SPRING * np.diag(K)[:nr]
-    M = np.asarray(cb.M, dtype=float)
-    C = np.asarray(damping, dtype=float)
-    return GapSystem(
-        0.5 * (M + M.T), 0.5 * (K + K.T), 0.5 * (C + C.T), np.asarray(cb.gravity),
-        np.eye(cb.nz)[:nr], np.asarray(cs.eps, dtype=float),
-        np.asarray(restitution, dtype=float), np.asarray(cb.ref), np.asarray(cs.joint),
-    )  # fmt: skip
-
-
 def mode_collective(
     model, jm, peak0: float, *, n_modes: int | None = None, round_pins: bool = False
 ) -> CollectiveDrop | None:
@@ -238,10 +218,11 @@ def mode_collective(
     pin's translations one round hole, as the penalty reference has it; measured in the
     module notes). None where the mode has no clearance entry or fewer than two cycles
     completed."""
-    from jointnet.decay.from_model import _restitution
-    from jointnet.sim.joint_forces import CONTACT_FREQ_TOL, CONTACT_HARDNESS
+    from jointnet.sim.gaps import gap_system
+    from jointnet.sim.joint_forces import CONTACT_FREQ_TOL, CONTACT_HARDNESS, joint_forces_model
+    from jointnet.sim.joint_forces import round_pins as pin_pairs  # the keyword has its name
     from jointnet.sim.reduced import craig_bampton, modal_damping
-    from jointnet.sim.setup import _contact_mode, _initial_shapes
+    from jointnet.sim.setup import _contact_mode, _initial_shapes, _joint_groups
 
     cb = craig_bampton(jm.system, n_modes=n_modes)
     if cb.n_r == 0:
@@ -251,31 +232,14 @@ def mode_collective(
     kc, _, _, phi, omega_c, _ = _contact_mode(
         model, cb, None, int(jm.mode), CONTACT_FREQ_TOL, CONTACT_HARDNESS
     )
-    cs = cb.system.clearance
-    e = np.array([_restitution(model.joint_types[model.joints[int(j)].type]) for j in cs.joint])
-    sys = structure_gap_system(cb, C, e)
+    # the exact reference's gap system: every entry a box gap, its floating spring and
+    # restitution from the reference's joint forces
+    sys = gap_system(cb, C, joint_forces_model(cb, k_contact=kc), _joint_groups(cb)[0])
     try:
         z_grav, z0 = _initial_shapes(cb, kc, None, phi, float(peak0))
     except InputError:  # the static release shape did not converge: no measurement
         return None
     return collective_drop(
         sys, z0, delta_sl, 2.0 * math.pi / omega_c, w_centre=float(np.asarray(cb.ref) @ z_grav),
-        radial=round_holes(cs) if round_pins else None,
+        radial=pin_pairs(cb) if round_pins else None,
     )
-
-
-def round_holes(cs) -> list[np.ndarray]:
-    """The clearance entries that form round holes: per joint, the translations that share
-    one clearance (:func:`jointnet.reduction.joint_modes.gap_groups`, the rule of the
-    penalty reference and of ``eps_ref``)."""
-    from jointnet.reduction.joint_modes import gap_groups
-
-    eps = np.asarray(cs.eps, dtype=float)
-    rel = np.asarray(cs.rel_dof, dtype=int)
-    out = []
-    for j in np.unique(cs.joint):
-        ent = np.flatnonzero(np.asarray(cs.joint) == j)
-        for _, pos in gap_groups(eps[ent], rel[ent]):
-            if pos.size > 1:
-                out.append(ent[pos])
-    return out

@@ -285,7 +285,7 @@ def _kernel(A, B, c, Mhi, C, c_diag, ptr, idx, eps, e, ref, q, v, h, centre, cyc
     cur_t = 0.0
     e_imp = 0.0
     e_damp = 0.0
-    n_factor = 0
+    n_iter = 0  # pivoting passes, summed
     n_contact = 0
     # walls: two per box gap (keys 2 gap + side), POLYGON_SIDES per round hole (after the
     # box walls); wall_gap names each wall's gap
@@ -396,7 +396,7 @@ def _kernel(A, B, c, Mhi, C, c_diag, ptr, idx, eps, e, ref, q, v, h, centre, cyc
                 for a in range(na):
                     key[a] = act_key[a]
                     on[a] = pushing[act_key[a]] or qv[a] < 0.0
-                n_factor += _lcp(W, qv, lam, on, key, cache_key, cache_L)
+                n_iter += _lcp(W, qv, lam, on, key, cache_key, cache_L)
                 pushing[:] = False
                 for a in range(na):
                     pushing[act_key[a]] = lam[a] > 0.0
@@ -449,7 +449,7 @@ def _kernel(A, B, c, Mhi, C, c_diag, ptr, idx, eps, e, ref, q, v, h, centre, cyc
         wm2 = wm1
         wm1 = w
     return (peaks_t[:n_pk].copy(), peaks_w[:n_pk].copy(), e_imp, e_damp, k, n_contact, reason,
-            n_factor)  # fmt: skip
+            n_iter)  # fmt: skip
 
 
 def run_moreau(
