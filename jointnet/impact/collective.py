@@ -99,8 +99,8 @@ class CollectiveDrop:
     --------
     >>> cd = CollectiveDrop(np.array([1e-3, 3e-3]), np.array([1e-4, 2e-4]),
     ...                     np.array([1e-3, 3e-3]), np.array([1.2, 1.05]))
-    >>> cd.scaled(2.0).peak.tolist(), cd.scaled(2.0).drop.tolist()
-    ([0.002, 0.006], [0.0002, 0.0004])
+    >>> cd.peak.flags.writeable, cd.drop.tolist()  # frozen, as given
+    (False, [0.0001, 0.0002])
     """
 
     peak: np.ndarray
@@ -125,13 +125,6 @@ class CollectiveDrop:
                 raise InputError("needs one value per peak, the peaks > 0 and ascending",
                                  item=f"collective.{name}")  # fmt: skip
 
-    def scaled(self, c: float) -> CollectiveDrop:
-        """The same measurement for clearances scaled by ``c`` (> 0): with rigid walls, no
-        gravity and linear damping the motion scales with the clearances, so the peaks
-        and the drops scale by ``c`` and the periods stay."""
-        c = float(c)
-        return CollectiveDrop(self.peak * c, self.drop * c, self.period_peak * c, self.period,
-                              self.n_steps, self.balance_error)  # fmt: skip
 
 
 def collective_drop(
