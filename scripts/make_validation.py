@@ -401,6 +401,8 @@ def _metrics_paper(model, history, info: dict) -> dict:
 
 
 def page(results: list[tuple[str, str, dict, str, dict]], wall_time: float) -> str:
+    from jointnet.impact.collective import COLLECTIVE_MAX_ENTRIES
+
     rows = []
     for case, _ex, _opt, _note, info in results:
         m, t = info["metrics"], info["timing"]
@@ -457,7 +459,8 @@ def page(results: list[tuple[str, str, dict, str, dict]], wall_time: float) -> s
         "whose pin is the mode's only clearance, also steps with the period measured there;",
         "configuration 1's small-clearance root (one clearance, a supported side) with the",
         "contact mode's projected crossing speed (docs/theory.md §1). The masts (at most",
-        "160 clearance entries) scale the joints' drops and the force law's period to the",
+        f"{COLLECTIVE_MAX_ENTRIES} clearance entries) scale the joints' drops and the force "
+        "law's period to the",
         "collective measurement: the structure with every clearance free, stepped by",
         "Moreau-Jean from the release (docs/theory.md §4c); the antenna (240 entries, beyond",
         "that measurement's cost guard) adds its joints' drops and steps with the force",
